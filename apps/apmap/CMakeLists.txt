@@ -1,0 +1,9 @@
+add_executable(apmap
+  main.cc
+  cli_common.cc
+  cmd_track.cc
+  cmd_imu.cc
+  cmd_locate.cc)
+target_include_directories(apmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(apmap PRIVATE apmap::formats CLI11::CLI11 nlohmann_json::nlohmann_json
+  fmt::fmt apmap_warnings apmap_sanitize)

@@ -1,0 +1,47 @@
+#include "cli_common.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <utility>
+
+namespace apmap::cli {
+namespace {
+double NowSeconds() {
+  using Clock = std::chrono::steady_clock;
+  return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+void PrintJson(const nlohmann::json& document) { std::cout << document.dump(2) << '\n'; }
+
+ProgressBar::ProgressBar(std::string label, double total)
+    : label_(std::move(label)), total_(total), enabled_(isatty(STDERR_FILENO) == 1) {}
+
+ProgressBar::~ProgressBar() { Finish(); }
+
+void ProgressBar::Update(double done) {
+  if (!enabled_ || finished_ || total_ <= 0.0) return;
+  const double now = NowSeconds();
+  if (now - last_draw_s_ < 0.1) return;
+  last_draw_s_ = now;
+  const double fraction = std::clamp(done / total_, 0.0, 1.0);
+  constexpr int kWidth = 30;
+  const int filled = static_cast<int>(fraction * kWidth);
+  std::string bar(static_cast<std::size_t>(filled), '#');
+  bar.resize(kWidth, '.');
+  std::fprintf(stderr, "\r%s [%s] %3d%%", label_.c_str(), bar.c_str(),
+               static_cast<int>(fraction * 100.0));
+  std::fflush(stderr);
+}
+
+void ProgressBar::Finish() {
+  if (!enabled_ || finished_) return;
+  finished_ = true;
+  if (last_draw_s_ >= 0.0) std::fprintf(stderr, "\r\033[K");
+}
+
+}  // namespace apmap::cli

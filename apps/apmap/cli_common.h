@@ -1,0 +1,48 @@
+// Shared pieces of the apmap command line: the error a command throws, JSON output, and a
+// progress bar on stderr. The CLI is thin: it parses arguments, calls the library layers and
+// prints; every exception is caught once, in main.
+#pragma once
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace apmap::cli {
+
+// A failed command: main prints "apmap: <message>" on stderr and exits with exit_code.
+class CommandError : public std::runtime_error {
+ public:
+  explicit CommandError(const std::string& message, int exit_code = 1)
+      : std::runtime_error(message), exit_code_(exit_code) {}
+  int exit_code() const { return exit_code_; }
+
+ private:
+  int exit_code_;
+};
+
+// Prints one JSON document on stdout (for --json).
+void PrintJson(const nlohmann::json& document);
+
+// A one-line progress bar on stderr, drawn only when stderr is a terminal (so logs and tests
+// stay clean) and at most ~10 times a second.
+class ProgressBar {
+ public:
+  ProgressBar(std::string label, double total);
+  ~ProgressBar();
+  ProgressBar(const ProgressBar&) = delete;
+  ProgressBar& operator=(const ProgressBar&) = delete;
+
+  void Update(double done);
+  void Finish();
+
+ private:
+  std::string label_;
+  double total_;
+  bool enabled_;
+  bool finished_ = false;
+  double last_draw_s_ = -1.0;
+};
+
+}  // namespace apmap::cli

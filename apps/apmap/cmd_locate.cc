@@ -1,0 +1,8 @@
+#include "commands.h"
+
+namespace apmap::cli {
+
+// Not registered yet: this family's commands land with their issue.
+void RegisterLocateCommands(CLI::App& /*app*/, CLI::App& /*simulate*/) {}
+
+}  // namespace apmap::cli

@@ -1,0 +1,19 @@
+// Registration of the apmap subcommands, one function per command family, each in its own
+// cmd_<family>.cc. A command's callback throws CommandError (or a library ParseError) on
+// failure; main turns that into a one-line message and a non-zero exit status.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace apmap::cli {
+
+// track, steps, eval-track (pedestrian dead reckoning; issue 2).
+void RegisterTrackCommands(CLI::App& app);
+
+// allan, calibrate, and `simulate imu|ins` under the shared `simulate` command (issue 3).
+void RegisterImuCommands(CLI::App& app, CLI::App& simulate);
+
+// fit-pathloss, locate, eval-aps, convert, and `simulate survey` (issue 4).
+void RegisterLocateCommands(CLI::App& app, CLI::App& simulate);
+
+}  // namespace apmap::cli

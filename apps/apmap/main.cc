@@ -1,0 +1,42 @@
+// apmap: one binary, many subcommands (see README.md for the tour).
+// Exit status: 0 success, 1 bad input or failed computation, 2 bad command line.
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+
+#include "cli_common.h"
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "apmap: find WiFi access points from the sensors of ordinary smartphones "
+      "(pedestrian dead reckoning + RSSI trilateration, Hansson & Tufvesson 2011)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "apmap 0.1.0");
+  CLI::App* simulate = app.add_subcommand("simulate", "Simulate sensors, INS drift or a survey");
+  simulate->require_subcommand(1);
+
+  apmap::cli::RegisterTrackCommands(app);
+  apmap::cli::RegisterImuCommands(app, *simulate);
+  apmap::cli::RegisterLocateCommands(app, *simulate);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  } catch (const apmap::cli::CommandError& e) {
+    std::cerr << "apmap: " << e.what() << '\n';
+    return e.exit_code();
+  } catch (const std::exception& e) {
+    std::cerr << "apmap: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,28 @@
+# apmap_add_fuzzer(<name> SOURCE <file> DEPS ... CORPUS <dir>)
+# - always (with the test suite): <name>_replay runs LLVMFuzzerTestOneInput over every file of
+#   the committed corpus as an ordinary CTest test (fuzz/replay_main.cc);
+# - with -DAPMAP_FUZZ=ON and clang: <name> is a libFuzzer binary (`make fuzz`).
+function(apmap_add_fuzzer name)
+  cmake_parse_arguments(ARG "" "SOURCE;CORPUS" "DEPS" ${ARGN})
+  add_executable(${name}_replay ${ARG_SOURCE} ${PROJECT_SOURCE_DIR}/fuzz/replay_main.cc)
+  target_link_libraries(${name}_replay PRIVATE ${ARG_DEPS} apmap_warnings apmap_sanitize)
+  add_test(NAME fuzz_replay.${name}
+    COMMAND ${name}_replay ${PROJECT_SOURCE_DIR}/fuzz/corpus/${ARG_CORPUS})
+  if(APMAP_FUZZ)
+    add_executable(${name} ${ARG_SOURCE})
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_libraries(${name} PRIVATE ${ARG_DEPS})
+  endif()
+endfunction()
+
+# Fuzz targets (one per parser), each with its corpus under fuzz/corpus/<name>/.
+
+# --- phone logs, native CSV, measurement file (issue 2) --------------------------------------
+
+
+# --- IMU characterisation inputs (issue 3) ---------------------------------------------------
+
+
+# --- radio / AP localisation inputs (issue 4) ------------------------------------------------
+

@@ -1,0 +1,13 @@
+apmap_add_library(formats
+  SOURCES
+    # --- shared text parsing -------------------------------------------------------------
+    parse_error.cc
+    text_fields.cc
+
+    # --- phone logs, native sensor CSV, measurement file (issue 2) ------------------------
+
+    # --- IMU characterisation outputs (issue 3) --------------------------------------------
+
+    # --- radio / AP localisation inputs and outputs (issue 4) -----------------------------
+
+  DEPS apmap::core nlohmann_json::nlohmann_json fmt::fmt GeographicLib::GeographicLib)

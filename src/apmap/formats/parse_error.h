@@ -1,0 +1,44 @@
+// The one error type of every apmap parser: "file:line: what is wrong".
+//
+// Parsers throw ParseError for input they cannot accept (the CLI catches it in main and exits
+// non-zero); records they can skip are counted in a ParseReport instead, so that nothing is
+// dropped silently.
+#pragma once
+
+#include <cstddef>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace apmap::formats {
+
+class ParseError : public std::runtime_error {
+ public:
+  // line = 0 means the error concerns the whole file (e.g. empty or unknown format).
+  ParseError(std::string file, std::size_t line, const std::string& reason);
+
+  const std::string& file() const { return file_; }
+  std::size_t line() const { return line_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string file_;
+  std::size_t line_;
+  std::string reason_;
+};
+
+// What a reader saw and what it skipped (documented per format).
+struct ParseReport {
+  std::size_t lines = 0;    // physical lines read
+  std::size_t records = 0;  // records accepted
+  std::map<std::string, std::size_t> skipped;  // reason or record type -> count
+  std::vector<std::string> warnings;           // first kMaxWarnings "file:line: ..." texts
+
+  static constexpr std::size_t kMaxWarnings = 20;
+  void Skip(const std::string& what) { ++skipped[what]; }
+  void Warn(const std::string& file, std::size_t line, const std::string& what);
+  std::size_t SkippedTotal() const;
+};
+
+}  // namespace apmap::formats
