@@ -3,6 +3,7 @@ apmap_add_library(formats
     # --- shared text parsing -------------------------------------------------------------
     parse_error.cc
     text_fields.cc
+    plot.cc
 
     # --- phone logs, native sensor CSV, measurement file (issue 2) ------------------------
 
