@@ -5,6 +5,11 @@ apmap_add_library(formats
     text_fields.cc
 
     # --- phone logs, native sensor CSV, measurement file (issue 2) ------------------------
+    file_io.cc
+    mac_address.cc
+    sensor_log.cc
+    native_csv.cc
+    measurement_file.cc
 
     # --- IMU characterisation outputs (issue 3) --------------------------------------------
 

@@ -20,6 +20,15 @@ void ParseReport::Warn(const std::string& file, std::size_t line, const std::str
   if (warnings.size() < kMaxWarnings) warnings.push_back(Compose(file, line, what));
 }
 
+void ParseReport::Skip(std::string_view what, std::size_t count) {
+  const auto it = skipped.find(what);
+  if (it != skipped.end()) {
+    it->second += count;
+  } else {
+    skipped.emplace(std::string(what), count);
+  }
+}
+
 std::size_t ParseReport::SkippedTotal() const {
   std::size_t total = 0;
   for (const auto& [what, count] : skipped) total += count;

@@ -6,9 +6,11 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace apmap::formats {
@@ -32,11 +34,12 @@ class ParseError : public std::runtime_error {
 struct ParseReport {
   std::size_t lines = 0;    // physical lines read
   std::size_t records = 0;  // records accepted
-  std::map<std::string, std::size_t> skipped;  // reason or record type -> count
-  std::vector<std::string> warnings;           // first kMaxWarnings "file:line: ..." texts
+  // reason or record type -> count; std::less<> so that Skip() looks up without allocating.
+  std::map<std::string, std::size_t, std::less<>> skipped;
+  std::vector<std::string> warnings;  // first kMaxWarnings "file:line: ..." texts
 
   static constexpr std::size_t kMaxWarnings = 20;
-  void Skip(const std::string& what) { ++skipped[what]; }
+  void Skip(std::string_view what, std::size_t count = 1);
   void Warn(const std::string& file, std::size_t line, const std::string& what);
   std::size_t SkippedTotal() const;
 };

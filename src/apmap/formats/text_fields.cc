@@ -34,6 +34,70 @@ void SplitFields(std::string_view line, char delim, std::vector<std::string_view
   }
 }
 
+bool SplitCsvFields(std::string_view line, std::vector<std::string_view>& out,
+                    std::string& scratch) {
+  if (line.find('"') == std::string_view::npos) {
+    SplitFields(line, ',', out);
+    return true;
+  }
+  out.clear();
+  scratch.clear();
+  // Unescaped text is never longer than the line: reserving it keeps the views stable.
+  scratch.reserve(line.size());
+  std::size_t pos = 0;
+  while (true) {
+    if (pos < line.size() && line[pos] == '"') {
+      const std::size_t begin = scratch.size();
+      ++pos;
+      while (true) {
+        const std::size_t quote = line.find('"', pos);
+        if (quote == std::string_view::npos) return false;  // unterminated quote
+        scratch.append(line.substr(pos, quote - pos));
+        pos = quote + 1;
+        if (pos < line.size() && line[pos] == '"') {  // "" -> "
+          scratch.push_back('"');
+          ++pos;
+          continue;
+        }
+        break;
+      }
+      out.emplace_back(scratch.data() + begin, scratch.size() - begin);
+      if (pos == line.size()) return true;
+      if (line[pos] != ',') return false;  // text after the closing quote
+      ++pos;
+    } else {
+      const std::size_t comma = line.find(',', pos);
+      const std::string_view field =
+          line.substr(pos, comma == std::string_view::npos ? std::string_view::npos : comma - pos);
+      if (field.find('"') != std::string_view::npos) return false;  // stray quote
+      out.push_back(field);
+      if (comma == std::string_view::npos) return true;
+      pos = comma + 1;
+    }
+  }
+}
+
+void AppendCsvField(std::string_view field, std::string& out) {
+  const bool needs_quotes = field.find_first_of(",\"\r\n") != std::string_view::npos ||
+                            (!field.empty() && (field.front() == ' ' || field.front() == '\t' ||
+                                                field.back() == ' ' || field.back() == '\t'));
+  if (!needs_quotes) {
+    out.append(field);
+    return;
+  }
+  out.push_back('"');
+  for (const char c : field) {
+    if (c == '"') {
+      out.append("\"\"");
+    } else if (c == '\r' || c == '\n') {
+      out.push_back(' ');
+    } else {
+      out.push_back(c);
+    }
+  }
+  out.push_back('"');
+}
+
 std::string_view Trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
   while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
@@ -56,6 +120,18 @@ bool ParseInt64(std::string_view text, std::int64_t& value) {
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, value);
   return ec == std::errc() && ptr == end;
+}
+
+std::string QuoteForMessage(std::string_view text) {
+  constexpr std::size_t kMaxBytes = 40;
+  std::string out = "'";
+  for (std::size_t i = 0; i < text.size() && i < kMaxBytes; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    out.push_back(c < 0x20 || c == 0x7f ? '?' : text[i]);
+  }
+  if (text.size() > kMaxBytes) out += "...";
+  out.push_back('\'');
+  return out;
 }
 
 CsvHeader::CsvHeader(const std::vector<std::string_view>& fields) {

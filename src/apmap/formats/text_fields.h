@@ -39,12 +39,29 @@ class LineReader {
 // Splits line at every delim into out (cleared first). Fields view into line.
 void SplitFields(std::string_view line, char delim, std::vector<std::string_view>& out);
 
+// Splits one CSV line at commas, RFC 4180 quoting: a field that starts with '"' runs to the next
+// lone '"', and "" inside it stands for one '"'. Unquoted fields view into line; quoted fields
+// view into scratch (overwritten by the next call). Returns false for a malformed line (an
+// unterminated quote, or text between a closing quote and the next comma). Quoted line breaks
+// are not supported: every reader here is line based. A line without '"' takes the fast path of
+// SplitFields.
+bool SplitCsvFields(std::string_view line, std::vector<std::string_view>& out,
+                    std::string& scratch);
+
+// Appends field to out, quoted per RFC 4180 when it contains ',', '"' or leading/trailing
+// blanks; CR and LF (which no line-based reader could read back) are written as spaces.
+void AppendCsvField(std::string_view field, std::string& out);
+
 // Removes leading and trailing spaces and tabs.
 std::string_view Trim(std::string_view s);
 
 // Strict parses; false for empty text, trailing characters, overflow, or non-finite values.
 bool ParseDouble(std::string_view text, double& value);
 bool ParseInt64(std::string_view text, std::int64_t& value);
+
+// text in single quotes for an error message, cut to 40 bytes ("...") and with control bytes
+// shown as '?', so that a message stays one readable line whatever the input.
+std::string QuoteForMessage(std::string_view text);
 
 // Column lookup by name for CSV files whose columns are matched by name.
 class CsvHeader {
