@@ -8,4 +8,8 @@ apmap_add_test(apmap_formats_log_tests
   SOURCES
     native_csv_test.cc
     measurement_file_test.cc
+    ms_ilc_test.cc
+    ipin_test.cc
+    oxford_steps_test.cc
+    log_reader_test.cc
   DEPS apmap::formats)

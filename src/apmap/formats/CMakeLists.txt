@@ -10,6 +10,10 @@ apmap_add_library(formats
     sensor_log.cc
     native_csv.cc
     measurement_file.cc
+    ms_ilc.cc
+    ipin.cc
+    oxford_steps.cc
+    log_reader.cc
 
     # --- IMU characterisation outputs (issue 3) --------------------------------------------
 

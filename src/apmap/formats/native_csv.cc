@@ -28,7 +28,9 @@ SensorLog ReadNativeCsv(std::istream& in, const std::string& name) {
   log.format = LogFormat::kNativeCsv;
   LineReader reader(in, name);
   std::string_view line;
-  if (!reader.Next(line)) throw ParseError(name, 0, "empty file");
+  bool has_line = reader.Next(line);
+  while (has_line && Trim(line).empty()) has_line = reader.Next(line);  // leading blank lines
+  if (!has_line) throw ParseError(name, 0, "empty file");
   if (Trim(line) != kNativeCsvHeader) {
     reader.Fail("expected the header '" + std::string(kNativeCsvHeader) + "', found " +
                 QuoteForMessage(line));

@@ -122,6 +122,15 @@ bool ParseInt64(std::string_view text, std::int64_t& value) {
   return ec == std::errc() && ptr == end;
 }
 
+bool ExactTickDifference(std::int64_t a, std::int64_t b, double& difference) {
+  std::int64_t d = 0;
+  if (__builtin_sub_overflow(a, b, &d)) return false;
+  constexpr std::int64_t kExact = std::int64_t{1} << 53;
+  if (d > kExact || d < -kExact) return false;
+  difference = static_cast<double>(d);
+  return true;
+}
+
 std::string QuoteForMessage(std::string_view text) {
   constexpr std::size_t kMaxBytes = 40;
   std::string out = "'";

@@ -59,6 +59,10 @@ std::string_view Trim(std::string_view s);
 bool ParseDouble(std::string_view text, double& value);
 bool ParseInt64(std::string_view text, std::int64_t& value);
 
+// a − b of integer clock ticks (ms, ns) when it is exact as a double (|a − b| ≤ 2^53) and does
+// not overflow; false otherwise. Readers subtract the first tick before converting to seconds.
+bool ExactTickDifference(std::int64_t a, std::int64_t b, double& difference);
+
 // text in single quotes for an error message, cut to 40 bytes ("...") and with control bytes
 // shown as '?', so that a message stays one readable line whatever the input.
 std::string QuoteForMessage(std::string_view text);
