@@ -12,4 +12,5 @@ apmap_add_test(apmap_formats_log_tests
     ipin_test.cc
     oxford_steps_test.cc
     log_reader_test.cc
+    track_outputs_test.cc
   DEPS apmap::formats)

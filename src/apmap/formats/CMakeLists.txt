@@ -14,6 +14,9 @@ apmap_add_library(formats
     ipin.cc
     oxford_steps.cc
     log_reader.cc
+    trajectory_csv.cc
+    step_events_csv.cc
+    geojson.cc
 
     # --- IMU characterisation outputs (issue 3) --------------------------------------------
 
