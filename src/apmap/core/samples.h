@@ -22,6 +22,9 @@ struct WifiObservation {
   std::string ssid;        // may be empty (hidden network)
   double rssi_dbm = 0.0;
   double freq_mhz = 0.0;   // 0 when unknown
+  // s between the AP's last sighting and the scan's record time (Android caches results of
+  // earlier scans: in the MS ILC logs ~30 % of rows are 5-30 s old); 0 when the log lacks it.
+  double age_s = 0.0;
 };
 
 // One completed WiFi scan (thesis §10.1.1: ~1.5 s per scan on the thesis' phone).
