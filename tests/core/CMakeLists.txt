@@ -3,3 +3,10 @@ apmap_add_test(apmap_core_tests
     quaternion_test.cc
     least_squares_test.cc
   DEPS apmap::core)
+
+# --- signal processing: resampling, Butterworth low-pass (step detection, issue 2) ----------
+apmap_add_test(apmap_core_signal_tests
+  SOURCES
+    resampler_test.cc
+    butterworth_test.cc
+  DEPS apmap::core)

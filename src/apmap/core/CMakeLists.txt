@@ -2,4 +2,6 @@ apmap_add_library(core
   SOURCES
     quaternion.cc
     least_squares.cc
+    resampler.cc
+    butterworth.cc
   DEPS Eigen3::Eigen)

@@ -1,0 +1,1 @@
+apmap_add_library(nav SOURCES step_detector.cc DEPS apmap::core)
