@@ -10,6 +10,7 @@ endfunction()
 # Benchmarks (one per component).
 
 # --- phone side: parsing, step detection, streaming navigator (issue 2) ----------------------
+apmap_add_benchmark(step_benchmark SOURCES step_benchmark.cc DEPS apmap::nav)
 
 
 # --- IMU: Allan deviation, simulator (issue 3) -----------------------------------------------
