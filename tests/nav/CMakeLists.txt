@@ -9,4 +9,11 @@ apmap_add_test(apmap_nav_step_oxford_tests
   SOURCES
     step_detector_oxford_test.cc
   DEPS apmap::nav apmap::formats)
+# Parameter sweep on the Oxford walks for docs/steps.md (a tool, not registered with CTest).
+add_executable(step_detector_sweep step_detector_sweep.cc)
+target_include_directories(step_detector_sweep PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(step_detector_sweep PRIVATE apmap::nav apmap::formats apmap_warnings
+  apmap_sanitize)
+target_compile_definitions(step_detector_sweep PRIVATE
+  APMAP_SHARED_DATA_DIR="${APMAP_SHARED_DATA_DIR}")
 # --- end step detection ----------------------------------------------------------------------

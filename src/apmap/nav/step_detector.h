@@ -26,8 +26,9 @@
 //    on a table, at the cost of losing walking bouts shorter than gate_steps steps.
 //
 // Accuracy (docs/accuracy.md "## Step detection", tests/nav/step_detector_oxford_test.cc):
-// with the defaults, count error within ±0.6 % on each of the six Oxford validation walks
-// (user1, six carrying positions); thesis settings: −0.6 % .. +1.2 %.
+// step-count error with the defaults −0.3 % .. +0.3 % on each of the six Oxford validation walks
+// (user1, six carrying positions, 326–346 steps each), with Thesis() −0.3 % .. +0.9 %; the data
+// set authors' own algorithm: −7.2 % .. +46.1 %.
 //
 // Streaming: samples are pushed in time order, step events come out as soon as they are known
 // (about 0.1–0.2 s after the step on the grid; up to gate_steps steps later when the walking
@@ -67,7 +68,8 @@ struct StepDetectorSettings {
   // Adaptive threshold fraction f: T(i) = max(threshold_mps3, f · √2 · RMS of y' over the last
   // adaptive_window_s). Valid [0, 1); 0 = off. Default 0.25: a quarter of the typical peak
   // slope — the smaller of alternating left/right steps (thesis Fig. 6.4) stays above it (their
-  // peak ratio is about 1:2 in the Oxford pocket walks), slope bumps within one step do not.
+  // peak ratio is 0.5 median, 0.4 in the worst tenth, in the Oxford front-pocket walks; the
+  // threshold is then ≈ 0.2 of the larger peak), slope bumps within one step do not.
   double adaptive_threshold_fraction = 0.25;
   // Window of the RMS for the adaptive threshold (s). Valid (0, 30]. Default 4 s: about seven
   // steps, long enough to average left and right steps, short enough to follow a change of pace.
