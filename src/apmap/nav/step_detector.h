@@ -10,9 +10,8 @@
 // documented on StepDetectorSettings.
 #pragma once
 
-#include <cstdint>
-
 #include <Eigen/Core>
+#include <cstdint>
 
 namespace apmap::nav {
 

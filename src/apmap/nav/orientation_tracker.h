@@ -1,0 +1,121 @@
+// Orientation of the phone and heading of the person (thesis §7.1, §8.1).
+//
+// Gyroscope tracking (§7.1.2): from the first gyroscope sample on, the rotation of the body
+// relative to its first orientation b0 is integrated with the trapezoid rule,
+//   Δq_k = q(r_k),  r_k = (t_k − t_{k−1})·(ω_k + ω_{k−1})/2 − b·dt,  q_b0_body ← q_b0_body ⊙ Δq_k,
+// where b is the gyroscope bias (gyro_bias.h). The initial attitude q_world_b0 (§7.1.1,
+// initial_attitude.h) is built from the accelerometer and magnetometer samples of the first
+// `attitude_window_s`, each rotated into b0 with the current q_b0_body so a phone that is
+// already moving still averages to gravity; q_world_body = q_world_b0 ⊙ q_b0_body.
+//
+// Heading of the person (§7.1.3, §8.1): α is measured counter-clockwise from the y axis
+// (north) of the local frame. The phone–person offset q_p2p is fixed at t0 so that the person
+// faces the given start heading α0 (§8.2): with the world-frame rotation since the start
+// R(t) = q_world_b0 ⊙ q_b0_body(t) ⊙ q_world_b0⁻¹,
+//   kQuaternionYaw (thesis):  α(t) = α0 + yaw(R(t)),   yaw as atan2(h_y, h_x) of h = R ⊙ x̂;
+//   kVerticalRate:            α(t) = α0 + Σ dt·(ω̄_k · ẑ_body),  ẑ_body = q_world_body⁻¹ ⊙ ẑ,
+// i.e. only the rotation about the current estimate of the vertical turns the person; the
+// tilt of the phone never leaks into the heading. Both give α(t0) = α0 exactly.
+//
+// Tilt correction (beyond the thesis, off in Thesis()): §8.3.2 notes that drift about the
+// world x/y axes corrupts the heading. With gain K > 0 the gyroscope rate is corrected
+// Mahony-style toward the measured gravity direction, ω ← ω + K·(a/g₀ × ẑ_body), using the
+// latest accelerometer sample a (g₀ = standard gravity; over a step cycle a averages to
+// gravity, and a small K averages over many cycles: time constant ≈ 1/K). The correction is
+// perpendicular to the vertical, so it never rotates the heading directly. No magnetometer.
+//
+// Magnetometer aiding (§7.2) is not part of this version: after the attitude window
+// UpdateMagnetometer is a documented no-op — the hook where a later aiding strategy plugs in.
+//
+// Per-sample updates never throw and allocate nothing; bad samples (non-finite, time going
+// backwards or not advancing) are dropped and counted.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "apmap/core/quaternion.h"
+#include "apmap/nav/initial_attitude.h"
+
+namespace apmap::nav {
+
+enum class HeadingMode {
+  kQuaternionYaw,  // thesis §7.1.3: yaw of the tracked orientation
+  kVerticalRate,   // integrate the gyroscope component along the estimated vertical
+};
+
+struct OrientationSettings {
+  HeadingMode heading_mode = HeadingMode::kVerticalRate;
+  // Mahony tilt-correction gain K, rad/s per unit error (1/s), in [0, 10]; 0 = pure gyroscope
+  // (thesis). 0.05 gives a ~20 s time constant: long against a step (0.5 s) and a turn
+  // (1–3 s), so walking accelerations average out, short against the minutes-long drift.
+  double tilt_correction_gain_per_s = 0.05;
+  // Window from the first accelerometer sample over which gravity (and the magnetic field)
+  // are averaged for the initial attitude (§7.1.1), s, in (0, 60]. 2 s covers ~4 steps, so a
+  // walk that starts at once still averages its step accelerations out.
+  double attitude_window_s = 2.0;
+  // Use the magnetometer for the initial yaw (§7.1.1). The heading of the person does not
+  // depend on it (the start heading is given), only q_world_body does.
+  bool use_magnetometer = true;
+  // Gyroscope gaps longer than this are not integrated (counted in gyro_gaps()), s, > 0.
+  double max_gyro_gap_s = 1.0;
+
+  static OrientationSettings Thesis();
+  void Validate() const;  // throws std::invalid_argument
+};
+
+class OrientationTracker {
+ public:
+  // start_heading_rad: α0, counter-clockwise from local north, any finite value.
+  explicit OrientationTracker(const OrientationSettings& settings = {},
+                              double start_heading_rad = 0.0);
+
+  void UpdateGyroscope(double t_s, const Eigen::Vector3d& omega_body_radps);
+  void UpdateAccelerometer(double t_s, const Eigen::Vector3d& accel_body_mps2);
+  // During the attitude window: averaged into the initial attitude. Afterwards: no-op in this
+  // version (hook for magnetometer aiding, thesis §7.2).
+  void UpdateMagnetometer(double t_s, const Eigen::Vector3d& mag_body_ut);
+
+  // Bias subtracted from every following gyroscope sample (rad/s, body).
+  void SetGyroBias(const Eigen::Vector3d& bias_radps) { bias_ = bias_radps; }
+  // Declares the phone still since the start: the body rotation integrated so far (bias
+  // only) is discarded, q_b0_body = identity, heading = α0.
+  void ResetRelativeRotation();
+
+  double heading_rad() const;  // α, (−π, π]
+  Quaternion q_world_body() const { return (q_world_b0_ * q_b0_body_).normalized(); }
+  const Quaternion& q_b0_body() const { return q_b0_body_; }
+  AttitudeSource attitude_source() const { return attitude_.source; }
+  bool attitude_final() const { return attitude_final_; }
+  std::int64_t dropped_samples() const { return dropped_; }
+  std::int64_t gyro_gaps() const { return gaps_; }
+
+  void Reset(double start_heading_rad);
+
+ private:
+  void RefreshAttitude();
+
+  OrientationSettings settings_;
+  double start_heading_rad_ = 0.0;
+  Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();
+  Quaternion q_b0_body_ = Quaternion::Identity();
+  Quaternion q_world_b0_ = Quaternion::Identity();
+  InitialAttitude attitude_;
+  bool attitude_final_ = false;
+  bool have_accel_ = false;
+  double t_first_accel_s_ = 0.0;
+  double t_last_accel_s_ = 0.0;
+  Eigen::Vector3d gravity_sum_b0_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d mag_sum_b0_ = Eigen::Vector3d::Zero();
+  std::int64_t mag_n_ = 0;
+  double t_last_mag_s_ = 0.0;
+  Eigen::Vector3d tilt_error_body_ = Eigen::Vector3d::Zero();
+  bool have_gyro_ = false;
+  double t_last_gyro_s_ = 0.0;
+  Eigen::Vector3d last_omega_ = Eigen::Vector3d::Zero();
+  double vertical_heading_rad_ = 0.0;  // Σ dt·(ω̄·ẑ_body), kVerticalRate
+  std::int64_t dropped_ = 0;
+  std::int64_t gaps_ = 0;
+};
+
+}  // namespace apmap::nav

@@ -1,0 +1,171 @@
+#include "apmap/nav/pedestrian_tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace apmap::nav {
+
+TrackerSettings TrackerSettings::Thesis() {
+  TrackerSettings s;
+  s.orientation = OrientationSettings::Thesis();
+  s.step_length = StepLengthSettings::Thesis();
+  s.error_model = ErrorModel::Thesis();
+  return s;
+}
+
+void TrackerSettings::Validate() const {
+  if (!start_position_m.allFinite()) {
+    throw std::invalid_argument("TrackerSettings: start_position_m must be finite");
+  }
+  if (!std::isfinite(start_heading_rad)) {
+    throw std::invalid_argument("TrackerSettings: start_heading_rad must be finite");
+  }
+  gyro_bias.Validate();
+  orientation.Validate();
+  step_length.Validate();
+  error_model.Validate();
+}
+
+namespace {
+const TrackerSettings& Validated(const TrackerSettings& s) {
+  s.Validate();
+  return s;
+}
+}  // namespace
+
+PedestrianTracker::PedestrianTracker(const TrackerSettings& settings)
+    : settings_(Validated(settings)),
+      bias_(settings.gyro_bias),
+      orientation_(settings.orientation, settings.start_heading_rad),
+      step_length_(settings.step_length),
+      dead_reckoning_(settings.start_position_m) {
+  Reset();
+}
+
+void PedestrianTracker::Reset() {
+  bias_.Reset();
+  orientation_.Reset(settings_.start_heading_rad);
+  dead_reckoning_.Reset(settings_.start_position_m);
+  last_point_ = TrajectoryPoint{};
+  last_point_.position_m = settings_.start_position_m;
+  last_point_.heading_rad = settings_.start_heading_rad;
+  started_ = false;
+  t_start_s_ = t_latest_s_ = 0.0;
+  still_end_seen_s_ = 0.0;
+  dropped_ = 0;
+}
+
+void PedestrianTracker::NoteTime(double t_s) {
+  if (!started_) {
+    started_ = true;
+    t_start_s_ = t_s;
+    t_latest_s_ = t_s;
+    last_point_.t_s = t_s;
+  } else if (t_s > t_latest_s_) {
+    t_latest_s_ = t_s;
+  }
+}
+
+void PedestrianTracker::AfterBiasSample() {
+  // A newly accepted still block: the phone has not moved since the start, so the rotation
+  // integrated so far is bias only. Take the new bias and restart from the still attitude.
+  if (bias_.found() && bias_.still_end_t_s() > still_end_seen_s_) {
+    still_end_seen_s_ = bias_.still_end_t_s();
+    orientation_.SetGyroBias(bias_.bias_radps());
+    orientation_.ResetRelativeRotation();
+  }
+}
+
+void PedestrianTracker::PushAccelerometer(double t_s, const Eigen::Vector3d& accel_body_mps2) {
+  if (!std::isfinite(t_s) || !accel_body_mps2.allFinite()) {
+    ++dropped_;
+    return;
+  }
+  NoteTime(t_s);
+  if (bias_.searching()) {
+    bias_.AddAccelerometer(t_s, accel_body_mps2);
+    AfterBiasSample();
+  }
+  orientation_.UpdateAccelerometer(t_s, accel_body_mps2);
+}
+
+void PedestrianTracker::PushGyroscope(double t_s, const Eigen::Vector3d& omega_body_radps) {
+  if (!std::isfinite(t_s) || !omega_body_radps.allFinite()) {
+    ++dropped_;
+    return;
+  }
+  NoteTime(t_s);
+  if (bias_.searching()) {
+    bias_.AddGyroscope(t_s, omega_body_radps);
+    AfterBiasSample();
+  }
+  orientation_.UpdateGyroscope(t_s, omega_body_radps);
+}
+
+void PedestrianTracker::PushMagnetometer(double t_s, const Eigen::Vector3d& mag_body_ut) {
+  if (!std::isfinite(t_s) || !mag_body_ut.allFinite()) {
+    ++dropped_;
+    return;
+  }
+  NoteTime(t_s);
+  orientation_.UpdateMagnetometer(t_s, mag_body_ut);
+}
+
+const TrajectoryPoint& PedestrianTracker::PushStep(const StepEvent& step) {
+  const double t_s = std::isfinite(step.t_s) ? step.t_s : t_latest_s_;
+  NoteTime(t_s);
+  const double heading = orientation_.heading_rad();
+  const double length = step_length_.LengthM(step);
+  dead_reckoning_.Step(heading, length);
+  last_point_.t_s = t_s;
+  last_point_.position_m = dead_reckoning_.position_m();
+  last_point_.heading_rad = heading;
+  last_point_.step_length_m = length;
+  last_point_.error_m = ErrorM(t_s);
+  last_point_.step_index = dead_reckoning_.steps();
+  if (step_callback_) step_callback_(last_point_);
+  return last_point_;
+}
+
+double PedestrianTracker::ErrorM(double t_s) const {
+  const double elapsed = started_ ? std::max(0.0, t_s - t_start_s_) : 0.0;
+  return settings_.error_model.ErrorM(elapsed, dead_reckoning_.distance_from_start_m());
+}
+
+int PedestrianTracker::PushWifiScan(const WifiScan& scan, std::vector<Measurement>* out) {
+  const double t_s = std::isfinite(scan.t_s) ? scan.t_s : t_latest_s_;
+  NoteTime(t_s);
+  const Eigen::Vector2d& p = dead_reckoning_.position_m();
+  const double e = ErrorM(t_s);
+  if (out != nullptr) {
+    for (const WifiObservation& obs : scan.observations) {
+      Measurement m;
+      m.t_s = t_s;
+      m.bssid = obs.bssid;
+      m.ssid = obs.ssid;
+      m.freq_mhz = obs.freq_mhz;
+      m.rssi_dbm = obs.rssi_dbm;
+      m.x_m = p.x();
+      m.y_m = p.y();
+      m.e_m = e;
+      out->push_back(std::move(m));
+    }
+  }
+  return static_cast<int>(scan.observations.size());
+}
+
+TrackerStatus PedestrianTracker::status() const {
+  TrackerStatus s;
+  s.gyro_bias_found = bias_.found();
+  s.gyro_bias_radps = bias_.bias_radps();
+  s.still_duration_s = bias_.still_duration_s();
+  s.attitude_source = orientation_.attitude_source();
+  s.steps = dead_reckoning_.steps();
+  s.dropped_samples = dropped_ + orientation_.dropped_samples();
+  s.gyro_gaps = orientation_.gyro_gaps();
+  s.path_length_m = dead_reckoning_.path_length_m();
+  return s;
+}
+
+}  // namespace apmap::nav

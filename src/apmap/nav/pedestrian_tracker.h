@@ -1,0 +1,122 @@
+// The phone-side navigation state without the step detector: gyroscope bias (gyro_bias.h),
+// orientation and heading (orientation_tracker.h), step length (step_length.h), dead
+// reckoning (dead_reckoning.h) and the error estimate (error_model.h), driven by sensor
+// samples and by explicit step events (thesis §8.1). Navigator (navigator.h) adds the step
+// detector in front of it; tests drive it with known step events.
+//
+// Every WiFi scan becomes one Measurement per access point heard (thesis §10.1.1), placed at
+// the latest dead-reckoned position when the scan completed, with e = e(t − t0, |p − p0|).
+//
+// Time: t0 is the time of the first sample of any kind. Each sensor stream must be in time
+// order on its own; a sample older than the previous one of the same stream is dropped and
+// counted. The streams are independent, so a small skew between sensors (e.g. the gyroscope
+// 20 ms behind the accelerometer) only changes which heading is "latest" at a step by that
+// skew; nothing is reordered or buffered.
+//
+// Per-sample calls never throw and allocate nothing. Settings are validated at construction.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "apmap/core/measurement.h"
+#include "apmap/core/samples.h"
+#include "apmap/nav/dead_reckoning.h"
+#include "apmap/nav/error_model.h"
+#include "apmap/nav/gyro_bias.h"
+#include "apmap/nav/orientation_tracker.h"
+#include "apmap/nav/step_detector.h"
+#include "apmap/nav/step_length.h"
+
+namespace apmap::nav {
+
+struct TrackerSettings {
+  Eigen::Vector2d start_position_m = Eigen::Vector2d::Zero();  // p(0), local frame, m
+  double start_heading_rad = 0.0;  // α0, counter-clockwise from local north, finite
+  GyroBiasSettings gyro_bias;
+  OrientationSettings orientation;
+  StepLengthSettings step_length;
+  ErrorModel error_model;
+
+  // The thesis design (§8.1–8.2): bias from the still period at the start (auto-detected
+  // here, so a walk that starts at once keeps bias 0), quaternion yaw without tilt
+  // correction, constant 0.9 m steps, the thesis error model.
+  static TrackerSettings Thesis();
+  void Validate() const;  // throws std::invalid_argument naming the field
+};
+
+// One dead-reckoned step: the position after it (thesis p(i)).
+struct TrajectoryPoint {
+  double t_s = 0.0;  // time of the step event
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
+  double heading_rad = 0.0;     // α_i used for the step
+  double step_length_m = 0.0;   // l_s used for the step
+  double error_m = 0.0;         // e(t, d) after the step
+  std::int64_t step_index = 0;  // 1 for the first step
+};
+
+// What the tracker found out about its input (for the caller's summary).
+struct TrackerStatus {
+  bool gyro_bias_found = false;  // a still period was found at the start
+  Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();
+  double still_duration_s = 0.0;
+  AttitudeSource attitude_source = AttitudeSource::kNone;
+  std::int64_t steps = 0;
+  std::int64_t dropped_samples = 0;  // non-finite or out-of-order, all streams
+  std::int64_t gyro_gaps = 0;
+  double path_length_m = 0.0;
+};
+
+class PedestrianTracker {
+ public:
+  explicit PedestrianTracker(const TrackerSettings& settings = {});
+
+  void PushAccelerometer(double t_s, const Eigen::Vector3d& accel_body_mps2);
+  void PushGyroscope(double t_s, const Eigen::Vector3d& omega_body_radps);
+  void PushMagnetometer(double t_s, const Eigen::Vector3d& mag_body_ut);
+  // A step event (from a StepDetector or a test). Returns the trajectory point it made.
+  const TrajectoryPoint& PushStep(const StepEvent& step);
+  // Appends one Measurement per observation to *out (nullptr: only counts). Returns the
+  // number of observations. Allocation happens only in *out.
+  int PushWifiScan(const WifiScan& scan, std::vector<Measurement>* out);
+
+  // Called after every step, with the new trajectory point (optional; no allocation).
+  void SetStepCallback(std::function<void(const TrajectoryPoint&)> callback) {
+    step_callback_ = std::move(callback);
+  }
+
+  const Eigen::Vector2d& position_m() const { return dead_reckoning_.position_m(); }
+  double heading_rad() const { return orientation_.heading_rad(); }
+  // e(t − t0, |p − p0|) at time t_s (the latest sample time when t_s is omitted).
+  double ErrorM(double t_s) const;
+  double ErrorM() const { return ErrorM(t_latest_s_); }
+  double t_start_s() const { return t_start_s_; }
+  double t_latest_s() const { return t_latest_s_; }
+  const TrajectoryPoint& last_point() const { return last_point_; }
+  TrackerStatus status() const;
+  const OrientationTracker& orientation() const { return orientation_; }
+  const TrackerSettings& settings() const { return settings_; }
+
+  void Reset();
+
+ private:
+  void NoteTime(double t_s);
+  void AfterBiasSample();
+
+  TrackerSettings settings_;
+  GyroBiasEstimator bias_;
+  OrientationTracker orientation_;
+  StepLengthModel step_length_;
+  DeadReckoning dead_reckoning_;
+  std::function<void(const TrajectoryPoint&)> step_callback_;
+  TrajectoryPoint last_point_;
+  bool started_ = false;
+  double t_start_s_ = 0.0;
+  double t_latest_s_ = 0.0;
+  double still_end_seen_s_ = 0.0;
+  std::int64_t dropped_ = 0;
+};
+
+}  // namespace apmap::nav

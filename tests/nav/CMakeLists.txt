@@ -1,0 +1,14 @@
+# --- orientation, dead reckoning, navigator, evaluation (nav helper) ------------------------
+add_library(apmap_nav_testing STATIC synthetic_walk.cc)
+target_include_directories(apmap_nav_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(apmap_nav_testing PUBLIC apmap::core PRIVATE apmap_warnings)
+
+apmap_add_test(apmap_nav_tests
+  SOURCES
+    gyro_bias_test.cc
+    initial_attitude_test.cc
+    orientation_tracker_test.cc
+    dead_reckoning_test.cc
+    pedestrian_tracker_test.cc
+    trajectory_evaluation_test.cc
+  DEPS apmap::nav apmap_nav_testing)
