@@ -1,4 +1,17 @@
-# --- orientation, dead reckoning, navigator, evaluation (nav helper) ------------------------
+# --- step detection (branch steps) -----------------------------------------------------------
+apmap_add_test(apmap_nav_step_tests
+  SOURCES
+    step_detector_test.cc
+  DEPS apmap::nav)
+# Real Oxford walks (skips without ../shared/data). oxford_walks.h is a temporary local reader
+# over apmap::formats text parsing, until the formats layer reads the Oxford CSVs.
+apmap_add_test(apmap_nav_step_oxford_tests
+  SOURCES
+    step_detector_oxford_test.cc
+  DEPS apmap::nav apmap::formats)
+# --- end step detection ----------------------------------------------------------------------
+
+# --- orientation, dead reckoning, navigator, evaluation (branch nav) ------------------------
 add_library(apmap_nav_testing STATIC synthetic_walk.cc)
 target_include_directories(apmap_nav_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(apmap_nav_testing PUBLIC apmap::core PRIVATE apmap_warnings)
@@ -11,4 +24,6 @@ apmap_add_test(apmap_nav_tests
     dead_reckoning_test.cc
     pedestrian_tracker_test.cc
     trajectory_evaluation_test.cc
+    navigator_test.cc
   DEPS apmap::nav apmap_nav_testing)
+# --- end navigation --------------------------------------------------------------------------

@@ -1,6 +1,8 @@
 apmap_add_library(nav
   SOURCES
-    # --- orientation, dead reckoning, navigator (nav helper) ------------------------------
+    # --- step detection (branch steps) -------------------------------------------------------
+    step_detector.cc
+    # --- orientation, dead reckoning, navigator (branch nav) ---------------------------------
     gyro_bias.cc
     initial_attitude.cc
     orientation_tracker.cc
@@ -9,4 +11,6 @@ apmap_add_library(nav
     dead_reckoning.cc
     pedestrian_tracker.cc
     trajectory_evaluation.cc
+    navigator.cc
+    replay.cc
   DEPS apmap::core)
