@@ -11,6 +11,8 @@ endfunction()
 
 # --- phone side: parsing, step detection, streaming navigator (issue 2) ----------------------
 apmap_add_benchmark(step_benchmark SOURCES step_benchmark.cc DEPS apmap::nav)
+# Streaming navigator: StepDetector + orientation + dead reckoning (branch nav).
+apmap_add_benchmark(nav_benchmark SOURCES nav_benchmark.cc DEPS apmap::nav)
 
 
 # --- IMU: Allan deviation, simulator (issue 3) -----------------------------------------------

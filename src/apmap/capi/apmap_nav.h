@@ -1,0 +1,154 @@
+/* apmap navigation C API: the streaming phone-side navigator of apmap::nav::Navigator
+ * (step detection, gyroscope heading, step-and-heading dead reckoning, error estimate e(t, d)
+ * and WiFi measurements, thesis Hansson & Tufvesson 2011 §6–§8, §10.1.1) for C callers and
+ * foreign-function interfaces.
+ *
+ * Conventions: SI units (s, m, rad, m/s², rad/s, µT, dBm, MHz). Sensor vectors are in the
+ * phone's body frame (Android sensor frame: x right, y up the screen, z out of the screen).
+ * Positions are in the local frame (x east-ish, y north-ish, m); the heading is measured
+ * counter-clockwise from local north (y), in (−π, π].
+ *
+ * Errors: every function returns an apmap_status (or is void/const-safe for NULL); no C++
+ * exception ever crosses this boundary. A NULL handle or output pointer gives
+ * APMAP_ERROR_NULL_ARGUMENT. Each sensor stream must be in time order on its own; an older
+ * sample is dropped (not an error) and counted in apmap_nav_state.dropped_samples.
+ *
+ * Threads: a handle is not thread-safe; distinct handles are independent.
+ */
+#ifndef APMAP_CAPI_APMAP_NAV_H_
+#define APMAP_CAPI_APMAP_NAV_H_
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum apmap_status {
+  APMAP_OK = 0,
+  APMAP_ERROR_NULL_ARGUMENT = 1,    /* a required pointer was NULL */
+  APMAP_ERROR_INVALID_OPTIONS = 2,  /* apmap_nav_create: an option is out of range */
+  APMAP_ERROR_INVALID_ARGUMENT = 3, /* e.g. a non-finite time, a bssid longer than 31 chars */
+  APMAP_ERROR_OUT_OF_MEMORY = 4,
+  APMAP_ERROR_INTERNAL = 5 /* an unexpected failure inside the library */
+} apmap_status;
+
+/* Static English description of a status ("ok", "null argument", ...). Never NULL. */
+const char* apmap_status_string(apmap_status status);
+
+typedef enum apmap_step_length_model {
+  APMAP_STEP_LENGTH_CONSTANT = 0, /* constant step_length_m (thesis: 0.9 m) */
+  APMAP_STEP_LENGTH_WEINBERG = 1  /* K·(a_max − a_min)^¼ with K = weinberg_k */
+} apmap_step_length_model;
+
+typedef enum apmap_heading_mode {
+  APMAP_HEADING_QUATERNION_YAW = 0, /* thesis §7.1.3 */
+  APMAP_HEADING_VERTICAL_RATE = 1   /* gyroscope component along the estimated vertical */
+} apmap_heading_mode;
+
+typedef enum apmap_gyro_bias_mode {
+  APMAP_GYRO_BIAS_OFF = 0,
+  APMAP_GYRO_BIAS_AUTO = 1,  /* still period at the start detected from variances */
+  APMAP_GYRO_BIAS_FIXED = 2  /* the first gyro_bias_fixed_duration_s are declared still */
+} apmap_gyro_bias_mode;
+
+/* Options; fill with apmap_nav_options_default() or apmap_nav_options_thesis() first, then
+ * change fields. Ranges are checked by apmap_nav_create. */
+typedef struct apmap_nav_options {
+  double start_x_m;         /* known start position (thesis §8.2), finite */
+  double start_y_m;
+  double start_heading_rad; /* known start heading, counter-clockwise from north, finite */
+  int thesis_step_detector; /* 1: the thesis' step detector exactly (§6.4); 0: apmap's */
+  apmap_step_length_model step_length_model;
+  double step_length_m;     /* constant model, (0, 3] */
+  double weinberg_k;        /* Weinberg K, (0, 5] */
+  apmap_heading_mode heading_mode;
+  double tilt_correction_gain_per_s; /* [0, 10]; 0 = gyroscope only (thesis) */
+  apmap_gyro_bias_mode gyro_bias_mode;
+  double gyro_bias_fixed_duration_s; /* > 0, for APMAP_GYRO_BIAS_FIXED */
+  double error_c_m;   /* error model e = max(0, c + k1·t + k2·d), thesis §8.4 */
+  double error_k1_mps;
+  double error_k2;
+} apmap_nav_options;
+
+/* apmap's recommended defaults (docs/navigation.md). NULL is ignored. */
+void apmap_nav_options_default(apmap_nav_options* options);
+/* The thesis design: quaternion yaw, no tilt correction, 0.9 m steps, thesis detector. */
+void apmap_nav_options_thesis(apmap_nav_options* options);
+
+typedef struct apmap_nav apmap_nav; /* opaque */
+
+/* Creates a navigator. *out is set to NULL on failure. */
+apmap_status apmap_nav_create(const apmap_nav_options* options, apmap_nav** out);
+/* Destroys a navigator; NULL is ignored. */
+void apmap_nav_destroy(apmap_nav* nav);
+
+apmap_status apmap_nav_push_accelerometer(apmap_nav* nav, double t_s, double x_mps2,
+                                          double y_mps2, double z_mps2);
+apmap_status apmap_nav_push_gyroscope(apmap_nav* nav, double t_s, double x_radps, double y_radps,
+                                      double z_radps);
+apmap_status apmap_nav_push_magnetometer(apmap_nav* nav, double t_s, double x_ut, double y_ut,
+                                         double z_ut);
+
+/* One completed WiFi scan of `count` access points: bssids[i] (required, ≤ 31 chars),
+ * ssids (may be NULL, or entries NULL: empty), rssi_dbm[i] (required), freq_mhz (may be
+ * NULL: 0 = unknown). Each AP becomes one measurement, queued for apmap_nav_read_measurements.
+ * count = 0 is allowed (the arrays may then be NULL). */
+apmap_status apmap_nav_push_wifi_scan(apmap_nav* nav, double t_s, size_t count,
+                                      const char* const* bssids, const char* const* ssids,
+                                      const double* rssi_dbm, const double* freq_mhz);
+
+typedef struct apmap_nav_state {
+  double t_s;           /* latest sample time */
+  double x_m;           /* dead-reckoned position, local frame */
+  double y_m;
+  double heading_rad;   /* counter-clockwise from north */
+  double error_m;       /* e(t − t0, |p − p0|) */
+  int64_t steps;
+  int gyro_bias_found;  /* 1 when a still period at the start gave a gyroscope bias */
+  int64_t dropped_samples;
+} apmap_nav_state;
+
+apmap_status apmap_nav_get_state(const apmap_nav* nav, apmap_nav_state* out);
+
+/* One measurement m_k = (I_k, R_k, x_k, y_k, e_k) of thesis §10.1.1. */
+typedef struct apmap_measurement {
+  double t_s;
+  char bssid[32];
+  char ssid[33];
+  double rssi_dbm;
+  double freq_mhz;
+  double x_m;
+  double y_m;
+  double e_m;
+} apmap_measurement;
+
+/* Number of queued measurements not yet read. 0 for NULL. */
+size_t apmap_nav_measurement_count(const apmap_nav* nav);
+/* Copies up to `capacity` of the oldest queued measurements to out[] and removes them from
+ * the queue; *written receives the number copied. out may be NULL when capacity is 0. */
+apmap_status apmap_nav_read_measurements(apmap_nav* nav, apmap_measurement* out,
+                                         size_t capacity, size_t* written);
+
+/* One dead-reckoned step (thesis §8.1): the position after it. */
+typedef struct apmap_track_point {
+  double t_s;
+  double x_m;
+  double y_m;
+  double heading_rad;
+  double step_length_m;
+  double error_m;
+  int64_t step_index; /* 1 for the first step */
+} apmap_track_point;
+
+size_t apmap_nav_track_point_count(const apmap_nav* nav);
+/* As apmap_nav_read_measurements, for the queued steps. */
+apmap_status apmap_nav_read_track_points(apmap_nav* nav, apmap_track_point* out,
+                                         size_t capacity, size_t* written);
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* APMAP_CAPI_APMAP_NAV_H_ */

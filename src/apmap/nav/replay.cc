@@ -1,0 +1,61 @@
+#include "apmap/nav/replay.h"
+
+#include <cmath>
+#include <limits>
+
+namespace apmap::nav {
+
+ReplayResult ReplayNavigator(const NavigatorSettings& settings,
+                             const std::vector<Vec3Sample>& accel,
+                             const std::vector<Vec3Sample>& gyro,
+                             const std::vector<Vec3Sample>& mag) {
+  Navigator navigator(settings);
+  ReplayResult result;
+  navigator.SetStepCallback([&](const TrajectoryPoint& p) {
+    result.steps.push_back(p);
+    result.trajectory.push_back({p.t_s, p.position_m.x(), p.position_m.y()});
+  });
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::size_t ia = 0, ig = 0, im = 0;
+  bool first = true;
+  while (ia < accel.size() || ig < gyro.size() || im < mag.size()) {
+    const double ta = ia < accel.size() ? accel[ia].t_s : kInf;
+    const double tg = ig < gyro.size() ? gyro[ig].t_s : kInf;
+    const double tm = im < mag.size() ? mag[im].t_s : kInf;
+    if (first) {
+      first = false;
+      const double t0 = std::min(ta, std::min(tg, tm));
+      result.trajectory.push_back(
+          {t0, settings.tracker.start_position_m.x(), settings.tracker.start_position_m.y()});
+    }
+    if (tg <= ta && tg <= tm) {
+      navigator.PushGyroscope(gyro[ig].t_s, gyro[ig].value);
+      ++ig;
+    } else if (ta <= tm) {
+      navigator.PushAccelerometer(accel[ia].t_s, accel[ia].value);
+      ++ia;
+    } else {
+      navigator.PushMagnetometer(mag[im].t_s, mag[im].value);
+      ++im;
+    }
+  }
+  result.status = navigator.status();
+  return result;
+}
+
+StartPose StartPoseFromTruth(const std::vector<TruthPoint>& truth) {
+  StartPose pose;
+  if (truth.empty()) return pose;
+  pose.position_m = Eigen::Vector2d(truth.front().x_m, truth.front().y_m);
+  for (std::size_t i = 1; i < truth.size(); ++i) {
+    const Eigen::Vector2d d = Eigen::Vector2d(truth[i].x_m, truth[i].y_m) - pose.position_m;
+    if (d.norm() > 0.01) {
+      pose.heading_rad = std::atan2(-d.x(), d.y());
+      pose.usable = true;
+      break;
+    }
+  }
+  return pose;
+}
+
+}  // namespace apmap::nav

@@ -1,0 +1,174 @@
+/* Plain C test of the apmap navigation C API: a synthetic walk (20 steps north, a 90° left
+ * turn in place, 10 steps west, phone flat in the hand, 100 Hz) through the navigator, and
+ * the error paths (NULL handle and arguments, bad options). Exit 0 when every check holds. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "apmap/capi/apmap_nav.h"
+
+static int failures = 0;
+
+#define CHECK(cond)                                                 \
+  do {                                                              \
+    if (!(cond)) {                                                  \
+      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond); \
+      ++failures;                                                   \
+    }                                                               \
+  } while (0)
+
+static const double kPi = 3.14159265358979323846;
+static const double kG = 9.80665;
+
+/* Pushes one 100 Hz sample pair: vertical bounce b (m/s²) and yaw rate w (rad/s), phone flat. */
+static void Push(apmap_nav* nav, double t, double bounce, double yaw_rate) {
+  CHECK(apmap_nav_push_gyroscope(nav, t, 0.0, 0.0, yaw_rate) == APMAP_OK);
+  CHECK(apmap_nav_push_accelerometer(nav, t, 0.0, 0.0, kG + bounce) == APMAP_OK);
+}
+
+/* Walks `steps` steps of period 0.55 s from time *t; returns nothing, advances *t. */
+static void Walk(apmap_nav* nav, double* t, int steps) {
+  const double period = 0.55;
+  const int n = (int)(steps * period * 100.0 + 0.5);
+  for (int i = 0; i < n; ++i) {
+    const double u = fmod(i * 0.01, period) / period;
+    Push(nav, *t, 2.5 * sin(2.0 * kPi * u), 0.0);
+    *t += 0.01;
+  }
+}
+
+static void Stand(apmap_nav* nav, double* t, double duration_s, double turn_rad) {
+  const int n = (int)(duration_s * 100.0 + 0.5);
+  for (int i = 0; i < n; ++i) {
+    const double u = (double)i / n;
+    Push(nav, *t, 0.0, turn_rad / duration_s * (1.0 - cos(2.0 * kPi * u)));
+    *t += 0.01;
+  }
+}
+
+static void TestWalk(void) {
+  apmap_nav_options options;
+  apmap_nav_options_default(&options);
+  options.start_x_m = 100.0;
+  options.start_y_m = 200.0;
+  options.start_heading_rad = 0.0;
+  options.step_length_model = APMAP_STEP_LENGTH_CONSTANT;
+  options.step_length_m = 0.9;
+  apmap_nav* nav = NULL;
+  CHECK(apmap_nav_create(&options, &nav) == APMAP_OK);
+  if (nav == NULL) return;
+
+  double t = 0.0;
+  Stand(nav, &t, 2.0, 0.0);
+  Walk(nav, &t, 20);
+  Stand(nav, &t, 1.5, 0.5 * kPi);
+  Walk(nav, &t, 10);
+  Stand(nav, &t, 2.0, 0.0);
+
+  apmap_nav_state state;
+  CHECK(apmap_nav_get_state(nav, &state) == APMAP_OK);
+  printf("steps %lld  position (%.2f, %.2f)  heading %.2f deg  error %.2f m\n",
+         (long long)state.steps, state.x_m, state.y_m, state.heading_rad * 180.0 / kPi,
+         state.error_m);
+  /* Truth: (100 − 9, 200 + 18). The detector may miss or add one step at each end of a
+   * segment: allow ±2 steps per segment (1.8 m). */
+  CHECK(state.steps >= 26 && state.steps <= 34);
+  CHECK(fabs(state.x_m - 91.0) < 1.9);
+  CHECK(fabs(state.y_m - 218.0) < 1.9);
+  CHECK(fabs(state.heading_rad - 0.5 * kPi) < 1.0 * kPi / 180.0);
+  CHECK(state.gyro_bias_found == 1); /* 2 s still at the start */
+  CHECK(state.error_m > 0.0);
+
+  /* Track points: one per step, the last one at the final position. */
+  CHECK(apmap_nav_track_point_count(nav) == (size_t)state.steps);
+  apmap_track_point points[64];
+  size_t got = 0;
+  CHECK(apmap_nav_read_track_points(nav, points, 64, &got) == APMAP_OK);
+  CHECK(got == (size_t)state.steps);
+  if (got > 0) {
+    CHECK(fabs(points[got - 1].x_m - state.x_m) < 1e-9);
+    CHECK(points[0].step_index == 1);
+    CHECK(fabs(points[0].step_length_m - 0.9) < 1e-12);
+  }
+  CHECK(apmap_nav_track_point_count(nav) == 0);
+
+  /* A WiFi scan: two measurements at the current position. */
+  const char* bssids[2] = {"aa:bb:cc:dd:ee:01", "aa:bb:cc:dd:ee:02"};
+  const char* ssids[2] = {"lab", NULL};
+  const double rssi[2] = {-60.0, -71.0};
+  CHECK(apmap_nav_push_wifi_scan(nav, state.t_s, 2, bssids, ssids, rssi, NULL) == APMAP_OK);
+  CHECK(apmap_nav_measurement_count(nav) == 2);
+  apmap_measurement m[4];
+  CHECK(apmap_nav_read_measurements(nav, m, 1, &got) == APMAP_OK && got == 1);
+  CHECK(strcmp(m[0].bssid, "aa:bb:cc:dd:ee:01") == 0 && strcmp(m[0].ssid, "lab") == 0);
+  CHECK(fabs(m[0].x_m - state.x_m) < 1e-9 && fabs(m[0].y_m - state.y_m) < 1e-9);
+  CHECK(fabs(m[0].e_m - state.error_m) < 1e-9);
+  CHECK(apmap_nav_read_measurements(nav, m, 4, &got) == APMAP_OK && got == 1);
+  CHECK(m[0].rssi_dbm == -71.0 && m[0].ssid[0] == '\0' && m[0].freq_mhz == 0.0);
+
+  /* Out-of-order samples are dropped, not errors. */
+  CHECK(apmap_nav_push_gyroscope(nav, 0.0, 0.0, 0.0, 1.0) == APMAP_OK);
+  apmap_nav_state after;
+  CHECK(apmap_nav_get_state(nav, &after) == APMAP_OK);
+  CHECK(after.dropped_samples == state.dropped_samples + 1);
+  CHECK(after.heading_rad == state.heading_rad);
+  apmap_nav_destroy(nav);
+}
+
+static void TestErrors(void) {
+  apmap_nav_options options;
+  apmap_nav_options_default(&options);
+  apmap_nav* nav = (apmap_nav*)&options; /* must be overwritten with NULL on failure */
+  CHECK(apmap_nav_create(NULL, &nav) == APMAP_ERROR_NULL_ARGUMENT);
+  CHECK(nav == NULL);
+  CHECK(apmap_nav_create(&options, NULL) == APMAP_ERROR_NULL_ARGUMENT);
+  options.step_length_m = -1.0;
+  nav = (apmap_nav*)&options;
+  CHECK(apmap_nav_create(&options, &nav) == APMAP_ERROR_INVALID_OPTIONS);
+  CHECK(nav == NULL);
+  apmap_nav_options_default(&options);
+  options.heading_mode = (apmap_heading_mode)7;
+  CHECK(apmap_nav_create(&options, &nav) == APMAP_ERROR_INVALID_OPTIONS);
+  apmap_nav_options_default(&options);
+  options.start_heading_rad = NAN;
+  CHECK(apmap_nav_create(&options, &nav) == APMAP_ERROR_INVALID_OPTIONS);
+
+  CHECK(apmap_nav_push_accelerometer(NULL, 0.0, 0.0, 0.0, 9.8) == APMAP_ERROR_NULL_ARGUMENT);
+  CHECK(apmap_nav_push_gyroscope(NULL, 0.0, 0.0, 0.0, 0.0) == APMAP_ERROR_NULL_ARGUMENT);
+  CHECK(apmap_nav_push_magnetometer(NULL, 0.0, 0.0, 0.0, 0.0) == APMAP_ERROR_NULL_ARGUMENT);
+  CHECK(apmap_nav_push_wifi_scan(NULL, 0.0, 0, NULL, NULL, NULL, NULL) ==
+        APMAP_ERROR_NULL_ARGUMENT);
+  apmap_nav_state state;
+  CHECK(apmap_nav_get_state(NULL, &state) == APMAP_ERROR_NULL_ARGUMENT);
+  CHECK(apmap_nav_measurement_count(NULL) == 0);
+  size_t got = 0;
+  CHECK(apmap_nav_read_measurements(NULL, NULL, 0, &got) == APMAP_ERROR_NULL_ARGUMENT);
+  apmap_nav_destroy(NULL);
+  CHECK(strcmp(apmap_status_string(APMAP_OK), "ok") == 0);
+  CHECK(apmap_status_string((apmap_status)99) != NULL);
+
+  apmap_nav_options_thesis(&options);
+  CHECK(options.heading_mode == APMAP_HEADING_QUATERNION_YAW);
+  CHECK(options.tilt_correction_gain_per_s == 0.0 && options.step_length_m == 0.9);
+  CHECK(apmap_nav_create(&options, &nav) == APMAP_OK && nav != NULL);
+  CHECK(apmap_nav_get_state(nav, NULL) == APMAP_ERROR_NULL_ARGUMENT);
+  const char* too_long[1] = {"0123456789012345678901234567890123"};
+  const double rssi[1] = {-50.0};
+  CHECK(apmap_nav_push_wifi_scan(nav, 1.0, 1, too_long, NULL, rssi, NULL) ==
+        APMAP_ERROR_INVALID_ARGUMENT);
+  CHECK(apmap_nav_push_wifi_scan(nav, 1.0, 1, NULL, NULL, rssi, NULL) ==
+        APMAP_ERROR_NULL_ARGUMENT);
+  CHECK(apmap_nav_push_wifi_scan(nav, NAN, 0, NULL, NULL, NULL, NULL) ==
+        APMAP_ERROR_INVALID_ARGUMENT);
+  CHECK(apmap_nav_read_measurements(nav, NULL, 3, &got) == APMAP_ERROR_NULL_ARGUMENT);
+  CHECK(apmap_nav_read_measurements(nav, NULL, 0, NULL) == APMAP_ERROR_NULL_ARGUMENT);
+  CHECK(apmap_nav_read_measurements(nav, NULL, 0, &got) == APMAP_OK && got == 0);
+  apmap_nav_destroy(nav);
+}
+
+int main(void) {
+  TestWalk();
+  TestErrors();
+  if (failures != 0) fprintf(stderr, "%d checks failed\n", failures);
+  return failures == 0 ? 0 : 1;
+}
