@@ -17,3 +17,20 @@ target_link_libraries(step_detector_sweep PRIVATE apmap::nav apmap::formats apma
 target_compile_definitions(step_detector_sweep PRIVATE
   APMAP_SHARED_DATA_DIR="${APMAP_SHARED_DATA_DIR}")
 # --- end step detection ----------------------------------------------------------------------
+
+# --- orientation, dead reckoning, navigator, evaluation (branch nav) ------------------------
+add_library(apmap_nav_testing STATIC synthetic_walk.cc)
+target_include_directories(apmap_nav_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(apmap_nav_testing PUBLIC apmap::core PRIVATE apmap_warnings)
+
+apmap_add_test(apmap_nav_tests
+  SOURCES
+    gyro_bias_test.cc
+    initial_attitude_test.cc
+    orientation_tracker_test.cc
+    dead_reckoning_test.cc
+    pedestrian_tracker_test.cc
+    trajectory_evaluation_test.cc
+    navigator_test.cc
+  DEPS apmap::nav apmap_nav_testing)
+# --- end navigation --------------------------------------------------------------------------

@@ -1,1 +1,16 @@
-apmap_add_library(nav SOURCES step_detector.cc DEPS apmap::core)
+apmap_add_library(nav
+  SOURCES
+    # --- step detection (branch steps) -------------------------------------------------------
+    step_detector.cc
+    # --- orientation, dead reckoning, navigator (branch nav) ---------------------------------
+    gyro_bias.cc
+    initial_attitude.cc
+    orientation_tracker.cc
+    step_length.cc
+    error_model.cc
+    dead_reckoning.cc
+    pedestrian_tracker.cc
+    trajectory_evaluation.cc
+    navigator.cc
+    replay.cc
+  DEPS apmap::core)
