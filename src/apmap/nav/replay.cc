@@ -8,35 +8,42 @@ namespace apmap::nav {
 ReplayResult ReplayNavigator(const NavigatorSettings& settings,
                              const std::vector<Vec3Sample>& accel,
                              const std::vector<Vec3Sample>& gyro,
-                             const std::vector<Vec3Sample>& mag) {
+                             const std::vector<Vec3Sample>& mag,
+                             const std::vector<WifiScan>& wifi) {
   Navigator navigator(settings);
   ReplayResult result;
-  navigator.SetStepCallback([&](const TrajectoryPoint& p) {
-    result.steps.push_back(p);
-    result.trajectory.push_back({p.t_s, p.position_m.x(), p.position_m.y()});
-  });
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  std::size_t ia = 0, ig = 0, im = 0;
+  std::size_t ia = 0, ig = 0, im = 0, iw = 0;
   bool first = true;
-  while (ia < accel.size() || ig < gyro.size() || im < mag.size()) {
+  while (ia < accel.size() || ig < gyro.size() || im < mag.size() || iw < wifi.size()) {
     const double ta = ia < accel.size() ? accel[ia].t_s : kInf;
     const double tg = ig < gyro.size() ? gyro[ig].t_s : kInf;
     const double tm = im < mag.size() ? mag[im].t_s : kInf;
+    const double tw = iw < wifi.size() ? wifi[iw].t_s : kInf;
     if (first) {
       first = false;
-      const double t0 = std::min(ta, std::min(tg, tm));
+      const double t0 = std::min({ta, tg, tm, tw});
       result.trajectory.push_back(
           {t0, settings.tracker.start_position_m.x(), settings.tracker.start_position_m.y()});
     }
-    if (tg <= ta && tg <= tm) {
+    if (tg <= ta && tg <= tm && tg <= tw) {
       navigator.PushGyroscope(gyro[ig].t_s, gyro[ig].value);
       ++ig;
-    } else if (ta <= tm) {
-      navigator.PushAccelerometer(accel[ia].t_s, accel[ia].value);
+    } else if (ta <= tm && ta <= tw) {
+      const int new_steps = navigator.PushAccelerometer(accel[ia].t_s, accel[ia].value);
+      for (int k = 0; k < new_steps; ++k) {
+        const TrajectoryPoint& p = navigator.NewPoint(k);
+        result.steps.push_back(p);
+        result.step_accel_index.push_back(ia);
+        result.trajectory.push_back({p.t_s, p.position_m.x(), p.position_m.y()});
+      }
       ++ia;
-    } else {
+    } else if (tm <= tw) {
       navigator.PushMagnetometer(mag[im].t_s, mag[im].value);
       ++im;
+    } else {
+      navigator.PushWifiScan(wifi[iw], &result.measurements);
+      ++iw;
     }
   }
   result.status = navigator.status();
