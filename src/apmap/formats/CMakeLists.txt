@@ -5,6 +5,18 @@ apmap_add_library(formats
     text_fields.cc
 
     # --- phone logs, native sensor CSV, measurement file (issue 2) ------------------------
+    file_io.cc
+    mac_address.cc
+    sensor_log.cc
+    native_csv.cc
+    measurement_file.cc
+    ms_ilc.cc
+    ipin.cc
+    oxford_steps.cc
+    log_reader.cc
+    trajectory_csv.cc
+    step_events_csv.cc
+    geojson.cc
 
     # --- IMU characterisation outputs (issue 3) --------------------------------------------
 
