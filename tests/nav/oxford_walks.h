@@ -1,11 +1,10 @@
-// TEMPORARY local reader for the Oxford step-counter CSVs (../shared/data/oxford-steps), used
-// only by the step-detection tests until the formats layer has its Oxford reader
-// (apmap::formats::ReadSensorLog); then this file goes and the tests use that.
-//   validation/*.csv:   t_ns, ax, ay, az, steps_algo, steps_truth, steps_hw   (cumulative counts)
-//   optimisation/<walk>/accelerometer.csv: t_ns, accuracy, ax, ay, az
-//   optimisation/<walk>/stepcounter.csv:   t_ns, padA, padB  (truth: rising edges 0 -> 1 of
-//                                          either pad, see oxford-steps/SOURCE.md)
-// The first row of a validation file is skipped (it is all zeros in user1_hand).
+// The Oxford step-counter walks (../shared/data/oxford-steps) for the step-detection tests.
+//   validation/*.csv: read by the formats layer (apmap::formats::ReadSensorLog).
+//   optimisation/<walk>/: a folder layout the formats layer does not read (two undocumented
+//     CSVs), so a minimal local reader stays here, over the formats layer's text parsing:
+//       accelerometer.csv: t_ns, accuracy, ax, ay, az
+//       stepcounter.csv:   t_ns, padA, padB  (truth: rising edges 0 -> 1 of either pad, see
+//                          oxford-steps/SOURCE.md)
 #pragma once
 
 #include <cstdint>
@@ -16,6 +15,7 @@
 #include <vector>
 
 #include "apmap/core/samples.h"
+#include "apmap/formats/log_reader.h"
 #include "apmap/formats/text_fields.h"
 
 namespace apmap::testing {
@@ -47,17 +47,16 @@ inline std::vector<std::vector<double>> ReadNumberRows(const std::filesystem::pa
   return rows;
 }
 
+// A validation walk through the formats layer (apmap::formats::ReadSensorLog, Oxford reader:
+// all-zero first rows dropped, duplicate times dropped, t_s from the first row).
 inline OxfordWalk ReadOxfordValidationWalk(const std::filesystem::path& path) {
-  const std::vector<std::vector<double>> rows = ReadNumberRows(path);
+  const formats::SensorLog log = formats::ReadSensorLog(path);
   OxfordWalk walk;
-  if (rows.size() < 2) return walk;
-  const double t0_ns = rows[1][0];
-  for (std::size_t i = 1; i < rows.size(); ++i) {
-    const std::vector<double>& r = rows[i];
-    walk.accel.push_back({(r[0] - t0_ns) * 1e-9, Eigen::Vector3d(r[1], r[2], r[3])});
+  walk.accel = log.accel;
+  if (!log.step_truth.empty()) {
+    walk.truth_steps = log.step_truth.back().steps_ground_truth;
+    walk.authors_steps = log.step_truth.back().steps_reference_algorithm;
   }
-  walk.authors_steps = static_cast<long>(rows.back()[4]);
-  walk.truth_steps = static_cast<long>(rows.back()[5]);
   return walk;
 }
 

@@ -40,10 +40,10 @@ TEST(StepDetectorOxford, ValidationWalksOfUser1) {
   const Expected walks[] = {
       {"user1_armband_1506423438471.csv", 335, 335, 335},
       {"user1_backpocket_1506422470497.csv", 343, 344, 346},
-      {"user1_bag_1506423095164.csv", 346, 346, 349},
-      {"user1_frontpocket_1506422223341.csv", 327, 326, 326},
+      {"user1_bag_1506423095164.csv", 346, 345, 350},
+      {"user1_frontpocket_1506422223341.csv", 327, 325, 325},
       {"user1_hand_1506421989895.csv", 326, 327, 328},
-      {"user1_neckpouch_1506422851785.csv", 346, 345, 347},
+      {"user1_neckpouch_1506422851785.csv", 346, 346, 347},
   };
   for (const Expected& w : walks) {
     const testing::OxfordWalk walk = testing::ReadOxfordValidationWalk(

@@ -26,8 +26,8 @@
 //    on a table, at the cost of losing walking bouts shorter than gate_steps steps.
 //
 // Accuracy (docs/accuracy.md "## Step detection", tests/nav/step_detector_oxford_test.cc):
-// step-count error with the defaults −0.3 % .. +0.3 % on each of the six Oxford validation walks
-// (user1, six carrying positions, 326–346 steps each), with Thesis() −0.3 % .. +0.9 %; the data
+// step-count error with the defaults −0.6 % .. +0.3 % on each of the six Oxford validation walks
+// (user1, six carrying positions, 326–346 steps each), with Thesis() −0.6 % .. +1.2 %; the data
 // set authors' own algorithm: −7.2 % .. +46.1 %.
 //
 // Streaming: samples are pushed in time order, step events come out as soon as they are known
