@@ -9,12 +9,12 @@
 
 static int failures = 0;
 
-#define CHECK(cond)                                                 \
-  do {                                                              \
-    if (!(cond)) {                                                  \
+#define CHECK(cond)                                                            \
+  do {                                                                         \
+    if (!(cond)) {                                                             \
       fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond); \
-      ++failures;                                                   \
-    }                                                               \
+      ++failures;                                                              \
+    }                                                                          \
   } while (0)
 
 static const double kPi = 3.14159265358979323846;
@@ -150,14 +150,14 @@ static void TestErrors(void) {
   apmap_nav_options_thesis(&options);
   CHECK(options.heading_mode == APMAP_HEADING_QUATERNION_YAW);
   CHECK(options.tilt_correction_gain_per_s == 0.0 && options.step_length_m == 0.9);
+  CHECK(options.step_heading_mean == 0 && options.thesis_step_detector == 1);
   CHECK(apmap_nav_create(&options, &nav) == APMAP_OK && nav != NULL);
   CHECK(apmap_nav_get_state(nav, NULL) == APMAP_ERROR_NULL_ARGUMENT);
   const char* too_long[1] = {"0123456789012345678901234567890123"};
   const double rssi[1] = {-50.0};
   CHECK(apmap_nav_push_wifi_scan(nav, 1.0, 1, too_long, NULL, rssi, NULL) ==
         APMAP_ERROR_INVALID_ARGUMENT);
-  CHECK(apmap_nav_push_wifi_scan(nav, 1.0, 1, NULL, NULL, rssi, NULL) ==
-        APMAP_ERROR_NULL_ARGUMENT);
+  CHECK(apmap_nav_push_wifi_scan(nav, 1.0, 1, NULL, NULL, rssi, NULL) == APMAP_ERROR_NULL_ARGUMENT);
   CHECK(apmap_nav_push_wifi_scan(nav, NAN, 0, NULL, NULL, NULL, NULL) ==
         APMAP_ERROR_INVALID_ARGUMENT);
   CHECK(apmap_nav_read_measurements(nav, NULL, 3, &got) == APMAP_ERROR_NULL_ARGUMENT);

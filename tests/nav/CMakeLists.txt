@@ -26,4 +26,9 @@ apmap_add_test(apmap_nav_tests
     trajectory_evaluation_test.cc
     navigator_test.cc
   DEPS apmap::nav apmap_nav_testing)
+# Real MS ILC walks (skips without ../shared/data).
+apmap_add_test(apmap_nav_msilc_tests
+  SOURCES
+    msilc_eval_test.cc
+  DEPS apmap::nav apmap::formats)
 # --- end navigation --------------------------------------------------------------------------

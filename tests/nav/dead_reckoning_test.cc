@@ -30,7 +30,8 @@ TEST(StepLength, ConstantAndWeinberg) {
   StepEvent e;
   e.magnitude_max_mps2 = 12.0;
   e.magnitude_min_mps2 = 8.0;
-  EXPECT_DOUBLE_EQ(StepLengthModel().LengthM(e), 0.9);
+  EXPECT_DOUBLE_EQ(StepLengthModel(StepLengthSettings::Thesis()).LengthM(e), 0.9);
+  EXPECT_DOUBLE_EQ(StepLengthModel().LengthM(e), 0.7);
   StepLengthSettings s;
   s.model = StepLengthSettings::Model::kWeinberg;
   s.weinberg_k = 0.5;

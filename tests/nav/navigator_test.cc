@@ -69,8 +69,8 @@ TEST(Navigator, NewPointsMatchCallbackAndState) {
   EXPECT_EQ(from_poll, from_callback);
   EXPECT_EQ(nav.step_count(), from_poll);
   EXPECT_NEAR(static_cast<double>(from_poll), 30.0, 2.0);
-  // Walking north (heading 0) with 0.9 m steps.
-  EXPECT_NEAR(nav.position_m().y(), 0.9 * from_poll, 1e-6);
+  // Walking north (heading 0) with the default 0.7 m steps.
+  EXPECT_NEAR(nav.position_m().y(), 0.7 * from_poll, 1e-6);
   EXPECT_NEAR(nav.position_m().x(), 0.0, 0.05);
 }
 

@@ -108,6 +108,7 @@ TEST(PedestrianTracker, WifiScanBecomesMeasurementsAtLatestPosition) {
   TrackerSettings ts;
   ts.start_position_m = Eigen::Vector2d(10.0, 20.0);
   ts.start_heading_rad = 0.0;
+  ts.step_length.constant_m = 0.9;
   PedestrianTracker tracker(ts);
   tracker.PushAccelerometer(0.0, Eigen::Vector3d(0, 0, 9.81));
   tracker.PushGyroscope(0.0, Eigen::Vector3d::Zero());
@@ -133,7 +134,7 @@ TEST(PedestrianTracker, WifiScanBecomesMeasurementsAtLatestPosition) {
 }
 
 TEST(PedestrianTracker, StepCallbackSeesEveryStep) {
-  PedestrianTracker tracker;
+  PedestrianTracker tracker(TrackerSettings::Thesis());
   int calls = 0;
   double last_y = 0.0;
   tracker.SetStepCallback([&](const TrajectoryPoint& p) {
@@ -144,6 +145,26 @@ TEST(PedestrianTracker, StepCallbackSeesEveryStep) {
   for (int k = 0; k < 3; ++k) tracker.PushStep(e);
   EXPECT_EQ(calls, 3);
   EXPECT_NEAR(last_y, 2.7, 1e-12);
+}
+
+TEST(PedestrianTracker, StepMeanHeadingAveragesOverTheStep) {
+  // Turning at 1 rad/s for 1 s between two step events at t = 0 and t = 1: the latest heading
+  // is 1 rad, the mean over the step 0.5 rad (trapezoid of a linear ramp, 101 samples).
+  for (StepHeading mode : {StepHeading::kLatest, StepHeading::kStepMean}) {
+    TrackerSettings ts;
+    ts.step_heading = mode;
+    ts.gyro_bias.mode = GyroBiasSettings::Mode::kOff;
+    PedestrianTracker tracker(ts);
+    StepEvent e;
+    tracker.PushAccelerometer(0.0, Eigen::Vector3d(0, 0, 9.81));
+    tracker.PushGyroscope(0.0, Eigen::Vector3d(0, 0, 1.0));
+    e.t_s = 0.0;
+    tracker.PushStep(e);
+    for (int i = 1; i <= 100; ++i) tracker.PushGyroscope(0.01 * i, Eigen::Vector3d(0, 0, 1.0));
+    e.t_s = 1.0;
+    const TrajectoryPoint& p = tracker.PushStep(e);
+    EXPECT_NEAR(p.heading_rad, mode == StepHeading::kLatest ? 1.0 : 0.505, 1e-6);
+  }
 }
 
 TEST(PedestrianTracker, RejectsBadSettings) {

@@ -53,6 +53,7 @@ void Fill(apmap_nav_options* o, const NavigatorSettings& s) {
                         ? APMAP_HEADING_VERTICAL_RATE
                         : APMAP_HEADING_QUATERNION_YAW;
   o->tilt_correction_gain_per_s = s.tracker.orientation.tilt_correction_gain_per_s;
+  o->step_heading_mean = s.tracker.step_heading == apmap::nav::StepHeading::kStepMean ? 1 : 0;
   switch (s.tracker.gyro_bias.mode) {
     case GyroBiasSettings::Mode::kOff:
       o->gyro_bias_mode = APMAP_GYRO_BIAS_OFF;
@@ -99,6 +100,8 @@ NavigatorSettings ToSettings(const apmap_nav_options& o) {
       throw std::invalid_argument("heading_mode");
   }
   s.tracker.orientation.tilt_correction_gain_per_s = o.tilt_correction_gain_per_s;
+  s.tracker.step_heading = o.step_heading_mean != 0 ? apmap::nav::StepHeading::kStepMean
+                                                    : apmap::nav::StepHeading::kLatest;
   switch (o.gyro_bias_mode) {
     case APMAP_GYRO_BIAS_OFF:
       s.tracker.gyro_bias.mode = GyroBiasSettings::Mode::kOff;

@@ -49,25 +49,26 @@ typedef enum apmap_heading_mode {
 
 typedef enum apmap_gyro_bias_mode {
   APMAP_GYRO_BIAS_OFF = 0,
-  APMAP_GYRO_BIAS_AUTO = 1,  /* still period at the start detected from variances */
-  APMAP_GYRO_BIAS_FIXED = 2  /* the first gyro_bias_fixed_duration_s are declared still */
+  APMAP_GYRO_BIAS_AUTO = 1, /* still period at the start detected from variances */
+  APMAP_GYRO_BIAS_FIXED = 2 /* the first gyro_bias_fixed_duration_s are declared still */
 } apmap_gyro_bias_mode;
 
 /* Options; fill with apmap_nav_options_default() or apmap_nav_options_thesis() first, then
  * change fields. Ranges are checked by apmap_nav_create. */
 typedef struct apmap_nav_options {
-  double start_x_m;         /* known start position (thesis §8.2), finite */
+  double start_x_m; /* known start position (thesis §8.2), finite */
   double start_y_m;
   double start_heading_rad; /* known start heading, counter-clockwise from north, finite */
   int thesis_step_detector; /* 1: the thesis' step detector exactly (§6.4); 0: apmap's */
   apmap_step_length_model step_length_model;
-  double step_length_m;     /* constant model, (0, 3] */
-  double weinberg_k;        /* Weinberg K, (0, 5] */
+  double step_length_m; /* constant model, (0, 3] */
+  double weinberg_k;    /* Weinberg K, (0, 5] */
   apmap_heading_mode heading_mode;
+  int step_heading_mean; /* 1: mean heading over each step (default); 0: latest (thesis) */
   double tilt_correction_gain_per_s; /* [0, 10]; 0 = gyroscope only (thesis) */
   apmap_gyro_bias_mode gyro_bias_mode;
   double gyro_bias_fixed_duration_s; /* > 0, for APMAP_GYRO_BIAS_FIXED */
-  double error_c_m;   /* error model e = max(0, c + k1·t + k2·d), thesis §8.4 */
+  double error_c_m;                  /* error model e = max(0, c + k1·t + k2·d), thesis §8.4 */
   double error_k1_mps;
   double error_k2;
 } apmap_nav_options;
@@ -84,8 +85,8 @@ apmap_status apmap_nav_create(const apmap_nav_options* options, apmap_nav** out)
 /* Destroys a navigator; NULL is ignored. */
 void apmap_nav_destroy(apmap_nav* nav);
 
-apmap_status apmap_nav_push_accelerometer(apmap_nav* nav, double t_s, double x_mps2,
-                                          double y_mps2, double z_mps2);
+apmap_status apmap_nav_push_accelerometer(apmap_nav* nav, double t_s, double x_mps2, double y_mps2,
+                                          double z_mps2);
 apmap_status apmap_nav_push_gyroscope(apmap_nav* nav, double t_s, double x_radps, double y_radps,
                                       double z_radps);
 apmap_status apmap_nav_push_magnetometer(apmap_nav* nav, double t_s, double x_ut, double y_ut,
@@ -100,13 +101,13 @@ apmap_status apmap_nav_push_wifi_scan(apmap_nav* nav, double t_s, size_t count,
                                       const double* rssi_dbm, const double* freq_mhz);
 
 typedef struct apmap_nav_state {
-  double t_s;           /* latest sample time */
-  double x_m;           /* dead-reckoned position, local frame */
+  double t_s; /* latest sample time */
+  double x_m; /* dead-reckoned position, local frame */
   double y_m;
-  double heading_rad;   /* counter-clockwise from north */
-  double error_m;       /* e(t − t0, |p − p0|) */
+  double heading_rad; /* counter-clockwise from north */
+  double error_m;     /* e(t − t0, |p − p0|) */
   int64_t steps;
-  int gyro_bias_found;  /* 1 when a still period at the start gave a gyroscope bias */
+  int gyro_bias_found; /* 1 when a still period at the start gave a gyroscope bias */
   int64_t dropped_samples;
 } apmap_nav_state;
 
@@ -128,8 +129,8 @@ typedef struct apmap_measurement {
 size_t apmap_nav_measurement_count(const apmap_nav* nav);
 /* Copies up to `capacity` of the oldest queued measurements to out[] and removes them from
  * the queue; *written receives the number copied. out may be NULL when capacity is 0. */
-apmap_status apmap_nav_read_measurements(apmap_nav* nav, apmap_measurement* out,
-                                         size_t capacity, size_t* written);
+apmap_status apmap_nav_read_measurements(apmap_nav* nav, apmap_measurement* out, size_t capacity,
+                                         size_t* written);
 
 /* One dead-reckoned step (thesis §8.1): the position after it. */
 typedef struct apmap_track_point {
@@ -144,8 +145,8 @@ typedef struct apmap_track_point {
 
 size_t apmap_nav_track_point_count(const apmap_nav* nav);
 /* As apmap_nav_read_measurements, for the queued steps. */
-apmap_status apmap_nav_read_track_points(apmap_nav* nav, apmap_track_point* out,
-                                         size_t capacity, size_t* written);
+apmap_status apmap_nav_read_track_points(apmap_nav* nav, apmap_track_point* out, size_t capacity,
+                                         size_t* written);
 
 #ifdef __cplusplus
 } /* extern "C" */

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "apmap/core/units.h"
+
 namespace apmap::nav {
 
 TrackerSettings TrackerSettings::Thesis() {
@@ -11,6 +13,7 @@ TrackerSettings TrackerSettings::Thesis() {
   s.orientation = OrientationSettings::Thesis();
   s.step_length = StepLengthSettings::Thesis();
   s.error_model = ErrorModel::Thesis();
+  s.step_heading = StepHeading::kLatest;
   return s;
 }
 
@@ -25,6 +28,13 @@ void TrackerSettings::Validate() const {
   orientation.Validate();
   step_length.Validate();
   error_model.Validate();
+  if (step_heading != StepHeading::kLatest && step_heading != StepHeading::kStepMean) {
+    throw std::invalid_argument("TrackerSettings: unknown step_heading");
+  }
+  if (!std::isfinite(max_step_duration_s) || max_step_duration_s <= 0.0 ||
+      max_step_duration_s > 10.0) {
+    throw std::invalid_argument("TrackerSettings: max_step_duration_s must be in (0, 10]");
+  }
 }
 
 namespace {
@@ -39,7 +49,9 @@ PedestrianTracker::PedestrianTracker(const TrackerSettings& settings)
       bias_(settings.gyro_bias),
       orientation_(settings.orientation, settings.start_heading_rad),
       step_length_(settings.step_length),
-      dead_reckoning_(settings.start_position_m) {
+      dead_reckoning_(settings.start_position_m),
+      history_t_s_(kHistory, 0.0),
+      history_heading_rad_(kHistory, 0.0) {
   Reset();
 }
 
@@ -54,6 +66,39 @@ void PedestrianTracker::Reset() {
   t_start_s_ = t_latest_s_ = 0.0;
   still_end_seen_s_ = 0.0;
   dropped_ = 0;
+  history_next_ = 0;
+  history_size_ = 0;
+  unwrapped_heading_rad_ = settings_.start_heading_rad;
+  last_step_t_s_ = 0.0;
+  have_step_ = false;
+}
+
+void PedestrianTracker::RecordHeading(double t_s) {
+  const double heading = orientation_.heading_rad();
+  unwrapped_heading_rad_ += WrapAngleRad(heading - unwrapped_heading_rad_);
+  history_t_s_[history_next_] = t_s;
+  history_heading_rad_[history_next_] = unwrapped_heading_rad_;
+  history_next_ = (history_next_ + 1) % kHistory;
+  history_size_ = std::min(history_size_ + 1, kHistory);
+}
+
+double PedestrianTracker::StepHeadingRad(double t_step_s) const {
+  const double latest = orientation_.heading_rad();
+  if (settings_.step_heading == StepHeading::kLatest || history_size_ == 0) return latest;
+  double t_from = t_step_s - settings_.max_step_duration_s;
+  if (have_step_) t_from = std::max(t_from, last_step_t_s_);
+  // Walk back from the newest entry: mean of the headings in (t_from, t_step].
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < history_size_; ++k) {
+    const std::size_t i = (history_next_ + kHistory - 1 - k) % kHistory;
+    const double t = history_t_s_[i];
+    if (t <= t_from) break;
+    if (t > t_step_s) continue;
+    sum += history_heading_rad_[i];
+    ++n;
+  }
+  return n > 0 ? WrapAngleRad(sum / static_cast<double>(n)) : latest;
 }
 
 void PedestrianTracker::NoteTime(double t_s) {
@@ -101,6 +146,7 @@ void PedestrianTracker::PushGyroscope(double t_s, const Eigen::Vector3d& omega_b
     AfterBiasSample();
   }
   orientation_.UpdateGyroscope(t_s, omega_body_radps);
+  if (settings_.step_heading == StepHeading::kStepMean) RecordHeading(t_s);
 }
 
 void PedestrianTracker::PushMagnetometer(double t_s, const Eigen::Vector3d& mag_body_ut) {
@@ -115,7 +161,9 @@ void PedestrianTracker::PushMagnetometer(double t_s, const Eigen::Vector3d& mag_
 const TrajectoryPoint& PedestrianTracker::PushStep(const StepEvent& step) {
   const double t_s = std::isfinite(step.t_s) ? step.t_s : t_latest_s_;
   NoteTime(t_s);
-  const double heading = orientation_.heading_rad();
+  const double heading = StepHeadingRad(t_s);
+  last_step_t_s_ = t_s;
+  have_step_ = true;
   const double length = step_length_.LengthM(step);
   dead_reckoning_.Step(heading, length);
   last_point_.t_s = t_s;

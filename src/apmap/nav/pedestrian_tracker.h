@@ -32,6 +32,12 @@
 
 namespace apmap::nav {
 
+// Which heading a step event is placed with (thesis §8.1 uses the latest heading update).
+enum class StepHeading {
+  kLatest,    // thesis: the heading when the step event arrives
+  kStepMean,  // the mean heading over the step: from the previous step event to this one
+};
+
 struct TrackerSettings {
   Eigen::Vector2d start_position_m = Eigen::Vector2d::Zero();  // p(0), local frame, m
   double start_heading_rad = 0.0;  // α0, counter-clockwise from local north, finite
@@ -39,6 +45,12 @@ struct TrackerSettings {
   OrientationSettings orientation;
   StepLengthSettings step_length;
   ErrorModel error_model;
+  // kStepMean: the displacement of a step is the integral of the walking direction over the
+  // step, so its direction is the mean heading over the step, not the heading at the moment
+  // the detector (which lags the foot strike by its filter delay) reports it.
+  StepHeading step_heading = StepHeading::kStepMean;
+  // kStepMean: the averaging window never reaches further back than this, s, in (0, 10].
+  double max_step_duration_s = 1.5;
 
   // The thesis design (§8.1–8.2): bias from the still period at the start (auto-detected
   // here, so a walk that starts at once keeps bias 0), quaternion yaw without tilt
@@ -103,6 +115,8 @@ class PedestrianTracker {
 
  private:
   void NoteTime(double t_s);
+  void RecordHeading(double t_s);
+  double StepHeadingRad(double t_step_s) const;
   void AfterBiasSample();
 
   TrackerSettings settings_;
@@ -117,6 +131,16 @@ class PedestrianTracker {
   double t_latest_s_ = 0.0;
   double still_end_seen_s_ = 0.0;
   std::int64_t dropped_ = 0;
+  // Heading history for kStepMean: unwrapped heading after every gyroscope sample, a ring of
+  // kHistory entries (5 s at 400 Hz), allocated once.
+  static constexpr std::size_t kHistory = 2048;
+  std::vector<double> history_t_s_;
+  std::vector<double> history_heading_rad_;
+  std::size_t history_next_ = 0;
+  std::size_t history_size_ = 0;
+  double unwrapped_heading_rad_ = 0.0;
+  double last_step_t_s_ = 0.0;
+  bool have_step_ = false;
 };
 
 }  // namespace apmap::nav

@@ -13,7 +13,12 @@ void Require(bool ok, const char* what) {
 }
 }  // namespace
 
-StepLengthSettings StepLengthSettings::Thesis() { return StepLengthSettings{}; }
+StepLengthSettings StepLengthSettings::Thesis() {
+  StepLengthSettings s;
+  s.model = Model::kConstant;
+  s.constant_m = 0.9;  // §8.1
+  return s;
+}
 
 void StepLengthSettings::Validate() const {
   Require(model == Model::kConstant || model == Model::kWeinberg, "unknown model");
