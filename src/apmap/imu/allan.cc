@@ -1,0 +1,404 @@
+#include "apmap/imu/allan.h"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "apmap/imu/chi_squared.h"
+
+namespace apmap::imu {
+namespace {
+
+using ConstMap = Eigen::Map<const Eigen::ArrayXd>;
+
+// Phase points processed per block by the overlapping statistics: 32 768 doubles (256 KiB), so
+// that x[i…], and x[i+m…] for every m < block, stay in the 2nd-level cache for all τ.
+constexpr std::int64_t kBlock = 32768;
+
+double ToDouble(std::int64_t v) { return static_cast<double>(v); }
+
+bool IsOverlapping(AllanStatistic s) {
+  return s == AllanStatistic::kOadev || s == AllanStatistic::kOhdev;
+}
+
+// Σ over i in [begin, end) of the order-k (2 or 3) difference at lag m, squared.
+double BlockSumOfSquares(const double* x, std::int64_t begin, std::int64_t end, std::int64_t m,
+                         int order) {
+  const Eigen::Index n = static_cast<Eigen::Index>(end - begin);
+  if (n <= 0) return 0.0;
+  ConstMap x0(x + begin, n);
+  ConstMap x1(x + begin + m, n);
+  ConstMap x2(x + begin + 2 * m, n);
+  if (order == 2) return (x2 - 2.0 * x1 + x0).square().sum();
+  ConstMap x3(x + begin + 3 * m, n);
+  return (x3 - 3.0 * x2 + 3.0 * x1 - x0).square().sum();
+}
+
+// Overlapping sums Σ d_k² for every m, block by block over i (cache friendly; see kBlock).
+std::vector<double> OverlappingSums(std::span<const double> x, std::span<const std::int64_t> ms,
+                                    int order) {
+  const auto n_phase = static_cast<std::int64_t>(x.size());
+  std::vector<double> sums(ms.size(), 0.0);
+  for (std::int64_t begin = 0; begin < n_phase; begin += kBlock) {
+    for (std::size_t k = 0; k < ms.size(); ++k) {
+      const std::int64_t last = n_phase - order * ms[k];  // exclusive end of i
+      const std::int64_t end = std::min(begin + kBlock, last);
+      if (end > begin) sums[k] += BlockSumOfSquares(x.data(), begin, end, ms[k], order);
+    }
+  }
+  return sums;
+}
+
+// Non-overlapping Σ d_k² with stride m.
+double StridedSum(std::span<const double> x, std::int64_t m, int order) {
+  const auto n_phase = static_cast<std::int64_t>(x.size());
+  double sum = 0.0;
+  for (std::int64_t i = 0; i + order * m < n_phase; i += m) {
+    const double* p = x.data() + i;
+    const double d =
+        order == 2 ? p[2 * m] - 2.0 * p[m] + p[0] : p[3 * m] - 3.0 * p[2 * m] + 3.0 * p[m] - p[0];
+    sum += d * d;
+  }
+  return sum;
+}
+
+// MDEV: Σ_j (Σ_{i=j}^{j+m-1} d2_i)², the inner sum kept as a running window sum in long double
+// (so the rounding error does not build up over 10⁷ updates).
+double ModifiedSum(std::span<const double> x, std::int64_t m) {
+  const auto n_phase = static_cast<std::int64_t>(x.size());
+  const std::int64_t terms = n_phase - 3 * m + 1;
+  if (terms <= 0) return 0.0;
+  auto d2 = [&](std::int64_t i) {
+    return x[static_cast<std::size_t>(i + 2 * m)] - 2.0 * x[static_cast<std::size_t>(i + m)] +
+           x[static_cast<std::size_t>(i)];
+  };
+  long double window = 0.0L;
+  for (std::int64_t i = 0; i < m; ++i) window += d2(i);
+  double sum = static_cast<double>(window * window);
+  for (std::int64_t j = 1; j < terms; ++j) {
+    window += static_cast<long double>(d2(j + m - 1)) - static_cast<long double>(d2(j - 1));
+    const double w = static_cast<double>(window);
+    sum += w * w;
+  }
+  return sum;
+}
+
+// TOTDEV: second differences on the phase extended by reflection at both ends.
+double TotalSum(std::span<const double> x, std::int64_t m) {
+  const auto n = static_cast<std::int64_t>(x.size());
+  auto at = [&](std::int64_t i) {
+    if (i < 0) return 2.0 * x[0] - x[static_cast<std::size_t>(-i)];
+    if (i >= n)
+      return 2.0 * x[static_cast<std::size_t>(n - 1)] -
+             x[static_cast<std::size_t>(2 * (n - 1) - i)];
+    return x[static_cast<std::size_t>(i)];
+  };
+  double sum = 0.0;
+  for (std::int64_t i = 1; i <= n - 2; ++i) {
+    const double d = at(i - m) - 2.0 * x[static_cast<std::size_t>(i)] + at(i + m);
+    sum += d * d;
+  }
+  return sum;
+}
+
+// NIST SP 1065 Table 5 (Howe, Allan, Barnes): simple EDF approximations for the overlapping
+// Allan variance, N phase points, averaging factor m, noise exponent alpha.
+double OverlappingAdevEdf(double n, double m, int alpha) {
+  switch (alpha) {
+    case 2:
+      return (n + 1.0) * (n - 2.0 * m) / (2.0 * (n - m));
+    case 1:
+      return std::exp(
+          std::sqrt(std::log((n - 1.0) / (2.0 * m)) * std::log((2.0 * m + 1.0) * (n - 1.0) / 4.0)));
+    case 0:
+      return (3.0 * (n - 1.0) / (2.0 * m) - 2.0 * (n - 2.0) / n) * 4.0 * m * m /
+             (4.0 * m * m + 5.0);
+    case -1:
+      if (m == 1.0) return 2.0 * (n - 2.0) / (2.3 * n - 4.9);
+      return 5.0 * n * n / (4.0 * m * (n + 3.0 * m));
+    case -2:
+      return (n - 2.0) / m * ((n - 1.0) * (n - 1.0) - 3.0 * m * (n - 1.0) + 4.0 * m * m) /
+             ((n - 3.0) * (n - 3.0));
+    default:
+      return 0.0;
+  }
+}
+
+int AlphaFromSlope(double slope) {
+  const long rounded = std::lround(-2.0 * slope - 1.0);
+  return static_cast<int>(std::clamp(rounded, -2L, 2L));
+}
+
+void FillConfidence(AllanCurve& curve, const AllanOptions& options, std::int64_t n_phase) {
+  const double p_lo = 0.5 * (1.0 - options.confidence);
+  const double p_hi = 1.0 - p_lo;
+  for (std::size_t k = 0; k < curve.points.size(); ++k) {
+    AllanPoint& point = curve.points[k];
+    const double rel = 1.0 / std::sqrt(ToDouble(point.terms));
+    point.simple_lo = std::max(0.0, point.deviation * (1.0 - rel));
+    point.simple_hi = point.deviation * (1.0 + rel);
+    if (curve.statistic != AllanStatistic::kOadev) continue;
+    int alpha = options.alpha;
+    if (alpha == AllanOptions::kAutoAlpha) {
+      // Local log-log slope from the neighbours (one-sided at the ends); white rate noise when
+      // the curve has a single point.
+      double slope = -0.5;
+      const std::size_t a = k == 0 ? 0 : k - 1;
+      const std::size_t b = std::min(k + 1, curve.points.size() - 1);
+      if (b > a && curve.points[a].deviation > 0.0 && curve.points[b].deviation > 0.0) {
+        slope = std::log(curve.points[b].deviation / curve.points[a].deviation) /
+                std::log(curve.points[b].tau_s / curve.points[a].tau_s);
+      }
+      alpha = AlphaFromSlope(slope);
+    }
+    const double edf = OverlappingAdevEdf(ToDouble(n_phase), ToDouble(point.m), alpha);
+    if (!(edf > 0.0) || !std::isfinite(edf)) continue;
+    point.edf = edf;
+    point.edf_lo = point.deviation * std::sqrt(edf / ChiSquaredQuantile(p_hi, edf));
+    point.edf_hi = point.deviation * std::sqrt(edf / ChiSquaredQuantile(p_lo, edf));
+  }
+}
+
+}  // namespace
+
+std::string_view ToString(AllanStatistic statistic) {
+  switch (statistic) {
+    case AllanStatistic::kAdev:
+      return "adev";
+    case AllanStatistic::kOadev:
+      return "oadev";
+    case AllanStatistic::kMdev:
+      return "mdev";
+    case AllanStatistic::kTdev:
+      return "tdev";
+    case AllanStatistic::kHdev:
+      return "hdev";
+    case AllanStatistic::kOhdev:
+      return "ohdev";
+    case AllanStatistic::kTotdev:
+      return "totdev";
+  }
+  return "?";
+}
+
+bool ParseAllanStatistic(std::string_view name, AllanStatistic& statistic) {
+  for (AllanStatistic s :
+       {AllanStatistic::kAdev, AllanStatistic::kOadev, AllanStatistic::kMdev, AllanStatistic::kTdev,
+        AllanStatistic::kHdev, AllanStatistic::kOhdev, AllanStatistic::kTotdev}) {
+    if (name == ToString(s)) {
+      statistic = s;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::int64_t TermCount(AllanStatistic statistic, std::int64_t rate_samples, std::int64_t m) {
+  const std::int64_t big_m = rate_samples;
+  if (m < 1 || big_m < 1) return 0;
+  std::int64_t n = 0;
+  switch (statistic) {
+    case AllanStatistic::kAdev:
+      n = big_m / m - 1;
+      break;
+    case AllanStatistic::kOadev:
+      n = big_m - 2 * m + 1;
+      break;
+    case AllanStatistic::kMdev:
+    case AllanStatistic::kTdev:
+      n = big_m - 3 * m + 2;
+      break;
+    case AllanStatistic::kHdev:
+      n = big_m / m - 2;
+      break;
+    case AllanStatistic::kOhdev:
+      n = big_m - 3 * m + 1;
+      break;
+    case AllanStatistic::kTotdev:
+      n = (m <= big_m && big_m >= 2) ? big_m - 1 : 0;
+      break;
+  }
+  return std::max<std::int64_t>(n, 0);
+}
+
+std::int64_t MaxAveragingFactor(AllanStatistic statistic, std::int64_t rate_samples) {
+  switch (statistic) {
+    case AllanStatistic::kAdev:
+      return rate_samples / 2;
+    case AllanStatistic::kOadev:
+      return rate_samples / 2;
+    case AllanStatistic::kMdev:
+    case AllanStatistic::kTdev:
+      return (rate_samples + 1) / 3;
+    case AllanStatistic::kHdev:
+      return rate_samples / 3;
+    case AllanStatistic::kOhdev:
+      return rate_samples / 3;
+    case AllanStatistic::kTotdev:
+      return rate_samples >= 2 ? rate_samples : 0;
+  }
+  return 0;
+}
+
+std::vector<std::int64_t> AveragingFactors(TauSpacing spacing, AllanStatistic statistic,
+                                           std::int64_t rate_samples, std::size_t max_all_taus) {
+  const bool total = statistic == AllanStatistic::kTotdev;
+  auto keep = [&](std::int64_t m) {
+    return total ? TermCount(statistic, rate_samples, m) >= 1
+                 : TermCount(statistic, rate_samples, m) >= 2;
+  };
+  const std::int64_t max_m = MaxAveragingFactor(statistic, rate_samples);
+  std::vector<std::int64_t> ms;
+  switch (spacing) {
+    case TauSpacing::kOctave:
+      for (std::int64_t m = 1; m <= max_m; m *= 2) ms.push_back(m);
+      break;
+    case TauSpacing::kDecade:
+      for (std::int64_t decade = 1; decade <= max_m; decade *= 10) {
+        for (std::int64_t f : {1, 2, 4}) {
+          if (f * decade <= max_m) ms.push_back(f * decade);
+        }
+      }
+      break;
+    case TauSpacing::kAll: {
+      const auto count = static_cast<std::size_t>(std::max<std::int64_t>(max_m, 0));
+      if (count <= max_all_taus) {
+        for (std::int64_t m = 1; m <= max_m; ++m) ms.push_back(m);
+      } else {
+        const double ratio = std::log(ToDouble(max_m)) / ToDouble(max_all_taus - 1);
+        for (std::size_t k = 0; k < max_all_taus; ++k) {
+          const auto m = std::llround(std::exp(ratio * static_cast<double>(k)));
+          if (ms.empty() || m > ms.back()) ms.push_back(m);
+        }
+      }
+      break;
+    }
+  }
+  std::erase_if(ms, [&](std::int64_t m) { return !keep(m); });
+  return ms;
+}
+
+std::vector<std::int64_t> AveragingFactorsForTaus(std::span<const double> taus_s, double tau0_s) {
+  if (!(tau0_s > 0.0) || !std::isfinite(tau0_s)) {
+    throw std::invalid_argument("sampling period must be positive");
+  }
+  std::vector<std::int64_t> ms;
+  for (double tau : taus_s) {
+    if (!(tau > 0.0) || !std::isfinite(tau)) {
+      throw std::invalid_argument("every tau must be a positive number of seconds");
+    }
+    const double ratio = tau / tau0_s;
+    if (ratio > 9e15) throw std::invalid_argument("tau too long");
+    const auto m = std::llround(ratio);
+    if (m < 1) {
+      throw std::invalid_argument("tau " + std::to_string(tau) +
+                                  " s is shorter than the sampling period " +
+                                  std::to_string(tau0_s) + " s");
+    }
+    ms.push_back(m);
+  }
+  std::sort(ms.begin(), ms.end());
+  ms.erase(std::unique(ms.begin(), ms.end()), ms.end());
+  return ms;
+}
+
+std::vector<double> PhaseFromRate(std::span<const double> rate, double tau0_s) {
+  std::vector<double> phase(rate.size() + 1, 0.0);
+  if (rate.empty()) return phase;
+  long double mean = 0.0L;
+  for (double y : rate) mean += y;
+  mean /= static_cast<long double>(rate.size());
+  long double x = 0.0L;
+  const long double tau0 = tau0_s;
+  for (std::size_t k = 0; k < rate.size(); ++k) {
+    x += (static_cast<long double>(rate[k]) - mean) * tau0;
+    phase[k + 1] = static_cast<double>(x);
+  }
+  return phase;
+}
+
+AllanCurve ComputeDeviation(std::span<const double> phase, double tau0_s,
+                            std::span<const std::int64_t> m_list, const AllanOptions& options) {
+  if (!(tau0_s > 0.0) || !std::isfinite(tau0_s)) {
+    throw std::invalid_argument("sampling period must be positive");
+  }
+  if (phase.size() < 3) throw std::invalid_argument("need at least 3 phase points (2 samples)");
+  if (!(options.confidence > 0.0 && options.confidence < 1.0)) {
+    throw std::invalid_argument("confidence must be in (0, 1)");
+  }
+  for (double v : phase) {
+    if (!std::isfinite(v)) throw std::invalid_argument("phase data contains NaN or infinity");
+  }
+  const auto n_phase = static_cast<std::int64_t>(phase.size());
+  AllanCurve curve;
+  curve.statistic = options.statistic;
+  curve.tau0_s = tau0_s;
+  curve.rate_samples = n_phase - 1;
+  for (std::int64_t m : m_list) {
+    if (TermCount(options.statistic, curve.rate_samples, m) < 1) {
+      throw std::invalid_argument(
+          "log too short for tau = " + std::to_string(ToDouble(m) * tau0_s) + " s (" +
+          std::string(ToString(options.statistic)) + " needs more than " +
+          std::to_string(curve.rate_samples) + " samples for m = " + std::to_string(m) + ")");
+    }
+  }
+  std::vector<double> overlapping;
+  if (IsOverlapping(options.statistic)) {
+    overlapping =
+        OverlappingSums(phase, m_list, options.statistic == AllanStatistic::kOadev ? 2 : 3);
+  }
+  for (std::size_t k = 0; k < m_list.size(); ++k) {
+    const std::int64_t m = m_list[k];
+    AllanPoint point;
+    point.m = m;
+    point.tau_s = ToDouble(m) * tau0_s;
+    point.terms = TermCount(options.statistic, curve.rate_samples, m);
+    const double tau2 = point.tau_s * point.tau_s;
+    const double n = ToDouble(point.terms);
+    double variance = 0.0;
+    switch (options.statistic) {
+      case AllanStatistic::kAdev:
+        variance = StridedSum(phase, m, 2) / (2.0 * tau2 * n);
+        break;
+      case AllanStatistic::kOadev:
+        variance = overlapping[k] / (2.0 * tau2 * n);
+        break;
+      case AllanStatistic::kMdev:
+      case AllanStatistic::kTdev:
+        variance = ModifiedSum(phase, m) / (2.0 * ToDouble(m) * ToDouble(m) * tau2 * n);
+        break;
+      case AllanStatistic::kHdev:
+        variance = StridedSum(phase, m, 3) / (6.0 * tau2 * n);
+        break;
+      case AllanStatistic::kOhdev:
+        variance = overlapping[k] / (6.0 * tau2 * n);
+        break;
+      case AllanStatistic::kTotdev:
+        variance = TotalSum(phase, m) / (2.0 * tau2 * n);
+        break;
+    }
+    point.deviation = std::sqrt(std::max(variance, 0.0));
+    if (options.statistic == AllanStatistic::kTdev) {
+      point.deviation *= point.tau_s / std::sqrt(3.0);
+    }
+    curve.points.push_back(point);
+  }
+  FillConfidence(curve, options, n_phase);
+  return curve;
+}
+
+AllanCurve ComputeDeviationOfRate(std::span<const double> rate, double tau0_s,
+                                  std::span<const std::int64_t> m_list,
+                                  const AllanOptions& options) {
+  if (!(tau0_s > 0.0) || !std::isfinite(tau0_s)) {
+    throw std::invalid_argument("sampling period must be positive");
+  }
+  for (double v : rate) {
+    if (!std::isfinite(v)) throw std::invalid_argument("rate data contains NaN or infinity");
+  }
+  const std::vector<double> phase = PhaseFromRate(rate, tau0_s);
+  return ComputeDeviation(phase, tau0_s, m_list, options);
+}
+
+}  // namespace apmap::imu
