@@ -1,0 +1,28 @@
+#include "apmap/imu/imu_log_simulation.h"
+
+#include <cmath>
+
+#include "apmap/imu/random.h"
+
+namespace apmap::imu {
+
+SimulatedImuLog SimulateImuLog(const Scenario& scenario, const ImuErrorModel& errors,
+                               const SamplingModel& sampling, std::uint64_t seed) {
+  SampleClock clock(sampling, RunSeed(seed, 0));
+  SensorErrorGenerator gyro(errors.gyro, RunSeed(seed, 1));
+  SensorErrorGenerator accel(errors.accel, RunSeed(seed, 2));
+  SimulatedImuLog log;
+  const auto expected =
+      static_cast<std::size_t>(std::ceil(scenario.duration_s() * sampling.rate_hz)) + 1;
+  log.accel.reserve(expected);
+  log.gyro.reserve(expected);
+  for (double t = clock.Next(); t <= scenario.duration_s(); t = clock.Next()) {
+    const TrajectoryState truth = scenario.At(t);
+    log.gyro.push_back({t, gyro.Apply(truth.omega_body)});
+    log.accel.push_back({t, accel.Apply(truth.specific_force_body)});
+  }
+  log.step_times_s = scenario.StepTimes();
+  return log;
+}
+
+}  // namespace apmap::imu
