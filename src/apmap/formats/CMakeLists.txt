@@ -12,7 +12,13 @@ apmap_add_library(formats
     measurement_file.cc
 
     # --- IMU characterisation outputs (issue 3) --------------------------------------------
+    imu_text.cc
+    imu_yaml.cc
+    imu_outputs.cc
 
     # --- radio / AP localisation inputs and outputs (issue 4) -----------------------------
 
   DEPS apmap::core nlohmann_json::nlohmann_json fmt::fmt GeographicLib::GeographicLib)
+
+# --- IMU characterisation outputs (issue 3): Allan/drift writers use apmap::imu types --------
+target_link_libraries(apmap_formats PUBLIC apmap::imu)

@@ -1,0 +1,25 @@
+// The plain rate-sample text file of `apmap allan --rate HZ`: one number a line (gyroscope
+// rad/s or accelerometer m/s²), uniformly sampled at a rate given separately. Blank lines and
+// lines starting with '#' are skipped; leading/trailing spaces, tabs and a trailing '\r' are
+// allowed. Anything else — text, two numbers on a line, NaN or infinity — is a ParseError
+// "file:line: ..." (nothing is dropped silently). The whole input is scanned in one pass with
+// std::from_chars (10⁷ lines in ~0.3 s, docs/performance.md).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace apmap::formats {
+
+// Parses text (the whole file content); name is used in messages.
+std::vector<double> ParseRateText(std::string_view text, const std::string& name);
+
+// Reads and parses path (ParseError at line 0 when it cannot be read).
+std::vector<double> ReadRateText(const std::filesystem::path& path);
+
+// Reads a whole file into memory (ParseError at line 0 when it cannot be read).
+std::string ReadWholeFile(const std::filesystem::path& path);
+
+}  // namespace apmap::formats
