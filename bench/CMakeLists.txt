@@ -13,6 +13,7 @@ endfunction()
 
 
 # --- IMU: Allan deviation, simulator (issue 3) -----------------------------------------------
+apmap_add_benchmark(imu_benchmark SOURCES imu_benchmark.cc DEPS apmap::imu apmap::formats fmt::fmt)
 
 
 # --- server side: AP localisation (issue 4) --------------------------------------------------

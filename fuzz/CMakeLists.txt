@@ -22,6 +22,10 @@ endfunction()
 
 
 # --- IMU characterisation inputs (issue 3) ---------------------------------------------------
+apmap_add_fuzzer(fuzz_imu_text SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_imu_text.cc
+  DEPS apmap::formats CORPUS fuzz_imu_text)
+apmap_add_fuzzer(fuzz_imu_yaml SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_imu_yaml.cc
+  DEPS apmap::formats CORPUS fuzz_imu_yaml)
 
 
 # --- radio / AP localisation inputs (issue 4) ------------------------------------------------

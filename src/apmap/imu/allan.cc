@@ -22,17 +22,61 @@ bool IsOverlapping(AllanStatistic s) {
   return s == AllanStatistic::kOadev || s == AllanStatistic::kOhdev;
 }
 
-// Σ over i in [begin, end) of the order-k (2 or 3) difference at lag m, squared.
+// Σ over i in [begin, end) of the order-2 or order-3 difference at lag m, squared. Eight
+// independent partial sums let the compiler vectorise the reduction; the function is also
+// compiled for AVX2 and picked at run time where the CPU has it (GCC/Clang target_clones).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(__clang__)
+#define APMAP_IMU_TARGET_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define APMAP_IMU_TARGET_CLONES
+#endif
+
+APMAP_IMU_TARGET_CLONES
+double SecondDifferenceSumOfSquares(const double* x0, const double* x1, const double* x2,
+                                    std::int64_t n) {
+  double s[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  std::int64_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    for (int j = 0; j < 8; ++j) {
+      const double d = x2[i + j] - 2.0 * x1[i + j] + x0[i + j];
+      s[j] += d * d;
+    }
+  }
+  double tail = 0.0;
+  for (; i < n; ++i) {
+    const double d = x2[i] - 2.0 * x1[i] + x0[i];
+    tail += d * d;
+  }
+  return ((s[0] + s[4]) + (s[1] + s[5])) + ((s[2] + s[6]) + (s[3] + s[7])) + tail;
+}
+
+APMAP_IMU_TARGET_CLONES
+double ThirdDifferenceSumOfSquares(const double* x0, const double* x1, const double* x2,
+                                   const double* x3, std::int64_t n) {
+  double s[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  std::int64_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    for (int j = 0; j < 8; ++j) {
+      const double d = x3[i + j] - 3.0 * x2[i + j] + 3.0 * x1[i + j] - x0[i + j];
+      s[j] += d * d;
+    }
+  }
+  double tail = 0.0;
+  for (; i < n; ++i) {
+    const double d = x3[i] - 3.0 * x2[i] + 3.0 * x1[i] - x0[i];
+    tail += d * d;
+  }
+  return ((s[0] + s[4]) + (s[1] + s[5])) + ((s[2] + s[6]) + (s[3] + s[7])) + tail;
+}
+
 double BlockSumOfSquares(const double* x, std::int64_t begin, std::int64_t end, std::int64_t m,
                          int order) {
-  const Eigen::Index n = static_cast<Eigen::Index>(end - begin);
+  const std::int64_t n = end - begin;
   if (n <= 0) return 0.0;
-  ConstMap x0(x + begin, n);
-  ConstMap x1(x + begin + m, n);
-  ConstMap x2(x + begin + 2 * m, n);
-  if (order == 2) return (x2 - 2.0 * x1 + x0).square().sum();
-  ConstMap x3(x + begin + 3 * m, n);
-  return (x3 - 3.0 * x2 + 3.0 * x1 - x0).square().sum();
+  const double* p = x + begin;
+  if (order == 2) return SecondDifferenceSumOfSquares(p, p + m, p + 2 * m, n);
+  return ThirdDifferenceSumOfSquares(p, p + m, p + 2 * m, p + 3 * m, n);
 }
 
 // Overlapping sums Σ d_k² for every m, block by block over i (cache friendly; see kBlock).
@@ -306,29 +350,49 @@ std::vector<std::int64_t> AveragingFactorsForTaus(std::span<const double> taus_s
 std::vector<double> PhaseFromRate(std::span<const double> rate, double tau0_s) {
   std::vector<double> phase(rate.size() + 1, 0.0);
   if (rate.empty()) return phase;
-  long double mean = 0.0L;
-  for (double y : rate) mean += y;
-  mean /= static_cast<long double>(rate.size());
-  long double x = 0.0L;
-  const long double tau0 = tau0_s;
+  const ConstMap y(rate.data(), static_cast<Eigen::Index>(rate.size()));
+  // Mean by Eigen's vectorised sum, refined once (the residual sum is ~0 up to rounding).
+  double mean = y.sum() / static_cast<double>(rate.size());
+  mean += (y - mean).sum() / static_cast<double>(rate.size());
+  // Plain double prefix sum: a rounding error made at step k is shared by every later x, so it
+  // cancels in every difference x_{i+m} − x_i; only the local rounding of x (~1e-16·|x|) remains.
+  double x = 0.0;
   for (std::size_t k = 0; k < rate.size(); ++k) {
-    x += (static_cast<long double>(rate[k]) - mean) * tau0;
-    phase[k + 1] = static_cast<double>(x);
+    x += (rate[k] - mean) * tau0_s;
+    phase[k + 1] = x;
   }
   return phase;
 }
 
+namespace {
+
+AllanCurve ComputeDeviationUnchecked(std::span<const double> phase, double tau0_s,
+                                     std::span<const std::int64_t> m_list,
+                                     const AllanOptions& options);
+
+bool AllFinite(std::span<const double> v) {
+  return ConstMap(v.data(), static_cast<Eigen::Index>(v.size())).allFinite();
+}
+
+}  // namespace
+
 AllanCurve ComputeDeviation(std::span<const double> phase, double tau0_s,
                             std::span<const std::int64_t> m_list, const AllanOptions& options) {
+  if (!AllFinite(phase)) throw std::invalid_argument("phase data contains NaN or infinity");
+  return ComputeDeviationUnchecked(phase, tau0_s, m_list, options);
+}
+
+namespace {
+
+AllanCurve ComputeDeviationUnchecked(std::span<const double> phase, double tau0_s,
+                                     std::span<const std::int64_t> m_list,
+                                     const AllanOptions& options) {
   if (!(tau0_s > 0.0) || !std::isfinite(tau0_s)) {
     throw std::invalid_argument("sampling period must be positive");
   }
   if (phase.size() < 3) throw std::invalid_argument("need at least 3 phase points (2 samples)");
   if (!(options.confidence > 0.0 && options.confidence < 1.0)) {
     throw std::invalid_argument("confidence must be in (0, 1)");
-  }
-  for (double v : phase) {
-    if (!std::isfinite(v)) throw std::invalid_argument("phase data contains NaN or infinity");
   }
   const auto n_phase = static_cast<std::int64_t>(phase.size());
   AllanCurve curve;
@@ -388,17 +452,17 @@ AllanCurve ComputeDeviation(std::span<const double> phase, double tau0_s,
   return curve;
 }
 
+}  // namespace
+
 AllanCurve ComputeDeviationOfRate(std::span<const double> rate, double tau0_s,
                                   std::span<const std::int64_t> m_list,
                                   const AllanOptions& options) {
   if (!(tau0_s > 0.0) || !std::isfinite(tau0_s)) {
     throw std::invalid_argument("sampling period must be positive");
   }
-  for (double v : rate) {
-    if (!std::isfinite(v)) throw std::invalid_argument("rate data contains NaN or infinity");
-  }
+  if (!AllFinite(rate)) throw std::invalid_argument("rate data contains NaN or infinity");
   const std::vector<double> phase = PhaseFromRate(rate, tau0_s);
-  return ComputeDeviation(phase, tau0_s, m_list, options);
+  return ComputeDeviationUnchecked(phase, tau0_s, m_list, options);
 }
 
 }  // namespace apmap::imu

@@ -68,7 +68,7 @@ std::vector<std::int64_t> AveragingFactors(TauSpacing spacing, AllanStatistic st
 std::vector<std::int64_t> AveragingFactorsForTaus(std::span<const double> taus_s, double tau0_s);
 
 // Phase x (length M + 1, x_0 = 0) of rate samples y with their mean removed: x_{k+1} = x_k +
-// τ0·(y_k − ȳ). Accumulated in long double.
+// τ0·(y_k − ȳ), in double (rounding cancels in the differences; see allan.cc).
 std::vector<double> PhaseFromRate(std::span<const double> rate, double tau0_s);
 
 struct AllanPoint {

@@ -1,0 +1,67 @@
+# CLI tests: apmap_add_cli_test(<name> EXIT <code> [STDOUT <regex>] [STDERR <regex>] COMMAND ...)
+# Each command family keeps its own marked block.
+
+# --- IMU characterisation: allan, calibrate, simulate imu|ins (issue 3) ----------------------
+set(IMU_DATA ${PROJECT_SOURCE_DIR}/tests/data/imu)
+# NIST SP 1065 NBS14 10-point values: ADEV(1) = 91.22945, ADEV(2) = 115.8082.
+apmap_add_cli_test(imu_allan_nbs14 EXIT 0 STDOUT "91\\.2294.*8 +[0-9.]+ +[0-9.]+"
+  COMMAND allan ${IMU_DATA}/nbs14_10.txt --rate 1 --taus 1,2)
+apmap_add_cli_test(imu_allan_nbs14_json EXIT 0 STDOUT "\"deviation\": 115\\.8082"
+  COMMAND allan ${IMU_DATA}/nbs14_10.txt --rate 1 --taus 1,2 --json)
+apmap_add_cli_test(imu_allan_nbs14_overlap EXIT 0 STDOUT "85\\.952"
+  COMMAND allan ${IMU_DATA}/nbs14_10.txt --rate 1 --taus 2 --overlap)
+apmap_add_cli_test(imu_allan_nbs14_hdev EXIT 0 STDOUT "70\\.806"
+  COMMAND allan ${IMU_DATA}/nbs14_10.txt --rate 1 --taus 1 --stat hdev)
+apmap_add_cli_test(imu_allan_needs_rate EXIT 1 STDERR "give --rate HZ"
+  COMMAND allan ${IMU_DATA}/nbs14_10.txt)
+apmap_add_cli_test(imu_allan_bad_text EXIT 1 STDERR "bad_text\\.txt:3: expected one finite number"
+  COMMAND allan ${IMU_DATA}/bad_text.txt --rate 10)
+apmap_add_cli_test(imu_allan_nan EXIT 1 STDERR "bad_nan\\.txt:3:"
+  COMMAND allan ${IMU_DATA}/bad_nan.txt --rate 10)
+apmap_add_cli_test(imu_allan_too_short EXIT 1 STDERR "log too short for tau = 5"
+  COMMAND allan ${IMU_DATA}/nbs14_10.txt --rate 1 --taus 5)
+apmap_add_cli_test(imu_allan_short_file EXIT 1 STDERR "only 2 samples"
+  COMMAND allan ${IMU_DATA}/short.txt --rate 1)
+apmap_add_cli_test(imu_allan_backwards EXIT 1 STDERR "time goes backwards"
+  COMMAND allan ${IMU_DATA}/backwards.csv)
+apmap_add_cli_test(imu_allan_missing EXIT 1 STDERR "cannot open"
+  COMMAND allan ${IMU_DATA}/no_such_file.txt --rate 1)
+apmap_add_cli_test(imu_allan_bad_taus EXIT 2 STDERR "--taus"
+  COMMAND allan ${IMU_DATA}/nbs14_10.txt --rate 1 --taus 1,x)
+apmap_add_cli_test(imu_allan_bad_sensor EXIT 2
+  COMMAND allan ${IMU_DATA}/nbs14_10.txt --sensor compass)
+
+# simulate imu → allan / calibrate (fixtures written in the build directory).
+apmap_add_cli_test(imu_simulate_still EXIT 0 STDOUT "wrote .*30001 gyro samples"
+  COMMAND simulate imu --params ${IMU_DATA}/imu.yaml --scenario still --duration 300 --rate 100
+          --seed 11 -o imu_still.csv)
+set_tests_properties(cli.imu_simulate_still PROPERTIES FIXTURES_SETUP imu_still)
+# White density 1e-3 rad/s/√Hz in, N read back within the spread (±3 %: 1.0e-3 ± 3e-5).
+apmap_add_cli_test(imu_allan_roundtrip EXIT 0
+  STDOUT "random walk \\(ARW\\) N = 0\\.00(09[7-9]|10[0-3])"
+  COMMAND allan imu_still.csv --sensor gyro --axis z --overlap --yaml imu_out.yaml
+          --csv imu_out.csv)
+set_tests_properties(cli.imu_allan_roundtrip PROPERTIES FIXTURES_REQUIRED imu_still)
+apmap_add_cli_test(imu_calibrate_idle EXIT 0 STDOUT "axis z along gravity: scale factor K = \\|mean\\|/g = 0\\.999[0-9]"
+  COMMAND calibrate idle imu_still.csv)
+set_tests_properties(cli.imu_calibrate_idle PROPERTIES FIXTURES_REQUIRED imu_still)
+apmap_add_cli_test(imu_simulate_walk_json EXIT 0 STDOUT "\"steps\": 18"
+  COMMAND simulate imu --scenario walk --duration 10 --rate 100 --jitter 0.001 --json
+          -o imu_walk.csv)
+apmap_add_cli_test(imu_simulate_rotation EXIT 0 STDOUT "wrote"
+  COMMAND simulate imu --scenario rotation --rotation-dps 36 --duration 10 --rate 50
+          -o imu_rotation.csv)
+set_tests_properties(cli.imu_simulate_rotation PROPERTIES FIXTURES_SETUP imu_rotation)
+apmap_add_cli_test(imu_calibrate_rotation EXIT 0 STDOUT "scale factor K = 360\\.0 / 360\\.0 = 1\\.000"
+  COMMAND calibrate rotation imu_rotation.csv --angle 360)
+set_tests_properties(cli.imu_calibrate_rotation PROPERTIES FIXTURES_REQUIRED imu_rotation)
+apmap_add_cli_test(imu_simulate_bad_yaml EXIT 1 STDERR "bad\\.yaml:1: key gyroscope_noise_density"
+  COMMAND simulate imu --params ${IMU_DATA}/bad.yaml --scenario still -o imu_bad.csv)
+# Thesis Fig. 4.1 with Table 4.1's gyro sigmas used as rad/s: ~46 m at 15 s, ~256 m at 30 s.
+apmap_add_cli_test(imu_simulate_ins_compare EXIT 0 STDOUT "both_noisy.* 2[45][0-9]\\.[0-9]+ m at 30 s"
+  COMMAND simulate ins --compare --runs 100 --duration 30 --deg-as-rad -o imu_drift.csv)
+apmap_add_cli_test(imu_simulate_ins_zupt_json EXIT 0 STDOUT "both_noisy_zupt_orientation"
+  COMMAND simulate ins --runs 10 --duration 10 --zupt --orientation-fix --json -o imu_zupt.csv)
+apmap_add_cli_test(imu_simulate_ins_bad_runs EXIT 2
+  COMMAND simulate ins --runs 0)
+# --- end IMU block --------------------------------------------------------------------------

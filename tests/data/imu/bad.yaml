@@ -1,0 +1,1 @@
+gyroscope_noise_density: lots
