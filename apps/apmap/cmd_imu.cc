@@ -213,7 +213,7 @@ void RunAllan(const AllanArgs& a) {
     throw CommandError("--stat: unknown statistic " + a.stat, 2);
   }
   options.alpha = a.alpha;
-  const RateInput in = ReadRateInput(a.input, a.sensor, a.rate_hz, a.axis);
+  RateInput in = ReadRateInput(a.input, a.sensor, a.rate_hz, a.axis);
   const auto samples = static_cast<std::int64_t>(in.axes.at(0).size());
   const std::vector<std::int64_t> ms =
       ParseTaus(a.taus, options.statistic, samples, in.tau0_s, a.max_taus);
@@ -224,7 +224,7 @@ void RunAllan(const AllanArgs& a) {
     formats::LabelledAllanCurve c;
     c.axis = in.axis_names[k];
     try {
-      c.curve = imu::ComputeDeviationOfRate(in.axes[k], in.tau0_s, ms, options);
+      c.curve = imu::ComputeDeviationOfRateInPlace(std::move(in.axes[k]), in.tau0_s, ms, options);
     } catch (const std::invalid_argument& e) {
       throw CommandError(a.input + ": " + e.what());
     }

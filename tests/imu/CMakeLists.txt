@@ -4,4 +4,5 @@ apmap_add_test(apmap_imu_tests
     allan_test.cc
     noise_readout_test.cc
     simulator_test.cc
-  DEPS apmap::imu)
+    imu_formats_test.cc
+  DEPS apmap::imu apmap::formats)

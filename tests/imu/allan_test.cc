@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -146,6 +147,25 @@ TEST(AllanTest, TauListsMatchAllantools) {
             (std::vector<std::int64_t>{100, 300, 1000, 10000}));
   const double bad[] = {0.001};
   EXPECT_THROW(AveragingFactorsForTaus(bad, 0.01), std::invalid_argument);
+}
+
+TEST(AllanTest, InPlaceMatchesConstVersion) {
+  auto y = Nbs14ThousandPoint();
+  const std::int64_t ms[] = {1, 3, 10, 100};
+  for (AllanStatistic s : {AllanStatistic::kOadev, AllanStatistic::kAdev, AllanStatistic::kMdev}) {
+    AllanOptions options;
+    options.statistic = s;
+    const AllanCurve a = ComputeDeviationOfRate(y, 0.5, ms, options);
+    const AllanCurve b = ComputeDeviationOfRateInPlace(std::vector<double>(y), 0.5, ms, options);
+    for (std::size_t k = 0; k < 4; ++k) {
+      EXPECT_EQ(a.points[k].deviation, b.points[k].deviation);
+      EXPECT_EQ(a.points[k].terms, b.points[k].terms);
+    }
+  }
+  std::vector<double> bad = {1.0, std::numeric_limits<double>::infinity(), 2.0, 3.0};
+  const std::int64_t one[] = {1};
+  EXPECT_THROW(ComputeDeviationOfRateInPlace(std::move(bad), 1.0, one, AllanOptions{}),
+               std::invalid_argument);
 }
 
 TEST(AllanTest, RejectsBadInput) {

@@ -3,7 +3,7 @@
 // lines starting with '#' are skipped; leading/trailing spaces, tabs and a trailing '\r' are
 // allowed. Anything else — text, two numbers on a line, NaN or infinity — is a ParseError
 // "file:line: ..." (nothing is dropped silently). The whole input is scanned in one pass with
-// std::from_chars (10⁷ lines in ~0.3 s, docs/performance.md).
+// std::from_chars (see docs/performance.md for its speed).
 #pragma once
 
 #include <filesystem>
@@ -16,10 +16,7 @@ namespace apmap::formats {
 // Parses text (the whole file content); name is used in messages.
 std::vector<double> ParseRateText(std::string_view text, const std::string& name);
 
-// Reads and parses path (ParseError at line 0 when it cannot be read).
+// Reads and parses path in 1 MiB chunks (ParseError at line 0 when it cannot be read).
 std::vector<double> ReadRateText(const std::filesystem::path& path);
-
-// Reads a whole file into memory (ParseError at line 0 when it cannot be read).
-std::string ReadWholeFile(const std::filesystem::path& path);
 
 }  // namespace apmap::formats

@@ -94,18 +94,41 @@ std::vector<double> OverlappingSums(std::span<const double> x, std::span<const s
   return sums;
 }
 
-// Non-overlapping Σ d_k² with stride m.
-double StridedSum(std::span<const double> x, std::int64_t m, int order) {
-  const auto n_phase = static_cast<std::int64_t>(x.size());
-  double sum = 0.0;
-  for (std::int64_t i = 0; i + order * m < n_phase; i += m) {
-    const double* p = x.data() + i;
-    const double d =
-        order == 2 ? p[2 * m] - 2.0 * p[m] + p[0] : p[3 * m] - 3.0 * p[2 * m] + 3.0 * p[m] - p[0];
-    sum += d * d;
+// Non-overlapping statistics visit x_0, x_m, x_2m, …: for large m every load is a cache (and
+// TLB) miss. Decimator keeps the phase decimated by the last factor used, so that an octave
+// list reads a contiguous array half the size of the previous one at each step.
+class Decimator {
+ public:
+  explicit Decimator(std::span<const double> x) : x_(x), current_(x) {}
+  // Σ d_k² at averaging factor m (any order of calls): decimate to factor m, then sum the
+  // lag-1 differences of the contiguous decimated array with the vectorised kernels.
+  double Sum(std::int64_t m, int order) {
+    if (m % factor_ != 0) {
+      current_ = x_;
+      factor_ = 1;
+    }
+    const auto stride = static_cast<std::size_t>(m / factor_);
+    if (stride > 1) {
+      std::vector<double> next;
+      next.reserve(current_.size() / stride + 1);
+      for (std::size_t i = 0; i < current_.size(); i += stride) next.push_back(current_[i]);
+      storage_.swap(next);
+      current_ = storage_;
+      factor_ = m;
+    }
+    const auto size = static_cast<std::int64_t>(current_.size());
+    const double* c = current_.data();
+    if (size <= order) return 0.0;
+    return order == 2 ? SecondDifferenceSumOfSquares(c, c + 1, c + 2, size - 2)
+                      : ThirdDifferenceSumOfSquares(c, c + 1, c + 2, c + 3, size - 3);
   }
-  return sum;
-}
+
+ private:
+  std::span<const double> x_;
+  std::span<const double> current_;
+  std::vector<double> storage_;
+  std::int64_t factor_ = 1;
+};
 
 // MDEV: Σ_j (Σ_{i=j}^{j+m-1} d2_i)², the inner sum kept as a running window sum in long double
 // (so the rounding error does not build up over 10⁷ updates).
@@ -351,9 +374,10 @@ std::vector<double> PhaseFromRate(std::span<const double> rate, double tau0_s) {
   std::vector<double> phase(rate.size() + 1, 0.0);
   if (rate.empty()) return phase;
   const ConstMap y(rate.data(), static_cast<Eigen::Index>(rate.size()));
-  // Mean by Eigen's vectorised sum, refined once (the residual sum is ~0 up to rounding).
+  // Any error in the mean only adds a linear ramp to x, which every statistic here cancels
+  // exactly; removing it just keeps |x| small. A non-finite sum is left to the caller's check.
   double mean = y.sum() / static_cast<double>(rate.size());
-  mean += (y - mean).sum() / static_cast<double>(rate.size());
+  if (!std::isfinite(mean)) mean = 0.0;
   // Plain double prefix sum: a rounding error made at step k is shared by every later x, so it
   // cancels in every difference x_{i+m} − x_i; only the local rounding of x (~1e-16·|x|) remains.
   double x = 0.0;
@@ -412,6 +436,7 @@ AllanCurve ComputeDeviationUnchecked(std::span<const double> phase, double tau0_
     overlapping =
         OverlappingSums(phase, m_list, options.statistic == AllanStatistic::kOadev ? 2 : 3);
   }
+  Decimator decimator(phase);
   for (std::size_t k = 0; k < m_list.size(); ++k) {
     const std::int64_t m = m_list[k];
     AllanPoint point;
@@ -423,7 +448,7 @@ AllanCurve ComputeDeviationUnchecked(std::span<const double> phase, double tau0_
     double variance = 0.0;
     switch (options.statistic) {
       case AllanStatistic::kAdev:
-        variance = StridedSum(phase, m, 2) / (2.0 * tau2 * n);
+        variance = decimator.Sum(m, 2) / (2.0 * tau2 * n);
         break;
       case AllanStatistic::kOadev:
         variance = overlapping[k] / (2.0 * tau2 * n);
@@ -433,7 +458,7 @@ AllanCurve ComputeDeviationUnchecked(std::span<const double> phase, double tau0_
         variance = ModifiedSum(phase, m) / (2.0 * ToDouble(m) * ToDouble(m) * tau2 * n);
         break;
       case AllanStatistic::kHdev:
-        variance = StridedSum(phase, m, 3) / (6.0 * tau2 * n);
+        variance = decimator.Sum(m, 3) / (6.0 * tau2 * n);
         break;
       case AllanStatistic::kOhdev:
         variance = overlapping[k] / (6.0 * tau2 * n);
@@ -460,9 +485,38 @@ AllanCurve ComputeDeviationOfRate(std::span<const double> rate, double tau0_s,
   if (!(tau0_s > 0.0) || !std::isfinite(tau0_s)) {
     throw std::invalid_argument("sampling period must be positive");
   }
-  if (!AllFinite(rate)) throw std::invalid_argument("rate data contains NaN or infinity");
   const std::vector<double> phase = PhaseFromRate(rate, tau0_s);
+  // A NaN or infinity in the rate data propagates to the end of the running sum.
+  if (!std::isfinite(phase.back())) {
+    throw std::invalid_argument("rate data contains NaN or infinity (or overflows)");
+  }
   return ComputeDeviationUnchecked(phase, tau0_s, m_list, options);
+}
+
+AllanCurve ComputeDeviationOfRateInPlace(std::vector<double>&& rate, double tau0_s,
+                                         std::span<const std::int64_t> m_list,
+                                         const AllanOptions& options) {
+  if (!(tau0_s > 0.0) || !std::isfinite(tau0_s)) {
+    throw std::invalid_argument("sampling period must be positive");
+  }
+  std::vector<double> buffer = std::move(rate);
+  if (buffer.empty()) throw std::invalid_argument("need at least 3 phase points (2 samples)");
+  const ConstMap y(buffer.data(), static_cast<Eigen::Index>(buffer.size()));
+  double mean = y.sum() / static_cast<double>(buffer.size());
+  if (!std::isfinite(mean)) mean = 0.0;
+  // x_k overwrites y_k once y_k has been added to the running sum (same order of operations
+  // as PhaseFromRate, so the results are bit-identical).
+  double x = 0.0;
+  for (double& v : buffer) {
+    const double next = x + (v - mean) * tau0_s;
+    v = x;
+    x = next;
+  }
+  buffer.push_back(x);
+  if (!std::isfinite(x)) {
+    throw std::invalid_argument("rate data contains NaN or infinity (or overflows)");
+  }
+  return ComputeDeviationUnchecked(buffer, tau0_s, m_list, options);
 }
 
 }  // namespace apmap::imu

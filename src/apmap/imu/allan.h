@@ -109,6 +109,12 @@ struct AllanOptions {
 AllanCurve ComputeDeviation(std::span<const double> phase, double tau0_s,
                             std::span<const std::int64_t> m_list, const AllanOptions& options);
 
+// Rate data y (consumed): turned into its phase in place (no second 8·M-byte buffer), then
+// ComputeDeviation. Same results as ComputeDeviationOfRate.
+AllanCurve ComputeDeviationOfRateInPlace(std::vector<double>&& rate, double tau0_s,
+                                         std::span<const std::int64_t> m_list,
+                                         const AllanOptions& options);
+
 // Convenience: rate data → PhaseFromRate → ComputeDeviation.
 AllanCurve ComputeDeviationOfRate(std::span<const double> rate, double tau0_s,
                                   std::span<const std::int64_t> m_list,
