@@ -1,0 +1,214 @@
+#include "apmap/locate/ring_kernel.h"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+
+// Function multi-versioning: an AVX2+FMA clone next to the portable one, chosen at load time
+// (x86-64 Linux with GCC ≥ 11 or Clang ≥ 14); elsewhere just the portable code.
+#if defined(__x86_64__) && defined(__linux__) && !defined(__SANITIZE_ADDRESS__) && \
+    (defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 11))
+#define APMAP_KERNEL_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define APMAP_KERNEL_CLONES
+#endif
+
+namespace apmap::locate {
+namespace {
+
+constexpr std::size_t kChunk = 256;  // rings per float partial sum
+constexpr int kLanes = 8;
+
+// e^x for x in [−87, 0] (the caller clamps). Cephes expf: x = n·ln2 + r, |r| ≤ ln2/2,
+// e^r by a degree-6 polynomial, 2^n by building the float exponent.
+inline float ExpNeg(float x) {
+  x = x < -87.0f ? -87.0f : x;
+  const float t = x * 1.44269504088896341f;
+  const float n = (t + 12582912.0f) - 12582912.0f;  // round to nearest (|t| < 2^22)
+  float r = x - n * 0.693359375f;
+  r = r - n * -2.12194440e-4f;
+  float p = 1.9875691500e-4f;
+  p = p * r + 1.3981999507e-3f;
+  p = p * r + 8.3334519073e-3f;
+  p = p * r + 4.1665795894e-2f;
+  p = p * r + 1.6666665459e-1f;
+  p = p * r + 5.0000001201e-1f;
+  const float e = p * r * r + r + 1.0f;
+  const std::int32_t bits = (static_cast<std::int32_t>(n) + 127) * (1 << 23);
+  return e * std::bit_cast<float>(bits);
+}
+
+// Terms of rings [k0, k0 + len) at point (px, py) into out (len a multiple of kLanes).
+APMAP_KERNEL_CLONES
+void TermsSum(const float* __restrict rx, const float* __restrict ry, const float* __restrict rd,
+              const float* __restrict rc, const float* __restrict rw, std::size_t len, float px,
+              float py, float q_cut, float* __restrict out) {
+  for (std::size_t k = 0; k < len; ++k) {
+    const float dx = px - rx[k];
+    const float dy = py - ry[k];
+    const float dd = std::sqrt(dx * dx + dy * dy) - rd[k];
+    const float q = dd * dd * rc[k];
+    const float v = rw[k] * ExpNeg(-q);
+    out[k] = q <= q_cut ? v : 0.0f;
+  }
+}
+
+APMAP_KERNEL_CLONES
+void TermsLog(const float* __restrict rx, const float* __restrict ry, const float* __restrict rd,
+              const float* __restrict rc, const float* __restrict rw, std::size_t len, float px,
+              float py, float* __restrict out) {
+  for (std::size_t k = 0; k < len; ++k) {
+    const float dx = px - rx[k];
+    const float dy = py - ry[k];
+    const float dd = std::sqrt(dx * dx + dy * dy) - rd[k];
+    out[k] = rw[k] - dd * dd * rc[k];
+  }
+}
+
+// Bounds terms over a disc of radius h around (px, py).
+APMAP_KERNEL_CLONES
+void BoundTerms(const float* __restrict rx, const float* __restrict ry, const float* __restrict rd,
+                const float* __restrict rc, const float* __restrict rw, std::size_t len, float px,
+                float py, float h, float q_cut, bool sum, float* __restrict lo,
+                float* __restrict up) {
+  for (std::size_t k = 0; k < len; ++k) {
+    const float dx = px - rx[k];
+    const float dy = py - ry[k];
+    const float r = std::sqrt(dx * dx + dy * dy);
+    const float rmin = std::max(r - h, 0.0f);
+    const float a = rmin - rd[k];
+    const float b = r + h - rd[k];
+    const float dmin = a > 0.0f ? a : (b < 0.0f ? -b : 0.0f);
+    const float dmax = std::max(std::fabs(a), std::fabs(b));
+    const float qmin = dmin * dmin * rc[k];
+    const float qmax = dmax * dmax * rc[k];
+    if (sum) {
+      const float vu = rw[k] * ExpNeg(-qmin);
+      const float vl = rw[k] * ExpNeg(-qmax);
+      up[k] = qmin <= q_cut ? vu : 0.0f;
+      lo[k] = qmax <= q_cut ? vl : 0.0f;
+    } else {
+      up[k] = rw[k] - qmin;
+      lo[k] = rw[k] - qmax;
+    }
+  }
+}
+
+double LaneSum(const float* v, std::size_t len) {
+  std::array<float, kLanes> acc{};
+  for (std::size_t k = 0; k < len; k += kLanes) {
+    for (int l = 0; l < kLanes; ++l)
+      acc[static_cast<std::size_t>(l)] += v[k + static_cast<std::size_t>(l)];
+  }
+  double s = 0.0;
+  for (float a : acc) s += static_cast<double>(a);
+  return s;
+}
+
+double LaneAbsSum(const float* v, std::size_t len) {
+  std::array<float, kLanes> acc{};
+  for (std::size_t k = 0; k < len; k += kLanes) {
+    for (int l = 0; l < kLanes; ++l) {
+      acc[static_cast<std::size_t>(l)] += std::fabs(v[k + static_cast<std::size_t>(l)]);
+    }
+  }
+  double s = 0.0;
+  for (float a : acc) s += static_cast<double>(a);
+  return s;
+}
+
+thread_local unsigned long long g_ring_evaluations = 0;
+
+}  // namespace
+
+unsigned long long& RingEvaluationCounter() { return g_ring_evaluations; }
+
+double EvaluateReference(const RingSet& rings, double x_rel_m, double y_rel_m) {
+  double total = 0.0;
+  for (std::size_t k = 0; k < rings.count; ++k) {
+    const double dx = x_rel_m - static_cast<double>(rings.x[k]);
+    const double dy = y_rel_m - static_cast<double>(rings.y[k]);
+    const double dd = std::sqrt(dx * dx + dy * dy) - static_cast<double>(rings.d[k]);
+    const double q = dd * dd * static_cast<double>(rings.c[k]);
+    const double w = static_cast<double>(rings.w[k]);
+    total += rings.fusion == Fusion::kSum ? w * std::exp(-q) : w - q;
+  }
+  return total;
+}
+
+void EvaluateGridReference(const RingSet& rings, const GridSpec& spec,
+                           std::vector<double>& values) {
+  values.assign(spec.size(), 0.0);
+  for (int j = 0; j < spec.ny; ++j) {
+    for (int i = 0; i < spec.nx; ++i) {
+      values[static_cast<std::size_t>(j) * static_cast<std::size_t>(spec.nx) +
+             static_cast<std::size_t>(i)] =
+          EvaluateReference(rings, spec.X(i) - rings.ref_x_m, spec.Y(j) - rings.ref_y_m);
+    }
+  }
+}
+
+double EvaluateFast(const RingSet& rings, double x_rel_m, double y_rel_m) {
+  alignas(64) std::array<float, kChunk> terms;
+  const float px = static_cast<float>(x_rel_m);
+  const float py = static_cast<float>(y_rel_m);
+  double total = 0.0;
+  const std::size_t n = rings.padded();
+  for (std::size_t k0 = 0; k0 < n; k0 += kChunk) {
+    const std::size_t len = std::min(kChunk, n - k0);
+    if (rings.fusion == Fusion::kSum) {
+      TermsSum(&rings.x[k0], &rings.y[k0], &rings.d[k0], &rings.c[k0], &rings.w[k0], len, px, py,
+               rings.q_cut, terms.data());
+    } else {
+      TermsLog(&rings.x[k0], &rings.y[k0], &rings.d[k0], &rings.c[k0], &rings.w[k0], len, px, py,
+               terms.data());
+    }
+    total += LaneSum(terms.data(), len);
+  }
+  g_ring_evaluations += n;
+  return total;
+}
+
+void AccumulateRegionFast(const RingSet& rings, const GridSpec& spec, int i0, int i1, int j0,
+                          int j1, std::vector<double>& values) {
+  const double ox = spec.x0_m - rings.ref_x_m;
+  const double oy = spec.y0_m - rings.ref_y_m;
+  for (int j = std::max(j0, 0); j < std::min(j1, spec.ny); ++j) {
+    for (int i = std::max(i0, 0); i < std::min(i1, spec.nx); ++i) {
+      values[static_cast<std::size_t>(j) * static_cast<std::size_t>(spec.nx) +
+             static_cast<std::size_t>(i)] +=
+          EvaluateFast(rings, ox + spec.res_m * i, oy + spec.res_m * j);
+    }
+  }
+}
+
+ValueBounds BlockBoundsFast(const RingSet& rings, double cx_rel_m, double cy_rel_m,
+                            double half_diagonal_m) {
+  alignas(64) std::array<float, kChunk> lo;
+  alignas(64) std::array<float, kChunk> up;
+  const float px = static_cast<float>(cx_rel_m);
+  const float py = static_cast<float>(cy_rel_m);
+  // 1 mm more than the geometry needs: keeps every cell's rounded |Δd| strictly inside the
+  // interval, so truncation decisions of cells and bounds cannot disagree by rounding.
+  const float h = static_cast<float>(half_diagonal_m) + 1e-3f;
+  const bool sum = rings.fusion == Fusion::kSum;
+  double lower = 0.0, upper = 0.0, magnitude = 0.0;
+  const std::size_t n = rings.padded();
+  for (std::size_t k0 = 0; k0 < n; k0 += kChunk) {
+    const std::size_t len = std::min(kChunk, n - k0);
+    BoundTerms(&rings.x[k0], &rings.y[k0], &rings.d[k0], &rings.c[k0], &rings.w[k0], len, px, py, h,
+               rings.q_cut, sum, lo.data(), up.data());
+    lower += LaneSum(lo.data(), len);
+    upper += LaneSum(up.data(), len);
+    magnitude += LaneAbsSum(lo.data(), len) + LaneAbsSum(up.data(), len);
+  }
+  g_ring_evaluations += n;
+  // Rounding slack: float terms (exp polynomial ≤ 3e-7 relative, float lane sums of ≤ 32
+  // terms) differ from exact by far less than 1e-5 of Σ|terms|; 3e-5 leaves a wide margin.
+  const double slack = 3e-5 * magnitude;
+  return {lower - slack, upper + slack};
+}
+
+}  // namespace apmap::locate
