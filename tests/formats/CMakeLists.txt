@@ -3,6 +3,11 @@ apmap_add_test(apmap_formats_text_tests
     text_fields_test.cc
   DEPS apmap::formats)
 
+apmap_add_test(apmap_formats_plot_tests
+  SOURCES
+    plot_test.cc
+  DEPS apmap::formats)
+
 # --- phone logs, native sensor CSV, measurement file, trajectory outputs (issue 2) ----------
 apmap_add_test(apmap_formats_log_tests
   SOURCES
