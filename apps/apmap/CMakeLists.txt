@@ -5,5 +5,5 @@ add_executable(apmap
   cmd_imu.cc
   cmd_locate.cc)
 target_include_directories(apmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(apmap PRIVATE apmap::formats CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(apmap PRIVATE apmap::formats apmap::locate CLI11::CLI11 nlohmann_json::nlohmann_json
   fmt::fmt apmap_warnings apmap_sanitize)

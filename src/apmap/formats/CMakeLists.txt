@@ -15,5 +15,9 @@ apmap_add_library(formats
     # --- IMU characterisation outputs (issue 3) --------------------------------------------
 
     # --- radio / AP localisation inputs and outputs (issue 4) -----------------------------
+    ap_files.cc
+    ap_geojson.cc
+    ap_heatmap.cc
+    ble_datasets.cc
 
   DEPS apmap::core nlohmann_json::nlohmann_json fmt::fmt GeographicLib::GeographicLib)

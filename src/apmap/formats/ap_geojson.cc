@@ -1,0 +1,60 @@
+#include "apmap/formats/ap_geojson.h"
+
+#include <GeographicLib/LocalCartesian.hpp>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "apmap/formats/file_io.h"
+
+namespace apmap::formats {
+namespace {
+nlohmann::json NumberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+}  // namespace
+
+void WriteApGeoJson(std::ostream& out, const std::vector<ApRecord>& records,
+                    const std::optional<GeodeticOrigin>& origin) {
+  nlohmann::json doc = {{"type", "FeatureCollection"}, {"features", nlohmann::json::array()}};
+  std::optional<GeographicLib::LocalCartesian> frame;
+  if (origin) {
+    frame.emplace(origin->latitude_deg, origin->longitude_deg, origin->height_m);
+  } else {
+    doc["apmap_frame"] = "local";
+  }
+  for (const ApRecord& r : records) {
+    if (!r.has_position()) continue;
+    nlohmann::json coords;
+    if (frame) {
+      double lat = 0.0, lon = 0.0, h = 0.0;
+      frame->Reverse(r.x_m, r.y_m, 0.0, lat, lon, h);
+      coords = {lon, lat};
+    } else {
+      coords = {r.x_m, r.y_m};
+    }
+    nlohmann::json props = {{"bssid", r.bssid},
+                            {"ssid", r.ssid},
+                            {"floor", r.has_floor ? nlohmann::json(r.floor) : nlohmann::json()},
+                            {"x_m", r.x_m},
+                            {"y_m", r.y_m},
+                            {"method", r.method},
+                            {"a_m2", NumberOrNull(r.a_m2)},
+                            {"area95_m2", NumberOrNull(r.area95_m2)},
+                            {"r95_m", NumberOrNull(r.r95_m)},
+                            {"n_meas", r.n_meas},
+                            {"flags", r.flags}};
+    doc["features"].push_back({{"type", "Feature"},
+                               {"geometry", {{"type", "Point"}, {"coordinates", coords}}},
+                               {"properties", props}});
+  }
+  out << doc.dump(1) << '\n';
+}
+
+void WriteApGeoJson(const std::filesystem::path& path, const std::vector<ApRecord>& records,
+                    const std::optional<GeodeticOrigin>& origin) {
+  std::ofstream out = OpenForWriting(path);
+  WriteApGeoJson(out, records, origin);
+  FinishWriting(out, path);
+}
+
+}  // namespace apmap::formats

@@ -1,0 +1,87 @@
+// Locating every AP of a set of measurements (many phones, many walks: one input) with one of
+// the methods, in parallel across APs (std::thread).
+//
+// Per BSSID: unusable measurements are removed and counted (hygiene.h); `_nomap` SSIDs are
+// skipped; on multi-floor input the AP is estimated on the floor where it was heard strongest
+// (ties: the floor with more measurements), using only that floor's measurements, and flagged
+// multi_floor. An AP with too few measurements for its method gets the strongest-sample
+// position and the fallback flag, as does an ill-conditioned joint fit.
+//
+// Methods:
+//   thesis     the thesis grid (§9.3.2, §10.1.3): ring sum, C = −30 dBm, n = 3.75, σ = 5 + d/3 + e
+//   loglik     the same rings fused as a product (sum of log-likelihoods)
+//   joint      per-AP (x, y, C, n): profile grid + robust Ceres refinement (joint_estimator.h)
+//   centroid, strongest, bbox   the baselines (baselines.h)
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "apmap/core/measurement.h"
+#include "apmap/locate/grid_estimator.h"
+#include "apmap/locate/hygiene.h"
+#include "apmap/locate/joint_estimator.h"
+
+namespace apmap::locate {
+
+enum class Method { kThesis, kLogLikelihood, kJoint, kCentroid, kStrongest, kBbox };
+
+// The default for `apmap locate` (see docs/locate.md for why).
+inline constexpr Method kDefaultMethod = Method::kJoint;
+
+std::string_view MethodName(Method method);
+std::optional<Method> MethodFromName(std::string_view name);
+
+struct LocateSettings {
+  Method method = kDefaultMethod;
+  GridEstimatorSettings grid;  // thesis and loglik (fusion is set from the method)
+  JointSettings joint;
+  HygieneSettings hygiene;
+  int min_measurements = 3;  // grid / joint methods need at least this many, else fallback
+  int threads = 0;           // 0: std::thread::hardware_concurrency()
+  bool keep_grids = false;   // keep each AP's grid (for heatmaps)
+
+  void Validate() const;  // throws std::invalid_argument
+};
+
+inline constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
+
+struct ApResult {
+  std::string bssid, ssid;
+  int floor = 0;
+  bool has_floor = false;
+  bool has_position = false;
+  double x_m = kNoValue, y_m = kNoValue;
+  std::string method;  // the method that produced the position
+  double a_m2 = kNoValue, area95_m2 = kNoValue, r95_m = kNoValue;
+  double c_dbm = kNoValue, n = kNoValue;  // fitted (joint) path-loss parameters
+  std::size_t n_meas = 0;                 // measurements used
+  std::uint32_t flags = 0;
+  std::string note;               // e.g. why the joint fit fell back
+  Grid grid;                      // when keep_grids (thesis/loglik: G or L; joint: profile L)
+  std::vector<Measurement> used;  // when keep_grids: the measurements used
+};
+
+struct LocateSummary {
+  std::vector<ApResult> aps;  // sorted by BSSID
+  std::size_t measurements_in = 0;
+  std::size_t measurements_unusable = 0;  // non-finite or RSSI ≥ 0 dBm
+  std::size_t aps_nomap = 0;              // skipped `_nomap` APs
+};
+
+// progress(done, total) is called from worker threads (serialised) as APs finish.
+LocateSummary LocateAccessPoints(
+    std::span<const Measurement> measurements, const LocateSettings& settings,
+    const std::function<void(std::size_t, std::size_t)>& progress = {});
+
+// One AP's measurements (already filtered to one BSSID and floor) with the given method.
+ApResult LocateOne(std::span<const Measurement> measurements, const LocateSettings& settings);
+
+}  // namespace apmap::locate

@@ -1,0 +1,25 @@
+// Baseline AP estimators, for comparison with the grid methods under the same interface:
+//   strongest  the position of the strongest sample (ties: the mean of the tied positions);
+//   centroid   RSSI-weighted centroid with Mozilla ichnaea's signal weight
+//              w(s) = ((1/(s − 20)²)·10⁴)², s the RSSI in dBm (clamped to ≤ −1 dBm so that
+//              invalid non-negative values cannot blow the weight up);
+//   bbox       the centre of the bounding box of the positions (beaconDB's cheap estimate).
+#pragma once
+
+#include <span>
+
+#include "apmap/core/measurement.h"
+
+namespace apmap::locate {
+
+struct PointEstimate {
+  bool ok = false;  // false for no measurements
+  double x_m = 0.0, y_m = 0.0;
+};
+
+PointEstimate StrongestSample(std::span<const Measurement> measurements);
+double IchnaeaSignalWeight(double rssi_dbm);
+PointEstimate WeightedCentroid(std::span<const Measurement> measurements);
+PointEstimate BoundingBoxCentre(std::span<const Measurement> measurements);
+
+}  // namespace apmap::locate

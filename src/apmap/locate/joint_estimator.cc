@@ -1,0 +1,247 @@
+#include "apmap/locate/joint_estimator.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include "apmap/locate/grid_estimator.h"
+
+namespace apmap::locate {
+namespace {
+
+struct Bin {
+  double x = 0.0, y = 0.0, rssi = 0.0;
+  int count = 0;
+};
+
+std::vector<Bin> BinMeasurements(std::span<const Measurement> measurements, double bin_m) {
+  std::map<std::pair<long long, long long>, Bin> bins;
+  for (const Measurement& m : measurements) {
+    const auto key = std::make_pair(static_cast<long long>(std::floor(m.x_m / bin_m)),
+                                    static_cast<long long>(std::floor(m.y_m / bin_m)));
+    Bin& b = bins[key];
+    b.x += m.x_m;
+    b.y += m.y_m;
+    b.rssi += m.rssi_dbm;
+    ++b.count;
+  }
+  std::vector<Bin> out;
+  out.reserve(bins.size());
+  for (auto& [key, b] : bins) {
+    b.x /= b.count;
+    b.y /= b.count;
+    b.rssi /= b.count;
+    out.push_back(b);
+  }
+  return out;
+}
+
+struct FitAtPoint {
+  double c = 0.0, n = 0.0, ssr = 0.0;
+};
+
+// Constrained least squares of R = C − 10 n l given the sums over the bins.
+FitAtPoint FitSums(double sw, double sl, double sll, double sr, double srl, double srr,
+                   const JointSettings& s) {
+  const auto ssr = [&](double c, double beta) {  // beta = −10 n
+    return srr - 2.0 * c * sr - 2.0 * beta * srl + c * c * sw + 2.0 * c * beta * sl +
+           beta * beta * sll;
+  };
+  const double lbar = sl / sw, rbar = sr / sw;
+  const double sxx = sll - sw * lbar * lbar;
+  double n = sxx > 1e-12 ? -(srl - sw * lbar * rbar) / sxx / 10.0 : 0.5 * (s.n_min + s.n_max);
+  n = std::clamp(n, s.n_min, s.n_max);
+  double c = rbar + 10.0 * n * lbar;
+  if (c < s.c_min_dbm || c > s.c_max_dbm) {
+    c = std::clamp(c, s.c_min_dbm, s.c_max_dbm);
+    // n given C: minimise Σ(R − C + 10 n l)² → n = −Σ(R − C)l / (10 Σl²).
+    n = sll > 1e-12 ? -(srl - c * sl) / (10.0 * sll) : n;
+    n = std::clamp(n, s.n_min, s.n_max);
+  }
+  return {c, n, std::max(ssr(c, -10.0 * n), 0.0)};
+}
+
+struct RssiResidual {
+  RssiResidual(double x, double y, double rssi, double h, double scale)
+      : x_(x), y_(y), rssi_(rssi), h2_(h * h), inv_scale_(1.0 / scale) {}
+  template <typename T>
+  bool operator()(const T* p, const T* c, const T* n, T* residual) const {
+    const T dx = p[0] - x_, dy = p[1] - y_;
+    const T r2 = dx * dx + dy * dy + h2_;
+    // log10(sqrt(r2)) = 0.5·log10(r2); r2 ≥ h² > 0 or ≥ 1e-6 (see below).
+    residual[0] = (T(rssi_) - (c[0] - T(5.0) * n[0] * log10(r2))) * inv_scale_;
+    return true;
+  }
+  double x_, y_, rssi_, h2_, inv_scale_;
+};
+
+}  // namespace
+
+void JointSettings::Validate() const {
+  if (!(height_offset_m >= 0.0) || !(bin_m > 0.0) || !(res_m > 0.0) || !(margin_m >= 0.0)) {
+    throw std::invalid_argument("joint: h >= 0, bin > 0, res > 0, margin >= 0 required");
+  }
+  if (!(n_min > 0.0 && n_min < n_max) || !(c_min_dbm < c_max_dbm)) {
+    throw std::invalid_argument("joint: need 0 < n_min < n_max and c_min < c_max");
+  }
+  if (!(robust_scale_db > 0.0) || min_points < 4 || !(max_position_std_m > 0.0)) {
+    throw std::invalid_argument("joint: robust scale > 0, min_points >= 4, max std > 0");
+  }
+}
+
+JointEstimate EstimateJoint(std::span<const Measurement> measurements, const JointSettings& s,
+                            bool keep_grid) {
+  JointEstimate est;
+  if (measurements.empty()) {
+    est.reason = "no measurements";
+    return est;
+  }
+  const std::vector<Bin> bins = BinMeasurements(measurements, s.bin_m);
+  est.points = static_cast<int>(bins.size());
+  const double h2 = std::max(s.height_offset_m * s.height_offset_m, 1e-6);
+
+  // --- 2. profile grid ---------------------------------------------------------------------
+  const Box box = BoundingBox(measurements);
+  const double wx = box.max_x_m - box.min_x_m + 2.0 * s.margin_m;
+  const double wy = box.max_y_m - box.min_y_m + 2.0 * s.margin_m;
+  const double res =
+      std::max(s.res_m, std::sqrt(wx * wy / static_cast<double>(s.max_cells)) * 1.01);
+  const GridSpec spec = MakeGridSpec(box, s.margin_m, res, s.max_cells * 2);
+  if (spec.empty()) {
+    est.reason = "profile grid too large";
+    return est;
+  }
+  double sr = 0.0, srr = 0.0;
+  for (const Bin& b : bins) {
+    sr += b.rssi;
+    srr += b.rssi * b.rssi;
+  }
+  const double sw = static_cast<double>(bins.size());
+  Grid grid;
+  grid.spec = spec;
+  grid.values.resize(spec.size());
+  std::vector<FitAtPoint> fits(spec.size());
+  std::size_t best = 0;
+  for (int j = 0; j < spec.ny; ++j) {
+    for (int i = 0; i < spec.nx; ++i) {
+      const double px = spec.X(i), py = spec.Y(j);
+      double sl = 0.0, sll = 0.0, srl = 0.0;
+      for (const Bin& b : bins) {
+        const double l = 0.5 * std::log10((px - b.x) * (px - b.x) + (py - b.y) * (py - b.y) + h2);
+        sl += l;
+        sll += l * l;
+        srl += b.rssi * l;
+      }
+      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(spec.nx) +
+                            static_cast<std::size_t>(i);
+      fits[k] = FitSums(sw, sl, sll, sr, srl, srr, s);
+      if (fits[k].ssr < fits[best].ssr) best = k;
+    }
+  }
+  const int dof = std::max(est.points - 4, 1);
+  const double s2 = std::max(fits[best].ssr / dof, 0.25);  // ≥ (0.5 dB)²: 1 dB quantisation
+  for (std::size_t k = 0; k < fits.size(); ++k) grid.values[k] = -fits[k].ssr / (2.0 * s2);
+  GridEstimate summary = SummariseGrid(std::move(grid), Fusion::kLogLikelihood, 0.75, 0.95);
+  est.ok = summary.ok;
+  est.grid_x_m = est.x_m = summary.x_m;
+  est.grid_y_m = est.y_m = summary.y_m;
+  est.c_dbm = fits[best].c;
+  est.n = fits[best].n;
+  est.residual_std_db = std::sqrt(fits[best].ssr / dof);
+  est.a_m2 = summary.a_m2;
+  est.area95_m2 = summary.area95_m2;
+  est.r95_m = summary.r95_m;
+  if (keep_grid) est.grid = std::move(summary.grid);
+  if (!est.ok) {
+    est.reason = "profile grid failed";
+    return est;
+  }
+  if (est.points < s.min_points) {
+    est.reason = "too few distinct positions";
+    return est;
+  }
+  if (!s.refine) {
+    est.reason = "not refined";
+    return est;
+  }
+
+  // --- 3. robust refinement ------------------------------------------------------------------
+  double p[2] = {est.x_m, est.y_m};
+  double c = std::clamp(est.c_dbm, s.c_min_dbm + 1e-6, s.c_max_dbm - 1e-6);
+  double n = std::clamp(est.n, s.n_min + 1e-6, s.n_max - 1e-6);
+  ceres::Problem problem;
+  for (const Bin& b : bins) {
+    auto* cost = new ceres::AutoDiffCostFunction<RssiResidual, 1, 2, 1, 1>(
+        new RssiResidual(b.x, b.y, b.rssi, std::sqrt(h2), s.robust_scale_db));
+    ceres::LossFunction* loss = s.loss == RobustLoss::kCauchy
+                                    ? static_cast<ceres::LossFunction*>(new ceres::CauchyLoss(1.0))
+                                    : new ceres::HuberLoss(1.0);
+    problem.AddResidualBlock(cost, loss, p, &c, &n);
+  }
+  problem.SetParameterLowerBound(&n, 0, s.n_min);
+  problem.SetParameterUpperBound(&n, 0, s.n_max);
+  problem.SetParameterLowerBound(&c, 0, s.c_min_dbm);
+  problem.SetParameterUpperBound(&c, 0, s.c_max_dbm);
+  problem.SetParameterLowerBound(p, 0, spec.X(0));
+  problem.SetParameterUpperBound(p, 0, spec.X(spec.nx - 1));
+  problem.SetParameterLowerBound(p, 1, spec.Y(0));
+  problem.SetParameterUpperBound(p, 1, spec.Y(spec.ny - 1));
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = 50;
+  options.num_threads = 1;
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary solver_summary;
+  ceres::Solve(options, &problem, &solver_summary);
+  if (!solver_summary.IsSolutionUsable()) {
+    est.reason = "refinement failed";
+    return est;
+  }
+  // Conditioning from the Jacobian of the (unweighted-by-loss) residuals at the solution.
+  ceres::Problem::EvaluateOptions eval;
+  eval.apply_loss_function = false;
+  ceres::CRSMatrix jac;
+  std::vector<double> residuals;
+  double cost = 0.0;
+  problem.Evaluate(eval, &cost, &residuals, nullptr, &jac);
+  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(jac.num_rows, jac.num_cols);
+  for (int r = 0; r < jac.num_rows; ++r) {
+    for (int k = jac.rows[static_cast<std::size_t>(r)];
+         k < jac.rows[static_cast<std::size_t>(r) + 1]; ++k) {
+      j(r, jac.cols[static_cast<std::size_t>(k)]) = jac.values[static_cast<std::size_t>(k)];
+    }
+  }
+  est.x_m = p[0];
+  est.y_m = p[1];
+  est.c_dbm = c;
+  est.n = n;
+  const Eigen::MatrixXd jtj = j.transpose() * j;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(jtj);
+  if (jac.num_cols != 4 || lu.rank() < 4 || lu.rcond() < 1e-12) {
+    est.reason = "singular normal equations";
+    return est;
+  }
+  // Residuals are in units of robust_scale_db: covariance = (JᵀJ)⁻¹ · (s/scale)².
+  const double scaled_s2 = s2 / (s.robust_scale_db * s.robust_scale_db);
+  const Eigen::Matrix2d cov = lu.inverse().topLeftCorner(2, 2) * scaled_s2;
+  est.position_std_m = std::sqrt(std::max(cov.eigenvalues().real().maxCoeff(), 0.0));
+  const bool n_at_bound = n <= s.n_min + 1e-3 || n >= s.n_max - 1e-3;
+  const bool c_at_bound = c <= s.c_min_dbm + 1e-3 || c >= s.c_max_dbm - 1e-3;
+  if (n_at_bound || c_at_bound) {
+    est.reason = n_at_bound ? "n at its bound" : "C at its bound";
+  } else if (!(est.position_std_m <= s.max_position_std_m)) {
+    est.reason = "position poorly determined";
+  } else {
+    est.ill_conditioned = false;
+    est.reason.clear();
+  }
+  return est;
+}
+
+}  // namespace apmap::locate

@@ -1,0 +1,70 @@
+// Joint estimation of an AP's position and its own path-loss parameters (x, y, C, n), the
+// thesis' main weakness being one global n for every AP (§11.1.2).
+//
+// Model, per (binned) measurement position m_k with mean RSSI R_k:
+//   R_k = C − 10·n·log10 r_k,   r_k = sqrt(|p − m_k|² + h²)
+// h is a vertical AP–phone offset (APs sit on ceilings or shelves, phones in hands); it also
+// removes the singularity at r = 0.
+//
+// 1. Bin: measurements whose positions fall in one bin_m square are merged into their mean
+//    position and mean RSSI, each bin weighing one. Repeated scans at one spot share the same
+//    shadowing, so counting them as independent would overweight oft-visited places.
+// 2. Profile grid (global search, no starting point needed): for every cell p the best (C, n)
+//    is linear least squares in closed form, constrained to n ∈ [n_min, n_max] and
+//    C ∈ [c_min, c_max] (the constrained problem is convex: clamp n, re-solve C, clamp C,
+//    re-solve n). SSR(p) gives the profile log-likelihood L(p) = −SSR(p)/(2 s²) with s² the
+//    residual variance at the best cell; A and the 95 % region come from exp(L).
+// 3. Robust refinement: Ceres, Cauchy (or Huber) loss of scale robust_scale_db on the RSSI
+//    residuals, n and C boxed as above, started from the best cell.
+// 4. Conditioning: the refinement is reported ill-conditioned (the caller falls back) when
+//    there are fewer than min_points bins, JᵀJ is singular, the position standard deviation
+//    from (JᵀJ)⁻¹·s² exceeds max_position_std_m, or n or C ends on its bound — the known
+//    failure of unconstrained fits when the AP lies outside the sampled area.
+#pragma once
+
+#include <span>
+#include <string>
+
+#include "apmap/core/measurement.h"
+#include "apmap/locate/grid.h"
+
+namespace apmap::locate {
+
+enum class RobustLoss { kCauchy, kHuber };
+
+struct JointSettings {
+  double height_offset_m = 1.0;  // h, m, ≥ 0: typical AP-above-phone height difference
+  double bin_m = 0.5;            // position bins, m, > 0
+  double res_m = 0.5;            // profile grid cell, m, > 0 (coarsened to ≤ max_cells)
+  double margin_m = 30.0;        // profile grid = bbox + margin, m, ≥ 0
+  std::size_t max_cells = 250'000;
+  double n_min = 1.5, n_max = 6.0;             // bounds on n (issue 4)
+  double c_min_dbm = -120.0, c_max_dbm = 0.0;  // C above 0 dBm at 1 m is not physical
+  double robust_scale_db = 4.0;  // loss scale: typical indoor shadowing (Table 3.7: 2 dB
+                                 // static scatter; 4–8 dB across positions)
+  RobustLoss loss = RobustLoss::kCauchy;
+  int min_points = 6;  // bins needed for 4 unknowns with redundancy
+  double max_position_std_m = 10.0;
+  bool refine = true;  // run step 3
+
+  void Validate() const;  // throws std::invalid_argument
+};
+
+struct JointEstimate {
+  bool ok = false;  // a position exists (grid or refined)
+  bool ill_conditioned = true;
+  std::string reason;                     // why ill-conditioned
+  double grid_x_m = 0.0, grid_y_m = 0.0;  // best profile-grid cell
+  double x_m = 0.0, y_m = 0.0;            // refined (equals grid when not refined)
+  double c_dbm = 0.0, n = 0.0;
+  double residual_std_db = 0.0;
+  double position_std_m = 0.0;
+  double a_m2 = 0.0, area95_m2 = 0.0, r95_m = 0.0;
+  int points = 0;  // bins used
+  Grid grid;       // profile log-likelihood (when keep_grid)
+};
+
+JointEstimate EstimateJoint(std::span<const Measurement> measurements,
+                            const JointSettings& settings, bool keep_grid = false);
+
+}  // namespace apmap::locate
