@@ -25,6 +25,10 @@ apmap_add_library(formats
     imu_outputs.cc
 
     # --- radio / AP localisation inputs and outputs (issue 4) -----------------------------
+    ap_files.cc
+    ap_geojson.cc
+    ap_heatmap.cc
+    ble_datasets.cc
 
   DEPS apmap::core nlohmann_json::nlohmann_json fmt::fmt GeographicLib::GeographicLib)
 
