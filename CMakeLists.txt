@@ -23,6 +23,12 @@ set(APMAP_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Real data sets (optional; tests skip with a message when absent)")
 
 include(cmake/Warnings.cmake)
+if(APMAP_FUZZ)
+  # Coverage instrumentation for every library, so that libFuzzer sees inside the parsers (the
+  # fuzz targets themselves add -fsanitize=fuzzer); sanitizers everywhere in the fuzz build.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 include(cmake/Dependencies.cmake)
 
 # Layers in dependency order. A layer folder joins the build once it has its CMakeLists.txt.

@@ -10,6 +10,10 @@ endfunction()
 # Benchmarks (one per component).
 
 # --- phone side: parsing, step detection, streaming navigator (issue 2) ----------------------
+apmap_add_benchmark(formats_benchmark SOURCES ${PROJECT_SOURCE_DIR}/bench/formats_benchmark.cc
+  DEPS apmap::formats)
+target_compile_definitions(formats_benchmark PRIVATE
+  APMAP_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 
 
 # --- IMU: Allan deviation, simulator (issue 3) -----------------------------------------------

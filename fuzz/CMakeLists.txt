@@ -19,6 +19,10 @@ endfunction()
 # Fuzz targets (one per parser), each with its corpus under fuzz/corpus/<name>/.
 
 # --- phone logs, native CSV, measurement file (issue 2) --------------------------------------
+foreach(target msilc ipin oxford native_csv measurements log_reader)
+  apmap_add_fuzzer(fuzz_${target} SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_${target}.cc DEPS apmap::formats
+    CORPUS fuzz_${target})
+endforeach()
 
 
 # --- IMU characterisation inputs (issue 3) ---------------------------------------------------
