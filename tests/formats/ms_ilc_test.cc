@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -133,6 +136,34 @@ TEST(MsIlc, RealWalkFixture) {
   EXPECT_EQ(log.report.skipped.at("TYPE_GYROSCOPE_UNCALIBRATED"), 497u);
   EXPECT_EQ(log.report.lines, 3991u);
   EXPECT_EQ(log.metadata.at("phone"), "OPPO PBCM10");
+}
+
+// The rotation vector is documented (sensor_log.h) as body -> world (east, north, up). Check it
+// on the real walk: rotated into the world frame, the mean specific force must point up with
+// ~g (the phone is carried flat, walking adds zero-mean accelerations), and the mean magnetic
+// field must point north and down (Hangzhou, 30°N: IGRF horizontal ~34 µT north, vertical
+// ~35 µT down; indoors the steel of the mall distorts it, hence the loose bounds).
+TEST(MsIlc, RotationVectorIsBodyToEastNorthUp) {
+  const SensorLog log = ReadMsIlc(FixturePath("msilc/5dd3bbcc44333f00067aa7fc.txt"));
+  ASSERT_EQ(log.rotation_vector.size(), log.accel.size());
+  ASSERT_EQ(log.mag.size(), log.accel.size());
+  Eigen::Vector3d accel_world = Eigen::Vector3d::Zero(), mag_world = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < log.accel.size(); ++i) {
+    ASSERT_EQ(log.rotation_vector[i].t_s, log.accel[i].t_s);
+    const Eigen::Vector3d& v = log.rotation_vector[i].value;
+    const Eigen::Quaterniond q_world_body(std::sqrt(std::max(0.0, 1.0 - v.squaredNorm())), v.x(),
+                                          v.y(), v.z());
+    accel_world += q_world_body * log.accel[i].value;
+    mag_world += q_world_body * log.mag[i].value;
+  }
+  accel_world /= static_cast<double>(log.accel.size());
+  mag_world /= static_cast<double>(log.accel.size());
+  EXPECT_NEAR(accel_world.x(), 0.0, 0.3);   // measured: -0.003
+  EXPECT_NEAR(accel_world.y(), 0.0, 0.3);   // 0.082
+  EXPECT_NEAR(accel_world.z(), 9.81, 0.5);  // 10.045
+  EXPECT_NEAR(mag_world.x(), 0.0, 5.0);     // 0.78 µT east
+  EXPECT_GT(mag_world.y(), 20.0);           // 29.1 µT north
+  EXPECT_LT(mag_world.z(), -10.0);          // -21.1 µT up
 }
 
 TEST(MsIlc, AllRealWalks) {

@@ -34,7 +34,8 @@ struct SensorLog {
   std::vector<Vec3Sample> mag;    // µT
   // Android TYPE_ROTATION_VECTOR values[0..2] = axis · sin(θ/2) of the rotation from the body
   // frame to the world frame (east, north, up); unitless, |value| ≤ 1. The scalar part is
-  // w = sqrt(1 − |value|²). Only MS ILC logs carry it; a reference attitude for tests.
+  // w = sqrt(1 − |value|²). Only MS ILC logs carry it; a reference attitude for tests (on the
+  // fixture walk it turns mean accel into (0.00, 0.08, 10.05) m/s², see ms_ilc_test.cc).
   std::vector<Vec3Sample> rotation_vector;
   std::vector<WifiScan> wifi;              // scans in time order
   std::vector<TruthPoint> truth;           // ground-truth positions (local metres)
