@@ -31,9 +31,11 @@
 // set authors' own algorithm: −7.2 % .. +46.1 %.
 //
 // Streaming: samples are pushed in time order, step events come out as soon as they are known
-// (about 0.1–0.2 s after the step on the grid; up to gate_steps steps later when the walking
-// gate opens). Allocation-free per sample; Update never throws (non-finite samples, duplicates
-// and late samples are dropped by the resampler and counted).
+// (the detection sample lies 0.1–0.2 s after the Oxford ground-truth device's step time, and
+// is known one grid sample later; when the walking gate opens, the gated steps come out
+// together, the oldest gate_steps − 1 steps late, each with its own time). Allocation-free per
+// sample; Update never throws (non-finite samples, duplicates and late samples are dropped by the
+// resampler and counted).
 #pragma once
 
 #include <Eigen/Core>
