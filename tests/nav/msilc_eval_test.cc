@@ -112,6 +112,34 @@ TEST_F(MsIlcEval, ThesisDesignAndDefaults) {
   EXPECT_GT(fit.model.k2, 0.0);
 }
 
+TEST_F(MsIlcEval, Ablation) {
+  // From the thesis design to the defaults, one mechanism at a time (docs/accuracy.md).
+  NavigatorSettings s = NavigatorSettings::Thesis();
+  s.tracker.step_length.constant_m = 0.7;
+  const Pooled short_steps = Evaluate(*logs_, s);
+  Print("thesis + 0.7 m steps", short_steps);
+  s.tracker.step_heading = StepHeading::kStepMean;
+  s.step_detector = StepDetectorSettings{};
+  const Pooled mean_heading = Evaluate(*logs_, s);
+  Print("+ step-mean heading, default det.", mean_heading);
+  s.tracker.orientation.heading_mode = HeadingMode::kVerticalRate;
+  const Pooled vertical = Evaluate(*logs_, s);
+  Print("+ vertical-rate heading", vertical);
+  NavigatorSettings no_tilt;
+  no_tilt.tracker.orientation.tilt_correction_gain_per_s = 0.0;
+  const Pooled without_tilt = Evaluate(*logs_, no_tilt);
+  Print("defaults without tilt correction", without_tilt);
+  NavigatorSettings weinberg;
+  weinberg.tracker.step_length.model = StepLengthSettings::Model::kWeinberg;
+  const Pooled weinberg_result = Evaluate(*logs_, weinberg);
+  Print("defaults with Weinberg K=0.45", weinberg_result);
+  // Recorded: 4.06/12.39, 3.75/12.78, 3.66/11.25, 3.66/11.23, 3.01/12.63 (median/p90, m).
+  EXPECT_LT(vertical.p90_m, mean_heading.p90_m - 1.0);  // vertical rate: the p90 gain
+  EXPECT_NEAR(without_tilt.median_m, 3.66, 0.1);        // tilt correction neutral here
+  EXPECT_LT(weinberg_result.median_m, 3.01 + 0.1);
+  EXPECT_LT(weinberg_result.p90_m, 12.63 + 0.3);
+}
+
 TEST_F(MsIlcEval, BestSingleStepLength) {
   // 1-D search of one constant step length for all walks, minimising the mean waypoint
   // error: 0.50…1.00 m by 0.05, then ±0.04 m by 0.01 around the best.
