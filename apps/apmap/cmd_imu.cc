@@ -107,7 +107,12 @@ RateInput ReadRateInput(const std::string& path, const std::string& sensor, doub
                        ": not a native sensor CSV (header t_s,sensor,x,y,z); for a plain text "
                        "file of one sample per line give --rate HZ");
   }
-  in.axes.push_back(formats::ReadRateText(fs::path(path)));
+  {
+    ProgressBar reading("reading " + path, 1.0);
+    in.axes.push_back(
+        formats::ReadRateText(fs::path(path), [&](double fraction) { reading.Update(fraction); }));
+    reading.Finish();
+  }
   in.axis_names.push_back(axis == "all" ? "x" : axis);
   in.tau0_s = 1.0 / rate_hz;
   in.sampling.samples = in.axes[0].size();
@@ -559,11 +564,13 @@ void RunSimulateIns(const SimInsArgs& a) {
     variants.push_back({label, v});
   }
   std::vector<formats::LabelledDriftCurve> curves;
-  ProgressBar progress("simulate ins", static_cast<double>(variants.size()));
+  ProgressBar progress("simulate ins", static_cast<double>(variants.size()) * a.runs);
   try {
     for (std::size_t k = 0; k < variants.size(); ++k) {
-      curves.push_back({variants[k].first, imu::RunDriftExperiment(variants[k].second)});
-      progress.Update(static_cast<double>(k + 1));
+      const double done = static_cast<double>(k) * a.runs;
+      curves.push_back({variants[k].first,
+                        imu::RunDriftExperiment(variants[k].second,
+                                                [&](int runs) { progress.Update(done + runs); })});
     }
   } catch (const std::invalid_argument& e) {
     throw CommandError(e.what(), 2);

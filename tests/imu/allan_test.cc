@@ -5,7 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -28,8 +31,20 @@ AllanPoint At(const std::vector<double>& rate, double tau0, AllanStatistic s, st
   return ComputeDeviationOfRate(rate, tau0, ms, options).points.at(0);
 }
 
+// Largest relative error seen by ExpectRel since the last Report (APMAP_IMU_REPORT=1 prints it,
+// for docs/accuracy.md).
+double g_max_rel = 0.0;
+
 void ExpectRel(double got, double want, double rel, const std::string& what) {
   EXPECT_NEAR(got, want, std::fabs(want) * rel) << what;
+  if (want != 0.0) g_max_rel = std::max(g_max_rel, std::fabs(got - want) / std::fabs(want));
+}
+
+void Report(const std::string& what) {
+  if (std::getenv("APMAP_IMU_REPORT") != nullptr) {
+    std::printf("[report] %s: max relative error %.3g\n", what.c_str(), g_max_rel);
+  }
+  g_max_rel = 0.0;
 }
 
 TEST(AllanTest, Nbs14TenPoint) {
@@ -250,6 +265,7 @@ int CheckResultFiles(const std::string& dir, const std::vector<double>& data, bo
                 file + " AF=" + std::to_string(ms[k]));
       EXPECT_EQ(curve.points[k].terms, ref.rows[k].terms) << file << " AF=" << ms[k];
     }
+    Report(dir + "/" + file);
     ++checked;
   }
   return checked;
@@ -357,6 +373,7 @@ TEST(AllanReferenceTest, ExpectedDevsCsv) {
       EXPECT_EQ(curve.points[k].terms, g.n[k]) << key << " m=" << g.ms[k];
       ++rows;
     }
+    Report("expected_devs.csv " + key);
     // The library's own octave/decade lists reproduce allantools' choice of τ.
     if (key.ends_with(",octave") || key.ends_with(",decade")) {
       const auto spacing = key.ends_with(",octave") ? TauSpacing::kOctave : TauSpacing::kDecade;

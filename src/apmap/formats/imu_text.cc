@@ -47,7 +47,8 @@ std::vector<double> ParseRateText(std::string_view text, const std::string& name
   return values;
 }
 
-std::vector<double> ReadRateText(const std::filesystem::path& path) {
+std::vector<double> ReadRateText(const std::filesystem::path& path,
+                                 const std::function<void(double)>& progress) {
   // Streams the file in 1 MiB chunks (a 10⁷-line file is ~160 MB; only the values are kept).
   std::ifstream in = OpenForReading(path);
   const std::string name = path.string();
@@ -66,6 +67,11 @@ std::vector<double> ReadRateText(const std::filesystem::path& path) {
     if (last_newline == std::string::npos) continue;  // a very long line: keep reading
     ParseLines(std::string_view(buffer).substr(0, last_newline), name, line_number, values);
     buffer.erase(0, last_newline + 1);
+    if (progress && !ec && size > 0) {
+      progress(
+          static_cast<double>(in.tellg() < 0 ? size : static_cast<std::uintmax_t>(in.tellg())) /
+          static_cast<double>(size));
+    }
   }
   if (!buffer.empty()) ParseLines(buffer, name, line_number, values);
   return values;

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,6 +18,8 @@ namespace apmap::formats {
 std::vector<double> ParseRateText(std::string_view text, const std::string& name);
 
 // Reads and parses path in 1 MiB chunks (ParseError at line 0 when it cannot be read).
-std::vector<double> ReadRateText(const std::filesystem::path& path);
+// progress, when set, is called after each chunk with the fraction of the file read (0…1).
+std::vector<double> ReadRateText(const std::filesystem::path& path,
+                                 const std::function<void(double)>& progress = {});
 
 }  // namespace apmap::formats

@@ -10,7 +10,8 @@
 
 namespace apmap::imu {
 
-DriftCurve RunDriftExperiment(const DriftExperimentSettings& s) {
+DriftCurve RunDriftExperiment(const DriftExperimentSettings& s,
+                              const std::function<void(int)>& progress) {
   if (s.runs < 1 || !(s.duration_s > 0.0) || !(s.rate_hz > 0.0) || !(s.output_period_s > 0.0) ||
       !(s.noise_scale >= 0.0) || !(s.zupt_period_s >= 0.0) || !(s.gravity_mps2 > 0.0) ||
       s.duration_s * s.rate_hz > 1e9) {
@@ -56,6 +57,7 @@ DriftCurve RunDriftExperiment(const DriftExperimentSettings& s) {
         ++out;
       }
     }
+    if (progress) progress(run + 1);
   }
   const double n = static_cast<double>(s.runs);
   for (std::size_t k = 0; k < curve.t_s.size(); ++k) {

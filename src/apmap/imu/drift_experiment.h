@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "apmap/imu/imu_simulator.h"
@@ -38,8 +39,10 @@ struct DriftCurve {
   std::vector<double> mean_horizontal_m;  // mean of the xy part
 };
 
-// Throws std::invalid_argument for settings outside their ranges.
-DriftCurve RunDriftExperiment(const DriftExperimentSettings& settings);
+// Throws std::invalid_argument for settings outside their ranges. progress, when set, is called
+// after each run with the number of runs done.
+DriftCurve RunDriftExperiment(const DriftExperimentSettings& settings,
+                              const std::function<void(int)>& progress = {});
 
 // Thesis Table 4.1 (§4.2.1) as an error model, converted to SI. The table prints gyroscope
 // sigmas in deg/s; with deg_as_rad = true they are used as rad/s, which is what the thesis'
