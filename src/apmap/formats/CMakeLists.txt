@@ -3,6 +3,7 @@ apmap_add_library(formats
     # --- shared text parsing -------------------------------------------------------------
     parse_error.cc
     text_fields.cc
+    plot.cc
 
     # --- phone logs, native sensor CSV, measurement file (issue 2) ------------------------
     file_io.cc
@@ -10,6 +11,13 @@ apmap_add_library(formats
     sensor_log.cc
     native_csv.cc
     measurement_file.cc
+    ms_ilc.cc
+    ipin.cc
+    oxford_steps.cc
+    log_reader.cc
+    trajectory_csv.cc
+    step_events_csv.cc
+    geojson.cc
 
     # --- IMU characterisation outputs (issue 3) --------------------------------------------
     imu_text.cc
@@ -17,6 +25,10 @@ apmap_add_library(formats
     imu_outputs.cc
 
     # --- radio / AP localisation inputs and outputs (issue 4) -----------------------------
+    ap_files.cc
+    ap_geojson.cc
+    ap_heatmap.cc
+    ble_datasets.cc
 
   DEPS apmap::core nlohmann_json::nlohmann_json fmt::fmt GeographicLib::GeographicLib)
 
