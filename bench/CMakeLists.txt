@@ -16,4 +16,5 @@ endfunction()
 
 
 # --- server side: AP localisation (issue 4) --------------------------------------------------
+apmap_add_benchmark(locate_benchmark SOURCES locate_benchmark.cc DEPS apmap::locate fmt::fmt)
 

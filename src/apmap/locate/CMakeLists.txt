@@ -11,5 +11,8 @@ apmap_add_library(locate
     survey_simulator.cc
     ap_evaluation.cc
   DEPS apmap::radio apmap::core Ceres::ceres Threads::Threads)
-# The kernel's loops call sqrt; without errno they vectorise (no other effect: inputs are ≥ 0).
-set_source_files_properties(ring_kernel.cc PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+# The kernel's loops vectorise only when sqrt need not set errno (its inputs are ≥ 0) and
+# comparisons/selects may be done unconditionally (no FP exceptions are relied on anywhere).
+# Neither changes any result: IEEE arithmetic and rounding stay as they are.
+set_source_files_properties(ring_kernel.cc PROPERTIES COMPILE_OPTIONS
+  "-fno-math-errno;-fno-trapping-math")

@@ -104,9 +104,16 @@ ApResult LocateOne(std::span<const Measurement> measurements, const LocateSettin
     case Method::kJoint: {
       JointEstimate est = EstimateJoint(measurements, settings.joint, settings.keep_grids);
       if (settings.keep_grids) r.grid = std::move(est.grid);
-      if (!est.ok || est.ill_conditioned) {
+      if (!est.ok || (est.ill_conditioned && est.grid_at_bound)) {
+        // Nothing trustworthy: the profile grid itself ended on a bound of n or C.
         Fallback(r, measurements, est.reason);
         break;
+      }
+      if (est.ill_conditioned) {  // the grid estimate stands; the refinement is not used
+        est.x_m = est.grid_x_m;
+        est.y_m = est.grid_y_m;
+        r.flags |= kFlagFallback;
+        r.note = est.reason + " (grid estimate kept)";
       }
       r.has_position = true;
       r.x_m = est.x_m;

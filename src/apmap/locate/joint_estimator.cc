@@ -102,7 +102,12 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
     est.reason = "no measurements";
     return est;
   }
-  const std::vector<Bin> bins = BinMeasurements(measurements, s.bin_m);
+  std::vector<Bin> bins = BinMeasurements(measurements, s.bin_m);
+  if (s.near_window_db > 0.0) {
+    double strongest = -1e300;
+    for (const Bin& b : bins) strongest = std::max(strongest, b.rssi);
+    std::erase_if(bins, [&](const Bin& b) { return b.rssi < strongest - s.near_window_db; });
+  }
   est.points = static_cast<int>(bins.size());
   const double h2 = std::max(s.height_offset_m * s.height_offset_m, 1e-6);
 
@@ -154,6 +159,8 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
   est.c_dbm = fits[best].c;
   est.n = fits[best].n;
   est.residual_std_db = std::sqrt(fits[best].ssr / dof);
+  est.grid_at_bound = est.n <= s.n_min + 1e-3 || est.n >= s.n_max - 1e-3 ||
+                      est.c_dbm <= s.c_min_dbm + 1e-3 || est.c_dbm >= s.c_max_dbm - 1e-3;
   est.a_m2 = summary.a_m2;
   est.area95_m2 = summary.area95_m2;
   est.r95_m = summary.r95_m;

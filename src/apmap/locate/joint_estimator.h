@@ -9,14 +9,22 @@
 // 1. Bin: measurements whose positions fall in one bin_m square are merged into their mean
 //    position and mean RSSI, each bin weighing one. Repeated scans at one spot share the same
 //    shadowing, so counting them as independent would overweight oft-visited places.
+// 1b. Near window: only bins within near_window_db of the strongest bin are fitted. 20 dB is
+//    3–10× the distance of the strongest bin for n = 2…4; farther readings sit near the
+//    receiver's sensitivity (only the lucky upward fades are reported, biasing them high) and
+//    are dominated by multipath, so they bend the fitted line rather than inform the position.
 // 2. Profile grid (global search, no starting point needed): for every cell p the best (C, n)
 //    is linear least squares in closed form, constrained to n ∈ [n_min, n_max] and
 //    C ∈ [c_min, c_max] (the constrained problem is convex: clamp n, re-solve C, clamp C,
 //    re-solve n). SSR(p) gives the profile log-likelihood L(p) = −SSR(p)/(2 s²) with s² the
 //    residual variance at the best cell; A and the 95 % region come from exp(L).
-// 3. Robust refinement: Ceres, Cauchy (or Huber) loss of scale robust_scale_db on the RSSI
-//    residuals, n and C boxed as above, started from the best cell.
-// 4. Conditioning: the refinement is reported ill-conditioned (the caller falls back) when
+// 3. Robust refinement: Ceres, Huber (or Cauchy) loss of scale robust_scale_db on the RSSI
+//    residuals, n and C boxed as above, started from the best cell. The default Huber scale of
+//    8 dB is about twice the usual indoor shadowing, so ordinary residuals are treated as least
+//    squares (consistent with the grid) and only gross outliers (body blocking, a reflection)
+//    are down-weighted.
+// 4. Conditioning: the refinement is reported ill-conditioned (the caller keeps the grid cell,
+//    or, when that cell's fit itself is on a bound of n or C, falls back further) when
 //    there are fewer than min_points bins, JᵀJ is singular, the position standard deviation
 //    from (JᵀJ)⁻¹·s² exceeds max_position_std_m, or n or C ends on its bound — the known
 //    failure of unconstrained fits when the AP lies outside the sampled area.
@@ -35,14 +43,15 @@ enum class RobustLoss { kCauchy, kHuber };
 struct JointSettings {
   double height_offset_m = 1.0;  // h, m, ≥ 0: typical AP-above-phone height difference
   double bin_m = 0.5;            // position bins, m, > 0
-  double res_m = 0.5;            // profile grid cell, m, > 0 (coarsened to ≤ max_cells)
-  double margin_m = 30.0;        // profile grid = bbox + margin, m, ≥ 0
+  // Only bins whose mean RSSI is within this many dB of the strongest bin are fitted (≤ 0: all).
+  double near_window_db = 20.0;
+  double res_m = 0.5;      // profile grid cell, m, > 0 (coarsened to ≤ max_cells)
+  double margin_m = 30.0;  // profile grid = bbox + margin, m, ≥ 0
   std::size_t max_cells = 250'000;
   double n_min = 1.5, n_max = 6.0;             // bounds on n (issue 4)
   double c_min_dbm = -120.0, c_max_dbm = 0.0;  // C above 0 dBm at 1 m is not physical
-  double robust_scale_db = 4.0;  // loss scale: typical indoor shadowing (Table 3.7: 2 dB
-                                 // static scatter; 4–8 dB across positions)
-  RobustLoss loss = RobustLoss::kCauchy;
+  double robust_scale_db = 8.0;  // loss scale, dB: ≈ 2× indoor shadowing (see step 3)
+  RobustLoss loss = RobustLoss::kHuber;
   int min_points = 6;  // bins needed for 4 unknowns with redundancy
   double max_position_std_m = 10.0;
   bool refine = true;  // run step 3
@@ -53,6 +62,7 @@ struct JointSettings {
 struct JointEstimate {
   bool ok = false;  // a position exists (grid or refined)
   bool ill_conditioned = true;
+  bool grid_at_bound = false;             // the best profile-grid cell has n or C on its bound
   std::string reason;                     // why ill-conditioned
   double grid_x_m = 0.0, grid_y_m = 0.0;  // best profile-grid cell
   double x_m = 0.0, y_m = 0.0;            // refined (equals grid when not refined)

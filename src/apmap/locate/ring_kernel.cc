@@ -10,7 +10,8 @@
 // (x86-64 Linux with GCC ≥ 11 or Clang ≥ 14); elsewhere just the portable code.
 #if defined(__x86_64__) && defined(__linux__) && !defined(__SANITIZE_ADDRESS__) && \
     (defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 11))
-#define APMAP_KERNEL_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#define APMAP_KERNEL_CLONES \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define APMAP_KERNEL_CLONES
 #endif
@@ -23,8 +24,8 @@ constexpr int kLanes = 8;
 
 // e^x for x in [−87, 0] (the caller clamps). Cephes expf: x = n·ln2 + r, |r| ≤ ln2/2,
 // e^r by a degree-6 polynomial, 2^n by building the float exponent.
-inline float ExpNeg(float x) {
-  x = x < -87.0f ? -87.0f : x;
+[[gnu::always_inline]] inline float ExpNeg(float x) {
+  x = std::max(x, -87.0f);
   const float t = x * 1.44269504088896341f;
   const float n = (t + 12582912.0f) - 12582912.0f;  // round to nearest (|t| < 2^22)
   float r = x - n * 0.693359375f;
@@ -50,8 +51,9 @@ void TermsSum(const float* __restrict rx, const float* __restrict ry, const floa
     const float dy = py - ry[k];
     const float dd = std::sqrt(dx * dx + dy * dy) - rd[k];
     const float q = dd * dd * rc[k];
-    const float v = rw[k] * ExpNeg(-q);
-    out[k] = q <= q_cut ? v : 0.0f;
+    // Branch-free truncation (a select would stop GCC from vectorising the loop).
+    const float keep = static_cast<float>(q <= q_cut);
+    out[k] = keep * rw[k] * ExpNeg(-q);
   }
 }
 
@@ -67,34 +69,45 @@ void TermsLog(const float* __restrict rx, const float* __restrict ry, const floa
   }
 }
 
-// Bounds terms over a disc of radius h around (px, py).
+// Interval of |Δd| over a disc of radius h around (px, py): [dmin, dmax], as q = Δd²·c.
+#define APMAP_BOUND_Q                                       \
+  const float dx = px - rx[k];                              \
+  const float dy = py - ry[k];                              \
+  const float r = std::sqrt(dx * dx + dy * dy);             \
+  const float rmin = std::max(r - h, 0.0f);                 \
+  const float a = rmin - rd[k];                             \
+  const float b = r + h - rd[k];                            \
+  const float dmin = a > 0.0f ? a : (b < 0.0f ? -b : 0.0f); \
+  const float dmax = std::max(std::fabs(a), std::fabs(b));  \
+  const float qmin = dmin * dmin * rc[k];                   \
+  const float qmax = dmax * dmax * rc[k];
+
+// Bounds of the thesis-sum terms over the disc.
 APMAP_KERNEL_CLONES
-void BoundTerms(const float* __restrict rx, const float* __restrict ry, const float* __restrict rd,
-                const float* __restrict rc, const float* __restrict rw, std::size_t len, float px,
-                float py, float h, float q_cut, bool sum, float* __restrict lo,
-                float* __restrict up) {
+void BoundTermsSum(const float* __restrict rx, const float* __restrict ry,
+                   const float* __restrict rd, const float* __restrict rc,
+                   const float* __restrict rw, std::size_t len, float px, float py, float h,
+                   float q_cut, float* __restrict lo, float* __restrict up) {
   for (std::size_t k = 0; k < len; ++k) {
-    const float dx = px - rx[k];
-    const float dy = py - ry[k];
-    const float r = std::sqrt(dx * dx + dy * dy);
-    const float rmin = std::max(r - h, 0.0f);
-    const float a = rmin - rd[k];
-    const float b = r + h - rd[k];
-    const float dmin = a > 0.0f ? a : (b < 0.0f ? -b : 0.0f);
-    const float dmax = std::max(std::fabs(a), std::fabs(b));
-    const float qmin = dmin * dmin * rc[k];
-    const float qmax = dmax * dmax * rc[k];
-    if (sum) {
-      const float vu = rw[k] * ExpNeg(-qmin);
-      const float vl = rw[k] * ExpNeg(-qmax);
-      up[k] = qmin <= q_cut ? vu : 0.0f;
-      lo[k] = qmax <= q_cut ? vl : 0.0f;
-    } else {
-      up[k] = rw[k] - qmin;
-      lo[k] = rw[k] - qmax;
-    }
+    APMAP_BOUND_Q
+    up[k] = static_cast<float>(qmin <= q_cut) * rw[k] * ExpNeg(-qmin);
+    lo[k] = static_cast<float>(qmax <= q_cut) * rw[k] * ExpNeg(-qmax);
   }
 }
+
+// Bounds of the log-likelihood terms over the disc.
+APMAP_KERNEL_CLONES
+void BoundTermsLog(const float* __restrict rx, const float* __restrict ry,
+                   const float* __restrict rd, const float* __restrict rc,
+                   const float* __restrict rw, std::size_t len, float px, float py, float h,
+                   float* __restrict lo, float* __restrict up) {
+  for (std::size_t k = 0; k < len; ++k) {
+    APMAP_BOUND_Q
+    up[k] = rw[k] - qmin;
+    lo[k] = rw[k] - qmax;
+  }
+}
+#undef APMAP_BOUND_Q
 
 double LaneSum(const float* v, std::size_t len) {
   std::array<float, kLanes> acc{};
@@ -198,8 +211,13 @@ ValueBounds BlockBoundsFast(const RingSet& rings, double cx_rel_m, double cy_rel
   const std::size_t n = rings.padded();
   for (std::size_t k0 = 0; k0 < n; k0 += kChunk) {
     const std::size_t len = std::min(kChunk, n - k0);
-    BoundTerms(&rings.x[k0], &rings.y[k0], &rings.d[k0], &rings.c[k0], &rings.w[k0], len, px, py, h,
-               rings.q_cut, sum, lo.data(), up.data());
+    if (sum) {
+      BoundTermsSum(&rings.x[k0], &rings.y[k0], &rings.d[k0], &rings.c[k0], &rings.w[k0], len, px,
+                    py, h, rings.q_cut, lo.data(), up.data());
+    } else {
+      BoundTermsLog(&rings.x[k0], &rings.y[k0], &rings.d[k0], &rings.c[k0], &rings.w[k0], len, px,
+                    py, h, lo.data(), up.data());
+    }
     lower += LaneSum(lo.data(), len);
     upper += LaneSum(up.data(), len);
     magnitude += LaneAbsSum(lo.data(), len) + LaneAbsSum(up.data(), len);
