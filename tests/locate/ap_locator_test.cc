@@ -1,0 +1,179 @@
+#include "apmap/locate/ap_locator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <vector>
+
+#include "apmap/locate/ap_evaluation.h"
+#include "apmap/locate/incremental_grid.h"
+#include "apmap/locate/survey_simulator.h"
+#include "scene.h"
+
+namespace apmap::locate {
+namespace {
+
+using testing::BoxMeasurements;
+using testing::Scene;
+
+std::vector<Measurement> Ap(const std::string& bssid, double x, double y, int count,
+                            unsigned seed) {
+  auto v = BoxMeasurements(Scene{x, y}, 0, 40, 0, 30, count, seed);
+  for (auto& m : v) m.bssid = bssid;
+  return v;
+}
+
+TEST(ApLocator, BadInputIsFlaggedNeverFatal) {
+  std::vector<Measurement> all = Ap("00:00:00:00:00:01", 20, 15, 200, 1);
+  all[3].rssi_dbm = 7.0;  // RSSI above 0 dBm
+  all[4].rssi_dbm = NAN;
+  all[5].x_m = NAN;
+  auto one = Ap("00:00:00:00:00:02", 10, 10, 1, 2);  // an AP heard once
+  all.insert(all.end(), one.begin(), one.end());
+  auto zero = Ap("00:00:00:00:00:03", 10, 10, 2, 3);
+  for (auto& m : zero) m.rssi_dbm = 0.0;  // nothing usable
+  all.insert(all.end(), zero.begin(), zero.end());
+  for (Method method : {Method::kThesis, Method::kLogLikelihood, Method::kJoint, Method::kCentroid,
+                        Method::kStrongest, Method::kBbox}) {
+    LocateSettings s;
+    s.method = method;
+    const LocateSummary sum = LocateAccessPoints(all, s);
+    ASSERT_EQ(sum.aps.size(), 3u);
+    EXPECT_EQ(sum.measurements_unusable, 5u);
+    EXPECT_TRUE(sum.aps[0].has_position);
+    EXPECT_NE(sum.aps[0].flags & kFlagBadRssi, 0u);
+    EXPECT_LT(std::hypot(sum.aps[0].x_m - 20, sum.aps[0].y_m - 15), 12.0);
+    EXPECT_TRUE(sum.aps[1].has_position);  // strongest sample, flagged
+    EXPECT_NE(sum.aps[1].flags & kFlagFewScans, 0u);
+    EXPECT_FALSE(sum.aps[2].has_position);
+    EXPECT_NE(sum.aps[2].flags & kFlagNoEstimate, 0u);
+  }
+  EXPECT_TRUE(LocateAccessPoints({}, LocateSettings{}).aps.empty());
+}
+
+TEST(ApLocator, NomapSkippedAndFloorOfStrongestSignal) {
+  auto a = Ap("00:00:00:00:00:0a", 20, 15, 100, 4);
+  for (auto& m : a) m.ssid = "Home_nomap";
+  auto b = Ap("00:00:00:00:00:0b", 20, 15, 150, 5);
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    b[k].has_floor = true;
+    b[k].floor = k % 3 == 0 ? 2 : 3;
+    if (b[k].floor == 2) b[k].rssi_dbm -= 15.0;  // weaker through the ceiling
+  }
+  std::vector<Measurement> all = a;
+  all.insert(all.end(), b.begin(), b.end());
+  const LocateSummary sum = LocateAccessPoints(all, LocateSettings{});
+  EXPECT_EQ(sum.aps_nomap, 1u);
+  ASSERT_EQ(sum.aps.size(), 1u);
+  EXPECT_EQ(sum.aps[0].floor, 3);
+  EXPECT_TRUE(sum.aps[0].has_floor);
+  EXPECT_EQ(sum.aps[0].n_meas, 100u);
+  EXPECT_NE(sum.aps[0].flags & kFlagMultiFloor, 0u);
+}
+
+TEST(ApLocator, ThreadsDoNotChangeResults) {
+  std::vector<Measurement> all;
+  for (int k = 0; k < 6; ++k) {
+    auto v = Ap("00:00:00:00:01:0" + std::to_string(k), 5.0 * k, 3.0 * k, 150,
+                static_cast<unsigned>(10 + k));
+    all.insert(all.end(), v.begin(), v.end());
+  }
+  LocateSettings s;
+  s.method = Method::kThesis;
+  s.threads = 1;
+  const LocateSummary one = LocateAccessPoints(all, s);
+  s.threads = 3;
+  const LocateSummary three = LocateAccessPoints(all, s);
+  ASSERT_EQ(one.aps.size(), three.aps.size());
+  for (std::size_t k = 0; k < one.aps.size(); ++k) {
+    EXPECT_EQ(one.aps[k].bssid, three.aps[k].bssid);
+    EXPECT_EQ(one.aps[k].x_m, three.aps[k].x_m);
+    EXPECT_EQ(one.aps[k].a_m2, three.aps[k].a_m2);
+  }
+}
+
+TEST(MethodNames, RoundTrip) {
+  for (Method m : {Method::kThesis, Method::kLogLikelihood, Method::kJoint, Method::kCentroid,
+                   Method::kStrongest, Method::kBbox}) {
+    EXPECT_EQ(MethodFromName(MethodName(m)), m);
+  }
+  EXPECT_FALSE(MethodFromName("magic").has_value());
+}
+
+// The simulated thesis test (§10.2): the APs inside the walked area are found within a few
+// metres by the thesis method (thesis: ≤ 5 m), the two outside ones much worse (thesis: ~10 m).
+TEST(SurveySimulation, ThesisMethodReproducesTable101Pattern) {
+  const Survey survey = SimulateSurvey(SurveySettings{});
+  EXPECT_EQ(survey.walks, 18);
+  ASSERT_EQ(survey.aps.size(), 6u);
+  EXPECT_GT(survey.measurements.size(), 3000u);
+  LocateSettings s;
+  s.method = Method::kThesis;
+  const LocateSummary sum = LocateAccessPoints(survey.measurements, s);
+  std::vector<EstimatedAp> est;
+  for (const auto& r : sum.aps)
+    est.push_back({r.bssid, r.x_m, r.y_m, r.a_m2, r.area95_m2, r.r95_m});
+  std::vector<KnownAp> truth;
+  for (const auto& ap : survey.aps) truth.push_back({ap.bssid, ap.x_m, ap.y_m});
+  const ApEvaluation ev = EvaluateAps(est, truth);
+  ASSERT_EQ(ev.estimated, 6u);
+  double inside_max = 0.0, outside_min = 1e9;
+  for (std::size_t k = 0; k < 6; ++k) {
+    (k < 4 ? inside_max : outside_min) = k < 4 ? std::max(inside_max, ev.rows[k].error_m)
+                                               : std::min(outside_min, ev.rows[k].error_m);
+  }
+  EXPECT_LT(inside_max, 8.0);
+  EXPECT_GT(outside_min, inside_max);
+  // The thesis' A for APs is hundreds to thousands of m² (Table 10.1: 725–2357 m²).
+  for (const auto& r : ev.rows) EXPECT_GT(r.a_m2, 300.0);
+}
+
+TEST(Evaluation, PercentilesAndInside) {
+  EXPECT_DOUBLE_EQ(Percentile({1, 2, 3, 4}, 0.5), 2.5);
+  EXPECT_DOUBLE_EQ(Percentile({5}, 0.9), 5.0);
+  EXPECT_TRUE(std::isnan(Percentile({}, 0.5)));
+  const std::vector<EstimatedAp> est{{"a", 3, 4, 1, 1, 6}, {"b", 0, 1, 1, 1, 0.5}};
+  const std::vector<KnownAp> truth{{"a", 0, 0}, {"b", 0, 0}, {"c", 1, 1}};
+  const ApEvaluation ev = EvaluateAps(est, truth);
+  EXPECT_EQ(ev.estimated, 2u);
+  EXPECT_EQ(ev.missing, 1u);
+  EXPECT_DOUBLE_EQ(ev.max_m, 5.0);
+  EXPECT_DOUBLE_EQ(ev.inside95_fraction, 0.5);
+}
+
+// Adding measurements in batches (the extent moving twice) equals one batch.
+TEST(IncrementalGrid, MatchesBatchWithMovingExtent) {
+  const Scene scene{20.0, 15.0};
+  const auto all = BoxMeasurements(scene, 0, 40, 0, 30, 300, 31);
+  std::vector<Measurement> a, b, c;
+  for (const auto& m : all) (m.x_m < 15 ? a : m.y_m < 20 ? b : c).push_back(m);
+  for (Fusion f : {Fusion::kSum, Fusion::kLogLikelihood}) {
+    GridEstimatorSettings s;
+    s.rings.fusion = f;
+    s.margin_m = 10.0;
+    s.res_m = 1.0;
+    IncrementalGrid inc(s);
+    ASSERT_TRUE(inc.Add(a));
+    const GridSpec first = inc.grid().spec;
+    ASSERT_TRUE(inc.Add(b));
+    ASSERT_TRUE(inc.Add(c));
+    EXPECT_NE(inc.grid().spec.nx, first.nx);
+    EXPECT_EQ(inc.count(), all.size());
+    s.search = GridSearch::kDenseFast;
+    const GridEstimate batch = EstimateOnGrid(all, s);
+    ASSERT_EQ(inc.grid().spec.nx, batch.grid.spec.nx);
+    ASSERT_EQ(inc.grid().spec.ny, batch.grid.spec.ny);
+    double worst = 0.0;
+    for (std::size_t k = 0; k < batch.grid.values.size(); ++k) {
+      worst = std::max(worst, std::fabs(inc.grid().values[k] - batch.grid.values[k]));
+    }
+    EXPECT_LT(worst, 1e-6 * std::fabs(batch.value_max));
+    const GridEstimate est = inc.Estimate();
+    EXPECT_EQ(est.i, batch.i);
+    EXPECT_EQ(est.j, batch.j);
+  }
+}
+
+}  // namespace
+}  // namespace apmap::locate
