@@ -14,3 +14,10 @@ apmap_add_test(apmap_formats_log_tests
     native_csv_test.cc
     measurement_file_test.cc
   DEPS apmap::formats)
+
+# --- radio / AP localisation files (issue 4) -------------------------------------------------
+apmap_add_test(apmap_formats_ap_tests
+  SOURCES
+    ap_files_test.cc
+    ble_datasets_test.cc
+  DEPS apmap::formats)

@@ -6,3 +6,8 @@ apmap_add_test(apmap_locate_tests
     ap_locator_test.cc
     uncertainty_test.cc
   DEPS apmap::locate)
+
+apmap_add_test(apmap_locate_real_data_tests
+  SOURCES
+    real_data_test.cc
+  DEPS apmap::locate apmap::formats)
