@@ -25,4 +25,8 @@ endfunction()
 
 
 # --- radio / AP localisation inputs (issue 4) ------------------------------------------------
+apmap_add_fuzzer(fuzz_ap_files SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_ap_files.cc
+  DEPS apmap::formats CORPUS fuzz_ap_files)
+apmap_add_fuzzer(fuzz_ble_datasets SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_ble_datasets.cc
+  DEPS apmap::formats CORPUS fuzz_ble_datasets)
 

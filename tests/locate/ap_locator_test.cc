@@ -27,8 +27,8 @@ std::vector<Measurement> Ap(const std::string& bssid, double x, double y, int co
 TEST(ApLocator, BadInputIsFlaggedNeverFatal) {
   std::vector<Measurement> all = Ap("00:00:00:00:00:01", 20, 15, 200, 1);
   all[3].rssi_dbm = 7.0;  // RSSI above 0 dBm
-  all[4].rssi_dbm = NAN;
-  all[5].x_m = NAN;
+  all[4].rssi_dbm = std::nan("");
+  all[5].x_m = std::nan("");
   auto one = Ap("00:00:00:00:00:02", 10, 10, 1, 2);  // an AP heard once
   all.insert(all.end(), one.begin(), one.end());
   auto zero = Ap("00:00:00:00:00:03", 10, 10, 2, 3);

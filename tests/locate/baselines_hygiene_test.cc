@@ -56,8 +56,8 @@ TEST(Hygiene, UsableMeasurements) {
   EXPECT_TRUE(IsUsableMeasurement(M(0, 0, -60)));
   EXPECT_FALSE(IsUsableMeasurement(M(0, 0, 0.0)));
   EXPECT_FALSE(IsUsableMeasurement(M(0, 0, 12.0)));
-  EXPECT_FALSE(IsUsableMeasurement(M(0, NAN, -60)));
-  EXPECT_FALSE(IsUsableMeasurement(M(0, 0, NAN)));
+  EXPECT_FALSE(IsUsableMeasurement(M(0, std::nan(""), -60)));
+  EXPECT_FALSE(IsUsableMeasurement(M(0, 0, std::nan(""))));
 }
 
 TEST(Hygiene, FewScansAndSpread) {

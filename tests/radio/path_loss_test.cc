@@ -47,7 +47,7 @@ TEST(FitPathLoss, RecoversParametersFromNoisySamples) {
 }
 
 TEST(FitPathLoss, DegenerateInputIsUnusableNotAnError) {
-  const std::vector<double> d{5.0, 5.0, 5.0, -1.0, NAN};
+  const std::vector<double> d{5.0, 5.0, 5.0, -1.0, std::nan("")};
   const std::vector<double> r{-60.0, -61.0, -59.0, -40.0, -50.0};
   const PathLossFit fit = FitPathLoss(d, r);
   EXPECT_FALSE(fit.usable);

@@ -6,7 +6,7 @@
 namespace apmap::locate {
 
 double Percentile(std::vector<double> values, double p) {
-  if (values.empty()) return NAN;
+  if (values.empty()) return kNaN;
   std::sort(values.begin(), values.end());
   const double pos = std::clamp(p, 0.0, 1.0) * static_cast<double>(values.size() - 1);
   const auto lo = static_cast<std::size_t>(std::floor(pos));

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -13,10 +14,12 @@
 
 namespace apmap::locate {
 
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 struct EstimatedAp {
   std::string bssid;
-  double x_m = NAN, y_m = NAN;  // NaN: no position
-  double a_m2 = NAN, area95_m2 = NAN, r95_m = NAN;
+  double x_m = kNaN, y_m = kNaN;  // NaN: no position
+  double a_m2 = kNaN, area95_m2 = kNaN, r95_m = kNaN;
 };
 
 struct KnownAp {
@@ -28,8 +31,8 @@ struct ApErrorRow {
   std::string bssid;
   double true_x_m = 0.0, true_y_m = 0.0;
   bool estimated = false;
-  double est_x_m = NAN, est_y_m = NAN, error_m = NAN;
-  double a_m2 = NAN, area95_m2 = NAN, r95_m = NAN;
+  double est_x_m = kNaN, est_y_m = kNaN, error_m = kNaN;
+  double a_m2 = kNaN, area95_m2 = kNaN, r95_m = kNaN;
   std::optional<bool> inside95;  // when r95 is known
 };
 
@@ -37,8 +40,8 @@ struct ApEvaluation {
   std::vector<ApErrorRow> rows;  // in truth order
   std::size_t estimated = 0;     // truths with an estimate
   std::size_t missing = 0;       // truths without one
-  double median_m = NAN, p90_m = NAN, max_m = NAN, mean_m = NAN;
-  double inside95_fraction = NAN;  // over rows with r95
+  double median_m = kNaN, p90_m = kNaN, max_m = kNaN, mean_m = kNaN;
+  double inside95_fraction = kNaN;  // over rows with r95
   std::size_t with_r95 = 0;
   std::vector<double> sorted_errors_m;  // for CDF plots
 };
