@@ -90,7 +90,8 @@ void JointSettings::Validate() const {
   if (!(n_min > 0.0 && n_min < n_max) || !(c_min_dbm < c_max_dbm)) {
     throw std::invalid_argument("joint: need 0 < n_min < n_max and c_min < c_max");
   }
-  if (!(robust_scale_db > 0.0) || min_points < 4 || !(max_position_std_m > 0.0)) {
+  if (!(robust_scale_db > 0.0) || min_points < 4 || !(max_position_std_m > 0.0) || max_bins < 8 ||
+      max_cells < 100) {
     throw std::invalid_argument("joint: robust scale > 0, min_points >= 4, max std > 0");
   }
 }
@@ -102,7 +103,12 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
     est.reason = "no measurements";
     return est;
   }
-  std::vector<Bin> bins = BinMeasurements(measurements, s.bin_m);
+  double bin_m = s.bin_m;
+  std::vector<Bin> bins = BinMeasurements(measurements, bin_m);
+  while (bins.size() > s.max_bins) {
+    bin_m *= 2.0;
+    bins = BinMeasurements(measurements, bin_m);
+  }
   if (s.near_window_db > 0.0) {
     double strongest = -1e300;
     for (const Bin& b : bins) strongest = std::max(strongest, b.rssi);

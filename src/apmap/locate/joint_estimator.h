@@ -7,8 +7,9 @@
 // removes the singularity at r = 0.
 //
 // 1. Bin: measurements whose positions fall in one bin_m square are merged into their mean
-//    position and mean RSSI, each bin weighing one. Repeated scans at one spot share the same
-//    shadowing, so counting them as independent would overweight oft-visited places.
+//    position and mean RSSI, each bin weighing one (bin_m doubles until ≤ max_bins bins, so a
+//    busy AP costs at most max_cells × max_bins model evaluations). Repeated scans at one spot
+//    share the same shadowing, so counting them as independent would overweight oft-visited places.
 // 1b. Near window: only bins within near_window_db of the strongest bin are fitted. 20 dB is
 //    3–10× the distance of the strongest bin for n = 2…4; farther readings sit near the
 //    receiver's sensitivity (only the lucky upward fades are reported, biasing them high) and
@@ -45,10 +46,11 @@ struct JointSettings {
   double bin_m = 0.5;            // position bins, m, > 0
   // Only bins whose mean RSSI is within this many dB of the strongest bin are fitted (≤ 0: all).
   double near_window_db = 20.0;
-  double res_m = 0.5;      // profile grid cell, m, > 0 (coarsened to ≤ max_cells)
-  double margin_m = 30.0;  // profile grid = bbox + margin, m, ≥ 0
-  std::size_t max_cells = 250'000;
-  double n_min = 1.5, n_max = 6.0;             // bounds on n (issue 4)
+  double res_m = 0.5;               // profile grid cell, m, > 0 (coarsened to ≤ max_cells)
+  double margin_m = 30.0;           // profile grid = bbox + margin, m, ≥ 0
+  std::size_t max_cells = 62'500;   // profile-grid cells (res coarsened beyond: 250 × 250)
+  std::size_t max_bins = 500;       // bin_m doubles until at most this many bins (speed)
+  double n_min = 1.5, n_max = 6.0;  // bounds on n (issue 4)
   double c_min_dbm = -120.0, c_max_dbm = 0.0;  // C above 0 dBm at 1 m is not physical
   double robust_scale_db = 8.0;  // loss scale, dB: ≈ 2× indoor shadowing (see step 3)
   RobustLoss loss = RobustLoss::kHuber;
