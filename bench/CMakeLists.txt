@@ -24,4 +24,5 @@ apmap_add_benchmark(imu_benchmark SOURCES imu_benchmark.cc DEPS apmap::imu apmap
 
 
 # --- server side: AP localisation (issue 4) --------------------------------------------------
+apmap_add_benchmark(locate_benchmark SOURCES locate_benchmark.cc DEPS apmap::locate fmt::fmt)
 

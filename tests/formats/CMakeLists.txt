@@ -19,3 +19,10 @@ apmap_add_test(apmap_formats_log_tests
     log_reader_test.cc
     track_outputs_test.cc
   DEPS apmap::formats)
+
+# --- radio / AP localisation files (issue 4) -------------------------------------------------
+apmap_add_test(apmap_formats_ap_tests
+  SOURCES
+    ap_files_test.cc
+    ble_datasets_test.cc
+  DEPS apmap::formats)

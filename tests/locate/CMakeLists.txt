@@ -1,4 +1,13 @@
 apmap_add_test(apmap_locate_tests
   SOURCES
     grid_estimator_test.cc
+    joint_estimator_test.cc
+    baselines_hygiene_test.cc
+    ap_locator_test.cc
+    uncertainty_test.cc
   DEPS apmap::locate)
+
+apmap_add_test(apmap_locate_real_data_tests
+  SOURCES
+    real_data_test.cc
+  DEPS apmap::locate apmap::formats)

@@ -90,7 +90,8 @@ void JointSettings::Validate() const {
   if (!(n_min > 0.0 && n_min < n_max) || !(c_min_dbm < c_max_dbm)) {
     throw std::invalid_argument("joint: need 0 < n_min < n_max and c_min < c_max");
   }
-  if (!(robust_scale_db > 0.0) || min_points < 4 || !(max_position_std_m > 0.0)) {
+  if (!(robust_scale_db > 0.0) || min_points < 4 || !(max_position_std_m > 0.0) || max_bins < 8 ||
+      max_cells < 100) {
     throw std::invalid_argument("joint: robust scale > 0, min_points >= 4, max std > 0");
   }
 }
@@ -102,7 +103,17 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
     est.reason = "no measurements";
     return est;
   }
-  const std::vector<Bin> bins = BinMeasurements(measurements, s.bin_m);
+  double bin_m = s.bin_m;
+  std::vector<Bin> bins = BinMeasurements(measurements, bin_m);
+  while (bins.size() > s.max_bins) {
+    bin_m *= 2.0;
+    bins = BinMeasurements(measurements, bin_m);
+  }
+  if (s.near_window_db > 0.0) {
+    double strongest = -1e300;
+    for (const Bin& b : bins) strongest = std::max(strongest, b.rssi);
+    std::erase_if(bins, [&](const Bin& b) { return b.rssi < strongest - s.near_window_db; });
+  }
   est.points = static_cast<int>(bins.size());
   const double h2 = std::max(s.height_offset_m * s.height_offset_m, 1e-6);
 
@@ -154,6 +165,8 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
   est.c_dbm = fits[best].c;
   est.n = fits[best].n;
   est.residual_std_db = std::sqrt(fits[best].ssr / dof);
+  est.grid_at_bound = est.n <= s.n_min + 1e-3 || est.n >= s.n_max - 1e-3 ||
+                      est.c_dbm <= s.c_min_dbm + 1e-3 || est.c_dbm >= s.c_max_dbm - 1e-3;
   est.a_m2 = summary.a_m2;
   est.area95_m2 = summary.area95_m2;
   est.r95_m = summary.r95_m;
