@@ -18,13 +18,15 @@ std::atomic<bool> counting{false};
 std::atomic<long> allocations{0};
 }  // namespace
 
-void* operator new(std::size_t size) {
+// noinline: inlined into gtest's `new`/`delete` pairs, GCC 12 would see malloc/free meet a
+// builtin operator new and warn (-Wmismatched-new-delete, a false positive at -O2).
+[[gnu::noinline]] void* operator new(std::size_t size) {
   if (counting.load()) ++allocations;
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace apmap::nav {
 namespace {

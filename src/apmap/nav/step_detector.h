@@ -32,10 +32,10 @@
 //
 // Streaming: samples are pushed in time order, step events come out as soon as they are known
 // (the detection sample lies 0.1–0.2 s after the Oxford ground-truth device's step time, and
-// is known one grid sample later; when the walking gate opens, the gated steps come out
-// together, the oldest gate_steps − 1 steps late, each with its own time). Allocation-free per
-// sample; Update never throws (non-finite samples, duplicates and late samples are dropped by the
-// resampler and counted).
+// is reported by the Update whose input passes that grid time; when the walking gate opens, the
+// gated steps come out together, the oldest gate_steps − 1 steps late, each with its own time).
+// Allocation-free per sample; Update never throws (non-finite samples, duplicates and late samples
+// are dropped by the resampler and counted).
 #pragma once
 
 #include <Eigen/Core>
