@@ -38,9 +38,11 @@ asan: bootstrap
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
 
+# The warning gate (-Werror) is the GCC build of `make test`; clang's -Wconversion family is
+# wider (sign conversions), so the fuzz build reports those as warnings only.
 fuzz: bootstrap
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -G $(GENERATOR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-	  -DAPMAP_FUZZ=ON -DAPMAP_BUILD_BENCH=OFF $(CMAKE_ARGS)
+	  -DAPMAP_FUZZ=ON -DAPMAP_WERROR=OFF -DAPMAP_BUILD_BENCH=OFF $(CMAKE_ARGS)
 	cmake --build $(FUZZ_BUILD) -j $(JOBS)
 	scripts/fuzz $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
