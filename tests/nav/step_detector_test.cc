@@ -225,7 +225,7 @@ TEST(StepDetector, RejectsBadSettings) {
   EXPECT_THROW(StepDetector(with([](S& s) { s.max_step_interval_s = 0.0; })),
                std::invalid_argument);
   EXPECT_THROW(StepDetector(with([](S& s) { s.max_gap_s = 0.01; })), std::invalid_argument);
-  EXPECT_NO_THROW(StepDetector(StepDetectorSettings::Thesis()));
+  EXPECT_NO_THROW(StepDetector{StepDetectorSettings::Thesis()});
   EXPECT_NO_THROW(StepDetector());
 }
 
