@@ -127,7 +127,7 @@ static void TestErrors(void) {
   CHECK(apmap_nav_create(&options, &nav) == APMAP_ERROR_INVALID_OPTIONS);
   CHECK(nav == NULL);
   apmap_nav_options_default(&options);
-  options.heading_mode = (apmap_heading_mode)7;
+  options.heading_mode = 7;
   CHECK(apmap_nav_create(&options, &nav) == APMAP_ERROR_INVALID_OPTIONS);
   apmap_nav_options_default(&options);
   options.start_heading_rad = NAN;
@@ -145,7 +145,7 @@ static void TestErrors(void) {
   CHECK(apmap_nav_read_measurements(NULL, NULL, 0, &got) == APMAP_ERROR_NULL_ARGUMENT);
   apmap_nav_destroy(NULL);
   CHECK(strcmp(apmap_status_string(APMAP_OK), "ok") == 0);
-  CHECK(apmap_status_string((apmap_status)99) != NULL);
+  CHECK(apmap_status_string(99) != NULL);
 
   apmap_nav_options_thesis(&options);
   CHECK(options.heading_mode == APMAP_HEADING_QUATERNION_YAW);

@@ -158,7 +158,7 @@ apmap_status Drain(std::deque<T>& queue, T* out, std::size_t capacity, std::size
 
 extern "C" {
 
-const char* apmap_status_string(apmap_status status) {
+const char* apmap_status_string(int status) {
   switch (status) {
     case APMAP_OK:
       return "ok";

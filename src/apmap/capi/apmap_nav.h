@@ -13,6 +13,9 @@
  * APMAP_ERROR_NULL_ARGUMENT. Each sensor stream must be in time order on its own; an older
  * sample is dropped (not an error) and counted in apmap_nav_state.dropped_samples.
  *
+ * Memory: pushing a sensor sample allocates nothing; each step and each measurement is
+ * queued inside the handle until read (apmap_nav_read_*), so read them regularly.
+ *
  * Threads: a handle is not thread-safe; distinct handles are independent.
  */
 #ifndef APMAP_CAPI_APMAP_NAV_H_
@@ -34,8 +37,9 @@ typedef enum apmap_status {
   APMAP_ERROR_INTERNAL = 5 /* an unexpected failure inside the library */
 } apmap_status;
 
-/* Static English description of a status ("ok", "null argument", ...). Never NULL. */
-const char* apmap_status_string(apmap_status status);
+/* Static English description of a status ("ok", "null argument", ...); takes an int so any
+ * value is defined ("unknown status"). Never NULL. */
+const char* apmap_status_string(int status);
 
 typedef enum apmap_step_length_model {
   APMAP_STEP_LENGTH_CONSTANT = 0, /* constant step_length_m (thesis: 0.9 m) */
@@ -60,13 +64,13 @@ typedef struct apmap_nav_options {
   double start_y_m;
   double start_heading_rad; /* known start heading, counter-clockwise from north, finite */
   int thesis_step_detector; /* 1: the thesis' step detector exactly (§6.4); 0: apmap's */
-  apmap_step_length_model step_length_model;
-  double step_length_m; /* constant model, (0, 3] */
-  double weinberg_k;    /* Weinberg K, (0, 5] */
-  apmap_heading_mode heading_mode;
-  int step_heading_mean; /* 1: mean heading over each step (default); 0: latest (thesis) */
+  int step_length_model;    /* an apmap_step_length_model (int: any value is checked) */
+  double step_length_m;     /* constant model, (0, 3] */
+  double weinberg_k;        /* Weinberg K, (0, 5] */
+  int heading_mode;         /* an apmap_heading_mode */
+  int step_heading_mean;    /* 1: mean heading over each step (default); 0: latest (thesis) */
   double tilt_correction_gain_per_s; /* [0, 10]; 0 = gyroscope only (thesis) */
-  apmap_gyro_bias_mode gyro_bias_mode;
+  int gyro_bias_mode;                /* an apmap_gyro_bias_mode */
   double gyro_bias_fixed_duration_s; /* > 0, for APMAP_GYRO_BIAS_FIXED */
   double error_c_m;                  /* error model e = max(0, c + k1·t + k2·d), thesis §8.4 */
   double error_k1_mps;
