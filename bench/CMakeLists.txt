@@ -13,6 +13,10 @@ endfunction()
 apmap_add_benchmark(step_benchmark SOURCES step_benchmark.cc DEPS apmap::nav)
 # Streaming navigator: StepDetector + orientation + dead reckoning (branch nav).
 apmap_add_benchmark(nav_benchmark SOURCES nav_benchmark.cc DEPS apmap::nav)
+apmap_add_benchmark(formats_benchmark SOURCES ${PROJECT_SOURCE_DIR}/bench/formats_benchmark.cc
+  DEPS apmap::formats)
+target_compile_definitions(formats_benchmark PRIVATE
+  APMAP_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 
 
 # --- IMU: Allan deviation, simulator (issue 3) -----------------------------------------------
