@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "apmap/formats/imu_outputs.h"
 #include "apmap/formats/imu_text.h"
 #include "apmap/formats/imu_yaml.h"
+#include "apmap/formats/log_reader.h"
 #include "apmap/formats/native_csv.h"
 #include "apmap/formats/parse_error.h"
 #include "apmap/formats/text_fields.h"
@@ -38,12 +40,20 @@ using nlohmann::json;
 
 // ---- input ---------------------------------------------------------------------------------
 
-bool LooksLikeNativeCsv(const std::string& head) {
-  std::string_view first(head);
-  if (first.starts_with("\xEF\xBB\xBF")) first.remove_prefix(3);
-  first = first.substr(0, first.find('\n'));
-  if (!first.empty() && first.back() == '\r') first.remove_suffix(1);
-  return formats::Trim(first) == formats::kNativeCsvHeader;
+// The format of a phone log (formats/log_reader.h) from its first non-blank line; nullopt for
+// anything else (e.g. the plain one-sample-per-line text).
+std::optional<formats::LogFormat> DetectFormat(const std::string& path) {
+  std::ifstream probe = formats::OpenForReading(path);
+  std::string line;
+  bool first = true;
+  while (std::getline(probe, line)) {
+    if (first && line.starts_with("\xEF\xBB\xBF")) line.erase(0, 3);
+    first = false;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (formats::Trim(line).empty()) continue;
+    return formats::DetectLogFormat(line);
+  }
+  return std::nullopt;
 }
 
 // One input: per-axis rate series plus the sampling period used.
@@ -60,15 +70,8 @@ RateInput ReadRateInput(const std::string& path, const std::string& sensor, doub
                         const std::string& axis) {
   RateInput in;
   in.sensor = sensor;
-  std::string head;
-  {
-    std::ifstream probe = formats::OpenForReading(path);
-    char buffer[256] = {};
-    probe.read(buffer, sizeof buffer - 1);
-    head.assign(buffer, static_cast<std::size_t>(probe.gcount()));
-  }
-  if (LooksLikeNativeCsv(head)) {
-    const formats::SensorLog log = formats::ReadNativeCsv(fs::path(path));
+  if (DetectFormat(path).has_value()) {
+    const formats::SensorLog log = formats::ReadSensorLog(fs::path(path));
     const std::vector<Vec3Sample>& samples = sensor == "gyro" ? log.gyro : log.accel;
     for (const auto& [what, count] : log.report.skipped) {
       if (what.starts_with("out-of-order") || what.starts_with("duplicate-time")) {
@@ -104,8 +107,8 @@ RateInput ReadRateInput(const std::string& path, const std::string& sensor, doub
   }
   if (!(rate_hz > 0.0)) {
     throw CommandError(path +
-                       ": not a native sensor CSV (header t_s,sensor,x,y,z); for a plain text "
-                       "file of one sample per line give --rate HZ");
+                       ": not a phone log (MS ILC, IPIN, Oxford or native t_s,sensor,x,y,z CSV); "
+                       "for a plain text file of one sample per line give --rate HZ");
   }
   {
     ProgressBar reading("reading " + path, 1.0);
@@ -349,19 +352,7 @@ void RunAllan(const AllanArgs& a) {
 // ---- calibrate -----------------------------------------------------------------------------
 
 formats::SensorLog ReadLog(const std::string& path) {
-  std::string head;
-  {
-    std::ifstream probe = formats::OpenForReading(path);
-    char buffer[256] = {};
-    probe.read(buffer, sizeof buffer - 1);
-    head.assign(buffer, static_cast<std::size_t>(probe.gcount()));
-  }
-  if (!LooksLikeNativeCsv(head)) {
-    throw CommandError(path +
-                       ": unsupported log format (expected the native sensor CSV "
-                       "t_s,sensor,x,y,z)");
-  }
-  return formats::ReadNativeCsv(fs::path(path));
+  return formats::ReadSensorLog(fs::path(path));
 }
 
 json Vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
@@ -616,7 +607,8 @@ void RegisterImuCommands(CLI::App& app, CLI::App& simulate) {
       "allan", "Allan deviation of a still log (thesis §3.2.1) with noise read-outs");
   allan
       ->add_option("input", allan_args->input,
-                   "native sensor CSV (t_s,sensor,x,y,z) or plain text, one sample per line")
+                   "phone log (MS ILC, IPIN, Oxford, native t_s,sensor,x,y,z CSV) or plain text, "
+                   "one sample per line")
       ->required();
   allan->add_option("--sensor", allan_args->sensor, "gyro (rad/s) or accel (m/s^2)")
       ->check(CLI::IsMember({"gyro", "accel"}));
@@ -651,7 +643,7 @@ void RegisterImuCommands(CLI::App& app, CLI::App& simulate) {
   auto idle_json = std::make_shared<bool>(false);
   CLI::App* idle = calibrate->add_subcommand(
       "idle", "per-axis mean/std of still logs, accelerometer scale factor, gyroscope bias");
-  idle->add_option("logs", *idle_logs, "native sensor CSV logs")->required();
+  idle->add_option("logs", *idle_logs, "phone logs (any format of `apmap track`)")->required();
   idle->add_option("--g", *idle_g, "gravity (m/s^2) for K = mean/g (thesis: 9.81)")
       ->check(CLI::PositiveNumber);
   idle->add_flag("--json", *idle_json, "print one JSON document");
@@ -665,7 +657,7 @@ void RegisterImuCommands(CLI::App& app, CLI::App& simulate) {
   auto rot = std::make_shared<RotationArgs>();
   CLI::App* rotation = calibrate->add_subcommand(
       "rotation", "gyroscope scale factor: accumulated angle / commanded angle (§3.2.3)");
-  rotation->add_option("log", rot->log, "native sensor CSV log of the rotation test")->required();
+  rotation->add_option("log", rot->log, "phone log of the rotation test")->required();
   rotation->add_option("--angle", rot->angle_deg, "total commanded rotation (deg)")->required();
   rotation
       ->add_option("--still-s", rot->still_s,

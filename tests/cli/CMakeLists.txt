@@ -66,6 +66,14 @@ apmap_add_cli_test(imu_allan_bad_taus EXIT 2 STDERR "--taus"
 apmap_add_cli_test(imu_allan_bad_sensor EXIT 2
   COMMAND allan ${IMU_DATA}/nbs14_10.txt --sensor compass)
 
+# Phone logs of the foundation issue (MS ILC fixture: 2245 gyro samples at 50.3 Hz).
+apmap_add_cli_test(imu_allan_msilc EXIT 0 STDOUT "2245 gyro samples.*mean rate 50\\.3"
+  COMMAND allan ${PROJECT_SOURCE_DIR}/tests/data/msilc/5dd3a33227889b0006b76d2d_excerpt.txt
+          --taus 0.1,1)
+apmap_add_cli_test(imu_calibrate_idle_msilc EXIT 0 STDOUT "\"gravity_axis\": \"z\""
+  COMMAND calibrate idle ${PROJECT_SOURCE_DIR}/tests/data/msilc/5dd3a33227889b0006b76d2d_excerpt.txt
+          --json)
+
 # simulate imu → allan / calibrate (fixtures written in the build directory).
 apmap_add_cli_test(imu_simulate_still EXIT 0 STDOUT "wrote .*30001 gyro samples"
   COMMAND simulate imu --params ${IMU_DATA}/imu.yaml --scenario still --duration 300 --rate 100
