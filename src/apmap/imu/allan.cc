@@ -141,7 +141,7 @@ double ModifiedSum(std::span<const double> x, std::int64_t m) {
            x[static_cast<std::size_t>(i)];
   };
   long double window = 0.0L;
-  for (std::int64_t i = 0; i < m; ++i) window += d2(i);
+  for (std::int64_t i = 0; i < m; ++i) window += static_cast<long double>(d2(i));
   double sum = static_cast<double>(window * window);
   for (std::int64_t j = 1; j < terms; ++j) {
     window += static_cast<long double>(d2(j + m - 1)) - static_cast<long double>(d2(j - 1));
@@ -333,7 +333,7 @@ std::vector<std::int64_t> AveragingFactors(TauSpacing spacing, AllanStatistic st
       if (count <= max_all_taus) {
         for (std::int64_t m = 1; m <= max_m; ++m) ms.push_back(m);
       } else {
-        const double ratio = std::log(ToDouble(max_m)) / ToDouble(max_all_taus - 1);
+        const double ratio = std::log(ToDouble(max_m)) / static_cast<double>(max_all_taus - 1);
         for (std::size_t k = 0; k < max_all_taus; ++k) {
           const auto m = std::llround(std::exp(ratio * static_cast<double>(k)));
           if (ms.empty() || m > ms.back()) ms.push_back(m);

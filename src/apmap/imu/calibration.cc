@@ -13,14 +13,15 @@ IdleStatistics ComputeIdleStatistics(std::span<const Vec3Sample> samples, double
   out.duration_s = samples.back().t_s - samples.front().t_s;
   long double sum[3] = {0, 0, 0};
   for (const Vec3Sample& s : samples) {
-    for (int a = 0; a < 3; ++a) sum[a] += s.value[a];
+    for (int a = 0; a < 3; ++a) sum[a] += static_cast<long double>(s.value[a]);
   }
   const auto n = static_cast<long double>(samples.size());
   long double sum2[3] = {0, 0, 0};
   for (int a = 0; a < 3; ++a) out.mean[a] = static_cast<double>(sum[a] / n);
   for (const Vec3Sample& s : samples) {
     for (int a = 0; a < 3; ++a) {
-      const long double d = static_cast<long double>(s.value[a]) - out.mean[a];
+      const long double d =
+          static_cast<long double>(s.value[a]) - static_cast<long double>(out.mean[a]);
       sum2[a] += d * d;
     }
   }
