@@ -54,6 +54,21 @@ BENCHMARK(BM_AdevOctave)->Arg(10'000'000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MdevOctave)->Arg(1'000'000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OhdevOctave)->Arg(10'000'000)->Unit(benchmark::kMillisecond);
 
+// The sums alone: OADEV octave on precomputed phase (no 80 MB allocation per call).
+void BM_OadevOctaveOnPhase(benchmark::State& state) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  const std::vector<double> phase = apmap::imu::PhaseFromRate(WhiteNoise(n), 0.005);
+  const auto ms = apmap::imu::AveragingFactors(apmap::imu::TauSpacing::kOctave,
+                                               apmap::imu::AllanStatistic::kOadev,
+                                               static_cast<std::int64_t>(n));
+  for (auto _ : state) {
+    auto curve = apmap::imu::ComputeDeviation(phase, 0.005, ms, apmap::imu::AllanOptions{});
+    benchmark::DoNotOptimize(curve.points.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * n));
+}
+BENCHMARK(BM_OadevOctaveOnPhase)->Arg(10'000'000)->Unit(benchmark::kMillisecond);
+
 void BM_PhaseFromRate(benchmark::State& state) {
   const std::vector<double> y = WhiteNoise(static_cast<std::size_t>(state.range(0)));
   for (auto _ : state) {
