@@ -1,0 +1,1 @@
+apmap_gyroscope_noise_density_xyz: [1, 2]
