@@ -213,7 +213,7 @@ void RunLocate(const LocateOptions& o) {
   for (std::size_t k = 0; k < shown; ++k) {
     const auto& r = records[k];
     std::cout << fmt::format("{:<18} {:<16.16} {:>9} {:>9} {:>9} {:>8} {:>7} {:>6}  {}\n", r.bssid,
-                             r.ssid, Fixed(r.x_m), Fixed(r.y_m), r.method, Fixed(r.a_m2, 0),
+                             r.ssid, Fixed(r.x_m), Fixed(r.y_m), r.method, Fixed(r.a_m2, 1),
                              Fixed(r.r95_m), r.n_meas, r.flags);
   }
   if (records.size() > shown) std::cout << "... (" << records.size() - shown << " more)\n";
@@ -264,7 +264,7 @@ void PrintEvaluation(const locate::ApEvaluation& ev,
         "{:<18} {:>18} {:>18} {:>9} {:>8} {:>7} {:>6}\n", it != names.end() ? it->second : r.bssid,
         fmt::format("({:.1f}, {:.1f})", r.true_x_m, r.true_y_m),
         r.estimated ? fmt::format("({:.1f}, {:.1f})", r.est_x_m, r.est_y_m) : std::string("-"),
-        Fixed(r.error_m), Fixed(r.a_m2, 0), Fixed(r.r95_m),
+        Fixed(r.error_m), Fixed(r.a_m2, 1), Fixed(r.r95_m),
         r.inside95 ? (*r.inside95 ? "yes" : "no") : "-");
   }
   std::cout << fmt::format(
