@@ -133,6 +133,52 @@ TEST(PedestrianTracker, WifiScanBecomesMeasurementsAtLatestPosition) {
   EXPECT_DOUBLE_EQ(out[0].t_s, 10.0);
 }
 
+TEST(PedestrianTracker, CachedSightingsArePlacedAtTheirTimeAndCountedOnce) {
+  TrackerSettings ts;
+  ts.start_position_m = Eigen::Vector2d(10.0, 20.0);
+  ts.step_length.constant_m = 1.0;
+  ts.max_observation_age_s = 6.0;
+  PedestrianTracker tracker(ts);
+  tracker.PushAccelerometer(0.0, Eigen::Vector3d(0, 0, 9.81));
+  tracker.PushGyroscope(0.0, Eigen::Vector3d::Zero());
+  StepEvent e;
+  for (int k = 1; k <= 10; ++k) {  // one step per second due north: y = 20 + k at t = k
+    e.t_s = 1.0 * k;
+    tracker.PushStep(e);
+  }
+  WifiScan scan;
+  scan.t_s = 10.5;
+  scan.observations.push_back({"aa:bb:cc:dd:ee:01", "", -61.0, 2412.0, 0.0});   // fresh
+  scan.observations.push_back({"aa:bb:cc:dd:ee:02", "", -70.0, 2412.0, 4.0});   // seen at 6.5 s
+  scan.observations.push_back({"aa:bb:cc:dd:ee:03", "", -80.0, 2412.0, 10.2});  // too old
+  std::vector<Measurement> out;
+  EXPECT_EQ(tracker.PushWifiScan(scan, &out), 2);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_NEAR(out[0].y_m, 30.0, 1e-9);
+  EXPECT_DOUBLE_EQ(out[1].t_s, 6.5);
+  EXPECT_NEAR(out[1].y_m, 26.0, 1e-9);  // after the step at t = 6
+  EXPECT_NEAR(out[1].e_m, -0.2398 + 0.0152 * 6.0 + 0.1081 * 6.0, 1e-9);
+  // The next scan repeats the cached sighting of ee:02 (same sighting time): skipped.
+  scan.t_s = 12.0;
+  scan.observations = {{"aa:bb:cc:dd:ee:02", "", -70.0, 2412.0, 5.5}};
+  EXPECT_EQ(tracker.PushWifiScan(scan, &out), 0);
+  EXPECT_EQ(out.size(), 2u);
+  EXPECT_EQ(tracker.status().repeated_observations, 1);
+  EXPECT_EQ(tracker.status().stale_observations, 1);
+
+  // The thesis mode keeps every observation at the position when the scan completed.
+  PedestrianTracker thesis([] {
+    TrackerSettings t = TrackerSettings::Thesis();
+    t.step_length.constant_m = 1.0;
+    return t;
+  }());
+  thesis.PushStep(e);
+  std::vector<Measurement> thesis_out;
+  EXPECT_EQ(thesis.PushWifiScan(scan, &thesis_out), 1);
+  EXPECT_DOUBLE_EQ(thesis_out[0].t_s, 12.0);
+  EXPECT_NEAR(thesis_out[0].y_m, 1.0, 1e-9);
+}
+
 TEST(PedestrianTracker, StepCallbackSeesEveryStep) {
   PedestrianTracker tracker(TrackerSettings::Thesis());
   int calls = 0;

@@ -14,6 +14,7 @@ TrackerSettings TrackerSettings::Thesis() {
   s.step_length = StepLengthSettings::Thesis();
   s.error_model = ErrorModel::Thesis();
   s.step_heading = StepHeading::kLatest;
+  s.place_at_sighting_time = false;
   return s;
 }
 
@@ -35,6 +36,10 @@ void TrackerSettings::Validate() const {
       max_step_duration_s > 10.0) {
     throw std::invalid_argument("TrackerSettings: max_step_duration_s must be in (0, 10]");
   }
+  if (!std::isfinite(max_observation_age_s) || max_observation_age_s <= 0.0 ||
+      max_observation_age_s > 600.0) {
+    throw std::invalid_argument("TrackerSettings: max_observation_age_s must be in (0, 600]");
+  }
 }
 
 namespace {
@@ -51,7 +56,8 @@ PedestrianTracker::PedestrianTracker(const TrackerSettings& settings)
       step_length_(settings.step_length),
       dead_reckoning_(settings.start_position_m),
       history_t_s_(kHistory, 0.0),
-      history_heading_rad_(kHistory, 0.0) {
+      history_heading_rad_(kHistory, 0.0),
+      step_history_(kPositionHistory) {
   Reset();
 }
 
@@ -71,6 +77,11 @@ void PedestrianTracker::Reset() {
   unwrapped_heading_rad_ = settings_.start_heading_rad;
   last_step_t_s_ = 0.0;
   have_step_ = false;
+  step_history_next_ = 0;
+  step_history_size_ = 0;
+  last_sighting_s_.clear();
+  stale_observations_ = 0;
+  repeated_observations_ = 0;
 }
 
 void PedestrianTracker::RecordHeading(double t_s) {
@@ -172,6 +183,9 @@ const TrajectoryPoint& PedestrianTracker::PushStep(const StepEvent& step) {
   last_point_.step_length_m = length;
   last_point_.error_m = ErrorM(t_s);
   last_point_.step_index = dead_reckoning_.steps();
+  step_history_[step_history_next_] = last_point_;
+  step_history_next_ = (step_history_next_ + 1) % kPositionHistory;
+  step_history_size_ = std::min(step_history_size_ + 1, kPositionHistory);
   if (step_callback_) step_callback_(last_point_);
   return last_point_;
 }
@@ -181,26 +195,67 @@ double PedestrianTracker::ErrorM(double t_s) const {
   return settings_.error_model.ErrorM(elapsed, dead_reckoning_.distance_from_start_m());
 }
 
+bool PedestrianTracker::PositionAt(double t_s, Eigen::Vector2d& position_m, double& error_m) const {
+  // Newest step at or before t_s; before the first kept step: the start, if nothing was lost.
+  for (std::size_t k = 0; k < step_history_size_; ++k) {
+    const std::size_t i = (step_history_next_ + kPositionHistory - 1 - k) % kPositionHistory;
+    if (step_history_[i].t_s <= t_s) {
+      position_m = step_history_[i].position_m;
+      error_m = step_history_[i].error_m;
+      return true;
+    }
+  }
+  if (dead_reckoning_.steps() > static_cast<std::int64_t>(step_history_size_)) return false;
+  position_m = settings_.start_position_m;
+  error_m = ErrorM(t_s);
+  return true;
+}
+
 int PedestrianTracker::PushWifiScan(const WifiScan& scan, std::vector<Measurement>* out) {
   const double t_s = std::isfinite(scan.t_s) ? scan.t_s : t_latest_s_;
   NoteTime(t_s);
-  const Eigen::Vector2d& p = dead_reckoning_.position_m();
-  const double e = ErrorM(t_s);
-  if (out != nullptr) {
-    for (const WifiObservation& obs : scan.observations) {
-      Measurement m;
-      m.t_s = t_s;
-      m.bssid = obs.bssid;
-      m.ssid = obs.ssid;
-      m.freq_mhz = obs.freq_mhz;
-      m.rssi_dbm = obs.rssi_dbm;
+  const Eigen::Vector2d p_now = dead_reckoning_.position_m();
+  const double e_now = ErrorM(t_s);
+  int accepted = 0;
+  for (const WifiObservation& obs : scan.observations) {
+    Measurement m;
+    m.t_s = t_s;
+    m.x_m = p_now.x();
+    m.y_m = p_now.y();
+    m.e_m = e_now;
+    if (settings_.place_at_sighting_time && std::isfinite(obs.age_s) && obs.age_s > 0.0) {
+      if (obs.age_s > settings_.max_observation_age_s) {
+        ++stale_observations_;
+        continue;
+      }
+      m.t_s = t_s - obs.age_s;
+      Eigen::Vector2d p;
+      if (!PositionAt(m.t_s, p, m.e_m)) {
+        ++stale_observations_;
+        continue;
+      }
       m.x_m = p.x();
       m.y_m = p.y();
-      m.e_m = e;
-      out->push_back(std::move(m));
     }
+    if (settings_.place_at_sighting_time) {
+      const auto [it, inserted] = last_sighting_s_.try_emplace(obs.bssid, m.t_s);
+      if (!inserted) {
+        if (m.t_s <= it->second) {
+          ++repeated_observations_;
+          continue;
+        }
+        it->second = m.t_s;
+      }
+    }
+    ++accepted;
+    if (out == nullptr) continue;
+    m.bssid = obs.bssid;
+    m.ssid = obs.ssid;
+    m.freq_mhz = obs.freq_mhz;
+    m.rssi_dbm = obs.rssi_dbm;
+    out->push_back(std::move(m));
   }
-  return static_cast<int>(scan.observations.size());
+  return accepted;
 }
 
 TrackerStatus PedestrianTracker::status() const {
@@ -213,6 +268,8 @@ TrackerStatus PedestrianTracker::status() const {
   s.dropped_samples = dropped_ + orientation_.dropped_samples();
   s.gyro_gaps = orientation_.gyro_gaps();
   s.path_length_m = dead_reckoning_.path_length_m();
+  s.stale_observations = stale_observations_;
+  s.repeated_observations = repeated_observations_;
   return s;
 }
 

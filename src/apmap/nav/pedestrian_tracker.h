@@ -19,6 +19,8 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
+#include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "apmap/core/measurement.h"
@@ -51,6 +53,16 @@ struct TrackerSettings {
   StepHeading step_heading = StepHeading::kStepMean;
   // kStepMean: the averaging window never reaches further back than this, s, in (0, 10].
   double max_step_duration_s = 1.5;
+  // WiFi observations carry their age (WifiObservation::age_s: Android reports cached results
+  // of earlier scans; over half the MS ILC rows repeat an older sighting). With this on, an
+  // observation is placed where the phone was when the AP was last seen, t_scan − age, and a
+  // repeat of an already reported sighting (same BSSID, same sighting time) is skipped, so a
+  // cached RSSI is neither moved along the walk nor counted twice. Off (thesis §10.1.1):
+  // every observation at the position when the scan completed.
+  bool place_at_sighting_time = true;
+  // Observations older than this are dropped (counted), s, in (0, 600]. 30 s covers the
+  // 5–30 s cache ages seen in MS ILC logs; the step history reaches back kPositionHistory steps.
+  double max_observation_age_s = 30.0;
 
   // The thesis design (§8.1–8.2): bias from the still period at the start (auto-detected
   // here, so a walk that starts at once keeps bias 0), quaternion yaw without tilt
@@ -79,6 +91,8 @@ struct TrackerStatus {
   std::int64_t dropped_samples = 0;  // non-finite or out-of-order, all streams
   std::int64_t gyro_gaps = 0;
   double path_length_m = 0.0;
+  std::int64_t stale_observations = 0;     // WiFi observations older than the limit, dropped
+  std::int64_t repeated_observations = 0;  // cached repeats of a reported sighting, skipped
 };
 
 class PedestrianTracker {
@@ -90,8 +104,10 @@ class PedestrianTracker {
   void PushMagnetometer(double t_s, const Eigen::Vector3d& mag_body_ut);
   // A step event (from a StepDetector or a test). Returns the trajectory point it made.
   const TrajectoryPoint& PushStep(const StepEvent& step);
-  // Appends one Measurement per observation to *out (nullptr: only counts). Returns the
-  // number of observations. Allocation happens only in *out.
+  // Appends one Measurement per accepted observation to *out (nullptr: only counts) and
+  // returns their number: all of them in the thesis mode, else each at its sighting time
+  // (see place_at_sighting_time; stale and repeated ones counted in status()). Allocation
+  // happens only in *out and, once per new BSSID, in the sighting table.
   int PushWifiScan(const WifiScan& scan, std::vector<Measurement>* out);
 
   // Called after every step, with the new trajectory point (optional; no allocation).
@@ -136,6 +152,18 @@ class PedestrianTracker {
   static constexpr std::size_t kHistory = 2048;
   std::vector<double> history_t_s_;
   std::vector<double> history_heading_rad_;
+  // Position after each of the last kPositionHistory steps (time, position), allocated once,
+  // for placing a WiFi sighting where the phone was at its time.
+  static constexpr std::size_t kPositionHistory = 1024;
+  std::vector<TrajectoryPoint> step_history_;
+  std::size_t step_history_next_ = 0;
+  std::size_t step_history_size_ = 0;
+  // Latest reported sighting time per BSSID (grows with the APs heard, in PushWifiScan only).
+  std::unordered_map<std::string, double> last_sighting_s_;
+  std::int64_t stale_observations_ = 0;
+  std::int64_t repeated_observations_ = 0;
+  // The position (and e) of the phone at time t_s, from the step history.
+  bool PositionAt(double t_s, Eigen::Vector2d& position_m, double& error_m) const;
   std::size_t history_next_ = 0;
   std::size_t history_size_ = 0;
   double unwrapped_heading_rad_ = 0.0;
