@@ -30,8 +30,8 @@ struct SurveySettings {
   double heading_error_std_rad = 0.05;  // per walk
   double scale_error_std = 0.03;        // per walk, fraction of distance
   double random_walk_mps = 0.015;       // position random walk, m per √s·… (see .cc)
-  double atrium_n_drop = 0.5;  // n lower by this across the atrium (line of sight)
-  int repeats = 2;  // each route walked by both authors
+  double atrium_n_drop = 0.5;           // n lower by this across the atrium (line of sight)
+  int repeats = 2;                      // each route walked by both authors
 };
 
 struct SurveyAp {
