@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "apmap/core/statistics.h"
 #include "apmap/core/units.h"
 #include "apmap/formats/geojson.h"
 #include "apmap/formats/log_reader.h"
@@ -339,7 +340,7 @@ void RunEvalTrack(const EvalOptions& o) {
     settings.tracker.step_length.model = nav::StepLengthSettings::Model::kConstant;
     const auto median_at = [&](double length_m) {
       settings.tracker.step_length.constant_m = length_m;
-      return nav::Quantile(AllErrors(EvaluateAll(logs, settings)), 0.5);
+      return Quantile(AllErrors(EvaluateAll(logs, settings)), 0.5);
     };
     double lo = 0.4, hi = 1.2;
     const double g = (std::sqrt(5.0) - 1.0) / 2.0;
@@ -369,8 +370,8 @@ void RunEvalTrack(const EvalOptions& o) {
   for (const auto& r : results)
     samples.insert(samples.end(), r.evaluation.errors.begin(), r.evaluation.errors.end());
   const std::vector<double> errors = AllErrors(results);
-  const double median = nav::Quantile(errors, 0.5);
-  const double p90 = nav::Quantile(errors, 0.9);
+  const double median = Quantile(errors, 0.5);
+  const double p90 = Quantile(errors, 0.9);
   const double max = errors.empty() ? 0.0 : *std::max_element(errors.begin(), errors.end());
   double sq = 0.0;
   for (const double e : errors) sq += e * e;

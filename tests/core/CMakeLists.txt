@@ -2,6 +2,7 @@ apmap_add_test(apmap_core_tests
   SOURCES
     quaternion_test.cc
     least_squares_test.cc
+    statistics_test.cc
   DEPS apmap::core)
 
 # --- signal processing: resampling, Butterworth low-pass (step detection, issue 2) ----------

@@ -130,9 +130,6 @@ TEST(SurveySimulation, ThesisMethodReproducesTable101Pattern) {
 }
 
 TEST(Evaluation, PercentilesAndInside) {
-  EXPECT_DOUBLE_EQ(Percentile({1, 2, 3, 4}, 0.5), 2.5);
-  EXPECT_DOUBLE_EQ(Percentile({5}, 0.9), 5.0);
-  EXPECT_TRUE(std::isnan(Percentile({}, 0.5)));
   const std::vector<EstimatedAp> est{{"a", 3, 4, 1, 1, 6}, {"b", 0, 1, 1, 1, 0.5}};
   const std::vector<KnownAp> truth{{"a", 0, 0}, {"b", 0, 0}, {"c", 1, 1}};
   const ApEvaluation ev = EvaluateAps(est, truth);

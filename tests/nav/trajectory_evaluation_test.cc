@@ -7,13 +7,6 @@
 namespace apmap::nav {
 namespace {
 
-TEST(Quantile, MatchesLinearInterpolation) {
-  EXPECT_DOUBLE_EQ(Quantile({3, 1, 2, 4}, 0.5), 2.5);
-  EXPECT_DOUBLE_EQ(Quantile({1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11}, 0.9), 10.0);
-  EXPECT_DOUBLE_EQ(Quantile({1, 2}, 0.9), 1.9);
-  EXPECT_DOUBLE_EQ(Quantile({}, 0.5), 0.0);
-}
-
 TEST(EvaluateTrack, InterpolatesAndSummarises) {
   // Trajectory moves east 1 m/s; truth is the same shifted 3 m north: constant error 3 m.
   std::vector<TimedPosition> traj{{0, 0, 0}, {10, 10, 0}};

@@ -2,6 +2,7 @@ apmap_add_library(core
   SOURCES
     quaternion.cc
     least_squares.cc
+    statistics.cc
     resampler.cc
     butterworth.cc
   DEPS Eigen3::Eigen)

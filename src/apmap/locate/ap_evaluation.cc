@@ -1,18 +1,11 @@
 #include "apmap/locate/ap_evaluation.h"
 
+#include "apmap/core/statistics.h"
+
 #include <algorithm>
 #include <map>
 
 namespace apmap::locate {
-
-double Percentile(std::vector<double> values, double p) {
-  if (values.empty()) return kNaN;
-  std::sort(values.begin(), values.end());
-  const double pos = std::clamp(p, 0.0, 1.0) * static_cast<double>(values.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, values.size() - 1);
-  return values[lo] + (pos - static_cast<double>(lo)) * (values[hi] - values[lo]);
-}
 
 ApEvaluation EvaluateAps(std::span<const EstimatedAp> estimates, std::span<const KnownAp> truth) {
   std::map<std::string, const EstimatedAp*> by_bssid;
@@ -48,8 +41,8 @@ ApEvaluation EvaluateAps(std::span<const EstimatedAp> estimates, std::span<const
     ev.rows.push_back(std::move(row));
   }
   if (!errors.empty()) {
-    ev.median_m = Percentile(errors, 0.5);
-    ev.p90_m = Percentile(errors, 0.9);
+    ev.median_m = Quantile(errors, 0.5);
+    ev.p90_m = Quantile(errors, 0.9);
     ev.max_m = *std::max_element(errors.begin(), errors.end());
     double s = 0.0;
     for (double e : errors) s += e;

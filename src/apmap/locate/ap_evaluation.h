@@ -46,9 +46,6 @@ struct ApEvaluation {
   std::vector<double> sorted_errors_m;  // for CDF plots
 };
 
-// Percentile by linear interpolation between order statistics (p in [0, 1]); NaN if empty.
-double Percentile(std::vector<double> values, double p);
-
 ApEvaluation EvaluateAps(std::span<const EstimatedAp> estimates, std::span<const KnownAp> truth);
 
 }  // namespace apmap::locate

@@ -1,5 +1,7 @@
 #include "apmap/nav/trajectory_evaluation.h"
 
+#include "apmap/core/statistics.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -28,16 +30,6 @@ std::vector<TimedPosition> Sorted(const std::vector<TimedPosition>& track) {
 }
 
 }  // namespace
-
-double Quantile(std::vector<double> values, double p) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const double pos = std::clamp(p, 0.0, 1.0) * static_cast<double>(values.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const std::size_t hi = std::min(lo + 1, values.size() - 1);
-  const double w = pos - static_cast<double>(lo);
-  return values[lo] + w * (values[hi] - values[lo]);
-}
 
 TrackEvaluation EvaluateTrack(const std::vector<TimedPosition>& trajectory_in,
                               const std::vector<TimedPosition>& truth_in,

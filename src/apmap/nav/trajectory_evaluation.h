@@ -59,10 +59,6 @@ TrackEvaluation EvaluateTrack(const std::vector<TimedPosition>& trajectory,
                               const std::vector<TimedPosition>& truth,
                               const TrackEvaluationSettings& settings = {});
 
-// p-quantile (p in [0, 1]) with linear interpolation between order statistics (numpy's
-// default "linear" method). Empty input gives 0.
-double Quantile(std::vector<double> values, double p);
-
 struct ErrorModelFit {
   ErrorModel model;  // c, k1, k2 (thesis values when unusable)
   LeastSquaresSummary summary;
