@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -21,6 +20,7 @@
 #include "apmap/formats/log_reader.h"
 #include "apmap/formats/native_csv.h"
 #include "apmap/formats/parse_error.h"
+#include "apmap/formats/plot.h"
 #include "apmap/formats/text_fields.h"
 #include "apmap/imu/allan.h"
 #include "apmap/imu/calibration.h"
@@ -154,17 +154,10 @@ std::vector<std::int64_t> ParseTaus(const std::string& spec, imu::AllanStatistic
   }
 }
 
-// Runs gnuplot on script if it is installed; a missing gnuplot is a warning, never an error.
+// A missing or failing gnuplot is a warning, never an error.
 void RunGnuplot(const fs::path& script, const fs::path& image) {
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
-    std::cerr << "apmap: warning: gnuplot not found; wrote " << script.string() << " but no "
-              << image.string() << "\n";
-    return;
-  }
-  const std::string command = "gnuplot '" + script.string() + "' 2>/dev/null";
-  if (std::system(command.c_str()) != 0) {
-    std::cerr << "apmap: warning: gnuplot failed on " << script.string() << "\n";
-  }
+  const formats::PlotResult result = formats::RunGnuplot(script, image);
+  if (!result.written) std::cerr << "apmap: warning: " << result.message << "\n";
 }
 
 json PointJson(const imu::AllanPoint& p) {

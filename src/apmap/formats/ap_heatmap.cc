@@ -4,23 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 
 #include "apmap/formats/file_io.h"
 
 namespace apmap::formats {
 namespace {
-std::string ShellQuote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
-}
 std::string GnuplotString(const std::string& s) {
   std::string out;
   for (char c : s) {
@@ -98,19 +86,7 @@ PlotResult WriteHeatmap(const HeatmapSpec& spec, const std::filesystem::path& ou
     f << script;
     FinishWriting(f, script_path);
   }
-  PlotResult result;
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
-    result.message =
-        "gnuplot not found (apt-get install gnuplot-nox); wrote " + script_path.string() + " only";
-    return result;
-  }
-  const std::string command = "gnuplot " + ShellQuote(script_path.string()) + " 2>/dev/null";
-  if (std::system(command.c_str()) != 0 || !std::filesystem::exists(out)) {
-    result.message = "gnuplot failed on " + script_path.string();
-    return result;
-  }
-  result.written = true;
-  return result;
+  return RunGnuplot(script_path, out);
 }
 
 }  // namespace apmap::formats

@@ -69,15 +69,19 @@ PlotResult WritePlot(const PlotSpec& spec, const std::filesystem::path& out) {
     }
     script << '\n';
   }
+  return RunGnuplot(script_path, out);
+}
+
+PlotResult RunGnuplot(const std::filesystem::path& script, const std::filesystem::path& image) {
   PlotResult result;
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
     result.message =
-        "gnuplot not found (apt-get install gnuplot-nox); wrote " + script_path.string() + " only";
+        "gnuplot not found (apt-get install gnuplot-nox); wrote " + script.string() + " only";
     return result;
   }
-  const std::string command = "gnuplot " + ShellQuote(script_path.string()) + " 2>/dev/null";
-  if (std::system(command.c_str()) != 0 || !std::filesystem::exists(out)) {
-    result.message = "gnuplot failed on " + script_path.string();
+  const std::string command = "gnuplot " + ShellQuote(script.string()) + " 2>/dev/null";
+  if (std::system(command.c_str()) != 0 || !std::filesystem::exists(image)) {
+    result.message = "gnuplot failed on " + script.string();
     return result;
   }
   result.written = true;

@@ -35,6 +35,11 @@ struct PlotResult {
   std::string message;   // why not, when not written
 };
 
+// Runs gnuplot on a script that writes image (used by every plot of apmap, including the ones
+// with scripts of their own: heatmaps, Allan deviation). written = false, with the reason,
+// when gnuplot is missing or fails; never throws.
+PlotResult RunGnuplot(const std::filesystem::path& script, const std::filesystem::path& image);
+
 // Writes <out>.dat and <out>.gp, then runs gnuplot to produce out (.png or .svg by extension).
 // Throws std::runtime_error only when the data or script file cannot be written.
 PlotResult WritePlot(const PlotSpec& spec, const std::filesystem::path& out);
