@@ -12,8 +12,8 @@
 #include <filesystem>
 #include <vector>
 
-#include "apmap/formats/log_reader.h"
 #include "apmap/core/statistics.h"
+#include "apmap/formats/log_reader.h"
 #include "apmap/nav/replay.h"
 #include "apmap/nav/trajectory_evaluation.h"
 #include "test_data.h"

@@ -18,10 +18,10 @@ struct Vec3Sample {
 
 // One access point heard in one scan.
 struct WifiObservation {
-  std::string bssid;       // lower-case, colon separated ("04:40:a9:a1:6b:73")
-  std::string ssid;        // may be empty (hidden network)
+  std::string bssid;  // lower-case, colon separated ("04:40:a9:a1:6b:73")
+  std::string ssid;   // may be empty (hidden network)
   double rssi_dbm = 0.0;
-  double freq_mhz = 0.0;   // 0 when unknown
+  double freq_mhz = 0.0;  // 0 when unknown
   // s between the AP's last sighting and the scan's record time (Android caches results of
   // earlier scans: in the MS ILC logs ~30 % of rows are 5-30 s old); 0 when the log lacks it.
   double age_s = 0.0;

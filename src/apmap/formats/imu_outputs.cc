@@ -136,8 +136,8 @@ void WriteDriftGnuplotScript(const std::filesystem::path& script_path,
   out << "plot ";
   for (std::size_t i = 0; i < curves.size(); ++i) {
     out << (i ? ", \\\n     " : "")
-        << fmt::format("{} every ::1 using 1:{} with lines lw 2 dt {} title '{}'",
-                       Quoted(csv_path), 2 + 2 * i, i + 1, curves[i].label);
+        << fmt::format("{} every ::1 using 1:{} with lines lw 2 dt {} title '{}'", Quoted(csv_path),
+                       2 + 2 * i, i + 1, curves[i].label);
   }
   out << "\n";
   FinishWriting(out, script_path);

@@ -8,9 +8,10 @@
 // t_s: s, the log's time base (since log start, or Unix time when the log had it — whatever
 // the caller uses for its measurements); x_m, y_m: position in the local frame (docs/notation.md),
 // m; heading_rad: heading in the local frame, rad, counter-clockwise from local north (the
-// y axis; thesis §8.1, a step moves by l·(−sin α, cos α)), wrapped to (−π, π]; e_m: estimated position error ≥ 0, m (thesis §8.4); steps: cumulative step count
-// (integer ≥ 0). The reader matches columns by name (extra columns ignored) and fails with
-// file:line for a non-finite number, e_m < 0 or a bad step count.
+// y axis; thesis §8.1, a step moves by l·(−sin α, cos α)), wrapped to (−π, π]; e_m: estimated
+// position error ≥ 0, m (thesis §8.4); steps: cumulative step count (integer ≥ 0). The reader
+// matches columns by name (extra columns ignored) and fails with file:line for a non-finite number,
+// e_m < 0 or a bad step count.
 #pragma once
 
 #include <filesystem>

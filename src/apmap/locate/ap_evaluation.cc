@@ -1,9 +1,9 @@
 #include "apmap/locate/ap_evaluation.h"
 
-#include "apmap/core/statistics.h"
-
 #include <algorithm>
 #include <map>
+
+#include "apmap/core/statistics.h"
 
 namespace apmap::locate {
 

@@ -1,9 +1,9 @@
 #include "apmap/nav/trajectory_evaluation.h"
 
-#include "apmap/core/statistics.h"
-
 #include <algorithm>
 #include <cmath>
+
+#include "apmap/core/statistics.h"
 
 namespace apmap::nav {
 
