@@ -264,7 +264,11 @@ struct StepsOptions {
 void RunSteps(const StepsOptions& o) {
   const nav::NavigatorSettings settings = o.nav.Settings();
   nlohmann::json walks = nlohmann::json::array();
-  for (const auto& path : o.logs) {
+  std::vector<std::string> lines;  // printed after the progress bar is gone
+  ProgressBar progress("steps", static_cast<double>(o.logs.size()));
+  for (std::size_t i = 0; i < o.logs.size(); ++i) {
+    progress.Update(static_cast<double>(i));
+    const std::string& path = o.logs[i];
     const formats::SensorLog log = LoadLog(path);
     nav::StepDetector detector(settings.step_detector);
     for (const auto& sample : log.accel) detector.Update(sample.t_s, sample.value);
@@ -284,9 +288,14 @@ void RunSteps(const StepsOptions& o) {
                           truth.steps_ground_truth, error_pct, truth.steps_reference_algorithm);
     }
     walks.push_back(walk);
-    if (!o.json) std::cout << line << '\n';
+    lines.push_back(line);
   }
-  if (o.json) PrintJson({{"walks", walks}});
+  progress.Finish();
+  if (o.json) {
+    PrintJson({{"walks", walks}});
+  } else {
+    for (const auto& line : lines) std::cout << line << '\n';
+  }
 }
 
 // ----------------------------------------------------------------------------- eval-track
@@ -332,19 +341,26 @@ std::vector<double> AllErrors(const std::vector<WalkResult>& results) {
 void RunEvalTrack(const EvalOptions& o) {
   nav::NavigatorSettings settings = o.nav.Settings();
   std::vector<formats::SensorLog> logs;
-  for (const auto& path : o.logs) {
-    formats::SensorLog log = LoadLog(path);
-    if (log.truth.size() < 2) {
-      throw CommandError(path + ": needs at least two ground-truth points (waypoints / POSI)");
+  {
+    ProgressBar progress("reading", static_cast<double>(o.logs.size()));
+    for (const auto& path : o.logs) {
+      progress.Update(static_cast<double>(logs.size()));
+      formats::SensorLog log = LoadLog(path);
+      if (log.truth.size() < 2) {
+        throw CommandError(path + ": needs at least two ground-truth points (waypoints / POSI)");
+      }
+      logs.push_back(std::move(log));
     }
-    logs.push_back(std::move(log));
   }
   // Optional: the one constant step length for all walks that minimises the median error
   // (golden-section search on [0.4, 1.2] m; a calibration, reported, not a default).
   std::optional<double> best_step_m;
   if (o.fit_step_length) {
     settings.tracker.step_length.model = nav::StepLengthSettings::Model::kConstant;
+    ProgressBar progress("fitting step length", 22.0);  // 2 + 20 golden-section evaluations
+    double evaluations = 0.0;
     const auto median_at = [&](double length_m) {
+      progress.Update(evaluations++);
       settings.tracker.step_length.constant_m = length_m;
       return Quantile(AllErrors(EvaluateAll(logs, settings)), 0.5);
     };
