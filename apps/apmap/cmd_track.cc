@@ -224,6 +224,8 @@ void RunTrack(const TrackOptions& o) {
                  {"e_m", last.e_m}}},
                {"gyro_bias_found", run.status.gyro_bias_found},
                {"measurements", run.measurements.size()},
+               {"wifi_repeats_skipped", run.status.repeated_observations},
+               {"wifi_stale_dropped", run.status.stale_observations},
                {"files",
                 {{"trajectory_csv", trajectory_csv.string()},
                  {"steps_csv", steps_csv.string()},
@@ -248,7 +250,10 @@ void RunTrack(const TrackOptions& o) {
       "e = {:.2f} m\n",
       run.status.steps, run.status.path_length_m, last.x_m, last.y_m, RadToDeg(last.heading_rad),
       last.e_m);
-  std::cout << fmt::format("{} measurements (scan × AP)\n", run.measurements.size());
+  std::cout << fmt::format(
+      "{} measurements (scan × AP); {} cached repeats of earlier sightings skipped, {} stale "
+      "sightings dropped\n",
+      run.measurements.size(), run.status.repeated_observations, run.status.stale_observations);
   std::cout << "wrote " << trajectory_csv.string() << ", " << steps_csv.string() << ", "
             << geojson.string() << ", " << measurements_csv.string() << '\n';
   PrintSkipped(log.report);
