@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "formats/parse_error_of.h"
 #include "test_data.h"
 
 namespace apmap::formats {
@@ -14,22 +15,14 @@ namespace {
 using apmap::testing::FixturePath;
 
 std::string ErrorOf(const std::filesystem::path& path) {
-  try {
-    ReadIpin(path);
-  } catch (const ParseError& e) {
-    return e.what();
-  }
-  return "no error";
+  return testing::ParseErrorOf([&] { ReadIpin(path); });
 }
 
 std::string ErrorOfText(const std::string& text) {
-  try {
+  return testing::ParseErrorOf([&] {
     std::istringstream in(text);
     ReadIpin(in, "log.txt");
-  } catch (const ParseError& e) {
-    return e.what();
-  }
-  return "no error";
+  });
 }
 
 // Local east/north offsets of a small (lat, lon) step from the WGS84 radii of curvature

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <streambuf>
 
+#include "formats/parse_error_of.h"
 #include "test_data.h"
 
 namespace apmap::formats {
@@ -13,13 +14,10 @@ namespace {
 using apmap::testing::FixturePath;
 
 std::string ErrorOf(const std::string& text) {
-  try {
+  return testing::ParseErrorOf([&] {
     std::istringstream in(text);
     ReadSensorLog(in, "x.log");
-  } catch (const ParseError& e) {
-    return e.what();
-  }
-  return "no error";
+  });
 }
 
 // A stream that cannot seek (like a pipe): tellg() fails.

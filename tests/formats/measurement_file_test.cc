@@ -6,6 +6,7 @@
 
 #include "apmap/formats/mac_address.h"
 #include "apmap/formats/text_fields.h"
+#include "formats/parse_error_of.h"
 
 namespace apmap::formats {
 namespace {
@@ -18,12 +19,7 @@ std::vector<Measurement> Read(const std::string& text, ParseReport* report = nul
 }
 
 std::string ErrorOf(const std::string& text) {
-  try {
-    Read(text);
-  } catch (const ParseError& e) {
-    return e.what();
-  }
-  return "no error";
+  return testing::ParseErrorOf([&] { Read(text); });
 }
 
 TEST(MeasurementFile, ReadsAllColumns) {

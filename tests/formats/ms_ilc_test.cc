@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "formats/parse_error_of.h"
 #include "test_data.h"
 
 namespace apmap::formats {
@@ -16,13 +17,10 @@ namespace {
 using apmap::testing::FixturePath;
 
 std::string ErrorOf(const std::string& text) {
-  try {
+  return testing::ParseErrorOf([&] {
     std::istringstream in(text);
     ReadMsIlc(in, "walk.txt");
-  } catch (const ParseError& e) {
-    return e.what();
-  }
-  return "no error";
+  });
 }
 
 // Counts data lines whose second tab-separated field is type, as `grep -c` would: an oracle

@@ -4,6 +4,8 @@
 
 #include <sstream>
 
+#include "formats/parse_error_of.h"
+
 namespace apmap::formats {
 namespace {
 
@@ -13,12 +15,7 @@ SensorLog Read(const std::string& text) {
 }
 
 std::string ErrorOf(const std::string& text) {
-  try {
-    Read(text);
-  } catch (const ParseError& e) {
-    return e.what();
-  }
-  return "no error";
+  return testing::ParseErrorOf([&] { Read(text); });
 }
 
 TEST(NativeCsv, ReadsThreeStreams) {
