@@ -70,20 +70,6 @@ formats::ApRecord ToRecord(const locate::ApResult& r) {
   return rec;
 }
 
-json RecordJson(const formats::ApRecord& r) {
-  return {{"bssid", r.bssid},
-          {"ssid", r.ssid},
-          {"floor", r.has_floor ? json(r.floor) : json(nullptr)},
-          {"x_m", NumberOrNull(r.x_m)},
-          {"y_m", NumberOrNull(r.y_m)},
-          {"method", r.method},
-          {"a_m2", NumberOrNull(r.a_m2)},
-          {"area95_m2", NumberOrNull(r.area95_m2)},
-          {"r95_m", NumberOrNull(r.r95_m)},
-          {"n_meas", r.n_meas},
-          {"flags", r.flags}};
-}
-
 std::string FileSafe(std::string s) {
   std::replace(s.begin(), s.end(), ':', '-');
   return s;
@@ -192,7 +178,7 @@ void RunLocate(const LocateOptions& o) {
   }
   if (o.json) {
     json aps = json::array();
-    for (const auto& r : records) aps.push_back(RecordJson(r));
+    for (const auto& r : records) aps.push_back(formats::ApRecordJson(r));
     PrintJson({{"method", o.method},
                {"measurements", summary.measurements_in},
                {"measurements_unusable", summary.measurements_unusable},

@@ -13,6 +13,20 @@ nlohmann::json NumberOrNull(double v) {
 }
 }  // namespace
 
+nlohmann::json ApRecordJson(const ApRecord& r) {
+  return {{"bssid", r.bssid},
+          {"ssid", r.ssid},
+          {"floor", r.has_floor ? nlohmann::json(r.floor) : nlohmann::json(nullptr)},
+          {"x_m", NumberOrNull(r.x_m)},
+          {"y_m", NumberOrNull(r.y_m)},
+          {"method", r.method},
+          {"a_m2", NumberOrNull(r.a_m2)},
+          {"area95_m2", NumberOrNull(r.area95_m2)},
+          {"r95_m", NumberOrNull(r.r95_m)},
+          {"n_meas", r.n_meas},
+          {"flags", r.flags}};
+}
+
 void WriteApGeoJson(std::ostream& out, const std::vector<ApRecord>& records,
                     const std::optional<GeodeticOrigin>& origin) {
   nlohmann::json doc = {{"type", "FeatureCollection"}, {"features", nlohmann::json::array()}};
@@ -32,17 +46,7 @@ void WriteApGeoJson(std::ostream& out, const std::vector<ApRecord>& records,
     } else {
       coords = {r.x_m, r.y_m};
     }
-    nlohmann::json props = {{"bssid", r.bssid},
-                            {"ssid", r.ssid},
-                            {"floor", r.has_floor ? nlohmann::json(r.floor) : nlohmann::json()},
-                            {"x_m", r.x_m},
-                            {"y_m", r.y_m},
-                            {"method", r.method},
-                            {"a_m2", NumberOrNull(r.a_m2)},
-                            {"area95_m2", NumberOrNull(r.area95_m2)},
-                            {"r95_m", NumberOrNull(r.r95_m)},
-                            {"n_meas", r.n_meas},
-                            {"flags", r.flags}};
+    const nlohmann::json props = ApRecordJson(r);
     doc["features"].push_back({{"type", "Feature"},
                                {"geometry", {{"type", "Point"}, {"coordinates", coords}}},
                                {"properties", props}});

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
 #include <vector>
@@ -13,6 +14,10 @@
 #include "apmap/formats/ap_files.h"
 
 namespace apmap::formats {
+
+// The columns of one aps.csv row as JSON (non-finite numbers as null): the properties of a
+// GeoJSON feature and the per-AP object of `apmap locate --json`.
+nlohmann::json ApRecordJson(const ApRecord& record);
 
 struct GeodeticOrigin {
   double latitude_deg = 0.0, longitude_deg = 0.0, height_m = 0.0;
