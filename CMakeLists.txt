@@ -31,12 +31,9 @@ if(APMAP_FUZZ)
 endif()
 include(cmake/Dependencies.cmake)
 
-# Layers in dependency order. A layer folder joins the build once it has its CMakeLists.txt.
-set(APMAP_LAYERS core nav imu radio locate formats capi)
-foreach(layer IN LISTS APMAP_LAYERS)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/src/apmap/${layer}/CMakeLists.txt)
-    add_subdirectory(src/apmap/${layer})
-  endif()
+# Layers in dependency order (docs/architecture.md).
+foreach(layer IN ITEMS core nav imu radio locate formats capi)
+  add_subdirectory(src/apmap/${layer})
 endforeach()
 add_subdirectory(apps/apmap)
 

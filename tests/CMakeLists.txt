@@ -31,9 +31,7 @@ function(apmap_add_cli_test name)
     "APMAP_TEST_DATA_DIR=${PROJECT_SOURCE_DIR}/tests/data;APMAP_SHARED_DATA_DIR=${APMAP_SHARED_DATA_DIR}")
 endfunction()
 
-# Test folders mirror src/apmap/<layer>; a folder joins once it has its CMakeLists.txt.
-foreach(dir core nav imu radio locate formats capi cli)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+# Test folders mirror src/apmap/<layer>, plus the CLI tests.
+foreach(dir IN ITEMS core nav imu radio locate formats capi cli)
+  add_subdirectory(${dir})
 endforeach()
