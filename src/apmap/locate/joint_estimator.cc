@@ -43,28 +43,47 @@ std::vector<Bin> BinMeasurements(std::span<const Measurement> measurements, doub
 }
 
 struct FitAtPoint {
-  double c = 0.0, n = 0.0, ssr = 0.0;
+  double c = 0.0, n = 0.0;
+  double ssr = 0.0;   // Σ residual², dB²
+  double cost = 0.0;  // ssr + the prior's penalty
 };
 
-// Constrained least squares of R = C − 10 n l given the sums over the bins.
+// Gaussian priors on n and C as penalties in dB²: w_n·(n − n0)² + w_c·(C − c0)² (w = 0: none).
+struct Priors {
+  double w_n = 0.0, n0 = 0.0, w_c = 0.0, c0 = 0.0;
+  double Penalty(double c, double n) const {
+    return w_n * (n - n0) * (n - n0) + w_c * (c - c0) * (c - c0);
+  }
+};
+
+// Constrained, penalised least squares of R = C − 10 n l given the sums over the bins. In
+// β = −10 n the normal equations are
+//   (Σw + w_c)·C + Σl·β = ΣR + w_c·c0,   Σl·C + (Σl² + w_n/100)·β = ΣRl + (w_n/100)·β0;
+// the box on (n, C) is handled by clamping n, re-solving C, clamping C, re-solving n (convex).
 FitAtPoint FitSums(double sw, double sl, double sll, double sr, double srl, double srr,
-                   const JointSettings& s) {
-  const auto ssr = [&](double c, double beta) {  // beta = −10 n
-    return srr - 2.0 * c * sr - 2.0 * beta * srl + c * c * sw + 2.0 * c * beta * sl +
-           beta * beta * sll;
+                   const JointSettings& s, const Priors& pr) {
+  const auto ssr_of = [&](double c, double n) {
+    const double beta = -10.0 * n;
+    const double ssr = srr - 2.0 * c * sr - 2.0 * beta * srl + c * c * sw + 2.0 * c * beta * sl +
+                       beta * beta * sll;
+    return std::max(ssr, 0.0);
   };
-  const double lbar = sl / sw, rbar = sr / sw;
-  const double sxx = sll - sw * lbar * lbar;
-  double n = sxx > 1e-12 ? -(srl - sw * lbar * rbar) / sxx / 10.0 : 0.5 * (s.n_min + s.n_max);
+  const double wb = pr.w_n / 100.0, beta0 = -10.0 * pr.n0;
+  const double a11 = sw + pr.w_c, a12 = sl, a22 = sll + wb;
+  const double b1 = sr + pr.w_c * pr.c0, b2 = srl + wb * beta0;
+  const double det = a11 * a22 - a12 * a12;
+  double n = det > 1e-12 * std::max(a11 * a22, 1e-300) ? -((a11 * b2 - a12 * b1) / det) / 10.0
+             : pr.w_n > 0.0                            ? pr.n0
+                                                       : 0.5 * (s.n_min + s.n_max);
   n = std::clamp(n, s.n_min, s.n_max);
-  double c = rbar + 10.0 * n * lbar;
+  double c = (b1 + 10.0 * n * sl) / a11;
   if (c < s.c_min_dbm || c > s.c_max_dbm) {
     c = std::clamp(c, s.c_min_dbm, s.c_max_dbm);
-    // n given C: minimise Σ(R − C + 10 n l)² → n = −Σ(R − C)l / (10 Σl²).
-    n = sll > 1e-12 ? -(srl - c * sl) / (10.0 * sll) : n;
+    n = a22 > 1e-12 ? -((b2 - sl * c) / a22) / 10.0 : n;
     n = std::clamp(n, s.n_min, s.n_max);
   }
-  return {c, n, std::max(ssr(c, -10.0 * n), 0.0)};
+  const double ssr = ssr_of(c, n);
+  return {c, n, ssr, ssr + pr.Penalty(c, n)};
 }
 
 struct RssiResidual {
@@ -81,6 +100,16 @@ struct RssiResidual {
   double x_, y_, rssi_, h2_, inv_scale_;
 };
 
+// A prior on one parameter as one more residual, in the same units as RssiResidual.
+struct PriorResidual {
+  double mean, sqrt_w;
+  template <typename T>
+  bool operator()(const T* v, T* residual) const {
+    residual[0] = (v[0] - T(mean)) * sqrt_w;
+    return true;
+  }
+};
+
 }  // namespace
 
 void JointSettings::Validate() const {
@@ -89,6 +118,9 @@ void JointSettings::Validate() const {
   }
   if (!(n_min > 0.0 && n_min < n_max) || !(c_min_dbm < c_max_dbm)) {
     throw std::invalid_argument("joint: need 0 < n_min < n_max and c_min < c_max");
+  }
+  if (!(n_prior_std > 0.0) || !(c_prior_std_db > 0.0) || !(prior_noise_db > 0.0)) {
+    throw std::invalid_argument("joint: prior standard deviations and prior_noise_db > 0 required");
   }
   if (!(robust_scale_db > 0.0) || min_points < 4 || !(max_position_std_m > 0.0) || max_bins < 8 ||
       max_cells < 100) {
@@ -134,6 +166,17 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
     srr += b.rssi * b.rssi;
   }
   const double sw = static_cast<double>(bins.size());
+  // Priors n ~ N(n_prior, n_prior_std²), C ~ N(c_prior, c_prior_std²) as penalties in dB²:
+  // SSR/s² + (n − n0)²/σn² + (C − c0)²/σc², times s² with s the nominal shadowing.
+  Priors priors;
+  if (std::isfinite(s.n_prior)) {
+    priors.w_n = (s.prior_noise_db / s.n_prior_std) * (s.prior_noise_db / s.n_prior_std);
+    priors.n0 = s.n_prior;
+  }
+  if (std::isfinite(s.c_prior_dbm)) {
+    priors.w_c = (s.prior_noise_db / s.c_prior_std_db) * (s.prior_noise_db / s.c_prior_std_db);
+    priors.c0 = s.c_prior_dbm;
+  }
   Grid grid;
   grid.spec = spec;
   grid.values.resize(spec.size());
@@ -151,13 +194,13 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
       }
       const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(spec.nx) +
                             static_cast<std::size_t>(i);
-      fits[k] = FitSums(sw, sl, sll, sr, srl, srr, s);
-      if (fits[k].ssr < fits[best].ssr) best = k;
+      fits[k] = FitSums(sw, sl, sll, sr, srl, srr, s, priors);
+      if (fits[k].cost < fits[best].cost) best = k;
     }
   }
   const int dof = std::max(est.points - 4, 1);
   const double s2 = std::max(fits[best].ssr / dof, 0.25);  // ≥ (0.5 dB)²: 1 dB quantisation
-  for (std::size_t k = 0; k < fits.size(); ++k) grid.values[k] = -fits[k].ssr / (2.0 * s2);
+  for (std::size_t k = 0; k < fits.size(); ++k) grid.values[k] = -fits[k].cost / (2.0 * s2);
   GridEstimate summary = SummariseGrid(std::move(grid), Fusion::kLogLikelihood, 0.75, 0.95);
   est.ok = summary.ok;
   est.grid_x_m = est.x_m = summary.x_m;
@@ -196,6 +239,18 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
                                     ? static_cast<ceres::LossFunction*>(new ceres::CauchyLoss(1.0))
                                     : new ceres::HuberLoss(1.0);
     problem.AddResidualBlock(cost, loss, p, &c, &n);
+  }
+  if (priors.w_n > 0.0) {
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<PriorResidual, 1, 1>(
+            new PriorResidual{priors.n0, std::sqrt(priors.w_n) / s.robust_scale_db}),
+        nullptr, &n);
+  }
+  if (priors.w_c > 0.0) {
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<PriorResidual, 1, 1>(
+            new PriorResidual{priors.c0, std::sqrt(priors.w_c) / s.robust_scale_db}),
+        nullptr, &c);
   }
   problem.SetParameterLowerBound(&n, 0, s.n_min);
   problem.SetParameterUpperBound(&n, 0, s.n_max);

@@ -31,6 +31,7 @@
 //    failure of unconstrained fits when the AP lies outside the sampled area.
 #pragma once
 
+#include <limits>
 #include <span>
 #include <string>
 
@@ -54,6 +55,14 @@ struct JointSettings {
   double c_min_dbm = -120.0, c_max_dbm = 0.0;  // C above 0 dBm at 1 m is not physical
   double robust_scale_db = 8.0;  // loss scale, dB: ≈ 2× indoor shadowing (see step 3)
   RobustLoss loss = RobustLoss::kHuber;
+  // Optional priors N(n_prior, n_prior_std²) and N(c_prior_dbm, c_prior_std_db²) (NaN: none),
+  // as penalties weighted with the nominal shadowing prior_noise_db. LocateAccessPoints sets
+  // them from the site (see ap_locator.h).
+  double n_prior = std::numeric_limits<double>::quiet_NaN();
+  double n_prior_std = 0.5;
+  double c_prior_dbm = std::numeric_limits<double>::quiet_NaN();
+  double c_prior_std_db = 5.0;
+  double prior_noise_db = 4.0;
   int min_points = 6;  // bins needed for 4 unknowns with redundancy
   double max_position_std_m = 10.0;
   bool refine = true;  // run step 3
