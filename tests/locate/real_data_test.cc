@@ -30,8 +30,9 @@ TEST(RealData, UjiLibraryZone) {
   const auto data = formats::ReadUjiBle(apmap::testing::SharedDataPath("uji-ble"), "lib");
   const ApEvaluation ev = LocateAndEvaluate(data, kDefaultMethod);
   EXPECT_EQ(ev.estimated, 24u);
-  EXPECT_LT(ev.median_m, 1.35);  // achieved 1.28 m (strongest sample: 1.43 m)
-  EXPECT_LT(ev.p90_m, 1.95);     // achieved 1.86 m
+  EXPECT_LT(ev.median_m, 1.25);           // achieved 1.20 m (strongest sample: 1.43 m)
+  EXPECT_LT(ev.p90_m, 1.90);              // achieved 1.81 m
+  EXPECT_GT(ev.inside95_fraction, 0.70);  // achieved 0.74 (17 of 23 regions)
   const ApEvaluation thesis = LocateAndEvaluate(data, Method::kThesis);
   EXPECT_GT(thesis.median_m, ev.median_m);
 }
@@ -41,8 +42,9 @@ TEST(RealData, UjiGeotecZone) {
   const auto data = formats::ReadUjiBle(apmap::testing::SharedDataPath("uji-ble"), "geo");
   const ApEvaluation ev = LocateAndEvaluate(data, kDefaultMethod);
   EXPECT_EQ(ev.estimated, 22u);
-  EXPECT_LT(ev.median_m, 0.70);  // achieved 0.64 m
-  EXPECT_LT(ev.p90_m, 1.60);     // achieved 1.49 m
+  EXPECT_LT(ev.median_m, 0.66);           // achieved 0.61 m
+  EXPECT_LT(ev.p90_m, 1.50);              // achieved 1.42 m
+  EXPECT_GT(ev.inside95_fraction, 0.90);  // achieved 0.95 (21 of 22)
 }
 
 TEST(RealData, KolakowskiFlat) {
@@ -50,7 +52,7 @@ TEST(RealData, KolakowskiFlat) {
   const auto data = formats::ReadKolakowskiBle(apmap::testing::SharedDataPath("kolakowski-ble"));
   const ApEvaluation ev = LocateAndEvaluate(data, kDefaultMethod);
   EXPECT_EQ(ev.estimated, 6u);
-  EXPECT_LT(ev.median_m, 2.7);  // achieved 2.49 m (6 anchors)
+  EXPECT_LT(ev.median_m, 2.6);  // achieved 2.49 m (6 anchors)
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -53,6 +54,9 @@ void LocateSettings::Validate() const {
   joint.Validate();
   if (min_measurements < 1 || threads < 0) {
     throw std::invalid_argument("min_measurements >= 1 and threads >= 0 required");
+  }
+  if (site_prior_min_aps < 1 || !(site_c_prior_std_db > 0.0)) {
+    throw std::invalid_argument("site_prior_min_aps >= 1 and site_c_prior_std_db > 0 required");
   }
 }
 
@@ -131,6 +135,100 @@ ApResult LocateOne(std::span<const Measurement> measurements, const LocateSettin
   return r;
 }
 
+namespace {
+
+// One AP to locate: its measurements on the floor where it was heard strongest.
+struct Job {
+  std::string bssid, ssid;
+  std::vector<Measurement> own;
+  int floor = 0;
+  bool has_floor = false;
+  bool multi_floor = false;
+  bool bad_rssi = false;
+  double freq_mhz = 0.0;  // median frequency of its measurements (0: unknown)
+};
+
+Job MakeJob(std::string bssid, std::string ssid, std::vector<Measurement> usable, bool bad_rssi) {
+  Job job{std::move(bssid), std::move(ssid), {}, 0, false, false, bad_rssi, 0.0};
+  // Floor where heard strongest (ties: more measurements); only that floor is used.
+  std::map<int, std::pair<double, std::size_t>> floors;  // floor → (max RSSI, count)
+  for (const Measurement& m : usable) {
+    auto [it, inserted] = floors.try_emplace(m.has_floor ? m.floor : 0, m.rssi_dbm, 0);
+    it->second.first = std::max(it->second.first, m.rssi_dbm);
+    ++it->second.second;
+  }
+  if (floors.size() > 1) {
+    auto best = floors.begin();
+    for (auto it = floors.begin(); it != floors.end(); ++it) {
+      if (it->second > best->second) best = it;
+    }
+    for (Measurement& m : usable) {
+      if ((m.has_floor ? m.floor : 0) == best->first) job.own.push_back(std::move(m));
+    }
+    job.multi_floor = true;
+  } else {
+    job.own = std::move(usable);
+  }
+  for (const Measurement& m : job.own) {
+    if (m.has_floor) {
+      job.has_floor = true;
+      job.floor = m.floor;
+      break;
+    }
+  }
+  std::vector<double> freqs;
+  for (const Measurement& m : job.own) {
+    if (m.freq_mhz > 0.0) freqs.push_back(m.freq_mhz);
+  }
+  if (!freqs.empty()) {
+    std::nth_element(freqs.begin(), freqs.begin() + static_cast<std::ptrdiff_t>(freqs.size() / 2),
+                     freqs.end());
+    job.freq_mhz = freqs[freqs.size() / 2];
+  }
+  return job;
+}
+
+// Runs fn(k) for k in [0, count) on `threads` threads (dynamic assignment).
+void ParallelFor(std::size_t count, unsigned threads, const std::function<void(std::size_t)>& fn) {
+  std::atomic<std::size_t> next{0};
+  const auto worker = [&]() {
+    for (std::size_t k = next++; k < count; k = next++) fn(k);
+  };
+  threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(count, 1)));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+}
+
+}  // namespace
+
+int RadioBand(double freq_mhz) {
+  if (!(freq_mhz > 0.0)) return 0;
+  if (freq_mhz < 3000.0) return 2;
+  if (freq_mhz < 5925.0) return 5;
+  return 6;
+}
+
+std::map<int, double> SitePathLossPriors(std::span<const ApResult> results,
+                                         std::span<const double> freq_mhz,
+                                         const LocateSettings& settings) {
+  std::map<int, std::vector<double>> c_by_band;
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const ApResult& r = results[k];
+    if (r.method != "joint" || (r.flags & kFlagFallback) != 0 || !std::isfinite(r.c_dbm)) continue;
+    c_by_band[RadioBand(freq_mhz[k])].push_back(r.c_dbm);
+  }
+  std::map<int, double> priors;
+  for (auto& [band, cs] : c_by_band) {
+    if (static_cast<int>(cs.size()) < settings.site_prior_min_aps) continue;
+    std::sort(cs.begin(), cs.end());
+    const std::size_t h = cs.size() / 2;
+    priors[band] = cs.size() % 2 == 1 ? cs[h] : 0.5 * (cs[h - 1] + cs[h]);
+  }
+  return priors;
+}
+
 LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
                                  const LocateSettings& settings,
                                  const std::function<void(std::size_t, std::size_t)>& progress) {
@@ -153,77 +251,62 @@ LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
     }
     g.usable.push_back(m);
   }
-  struct Job {
-    const std::string* bssid;
-    Group* group;
-  };
   std::vector<Job> jobs;
   for (auto& [bssid, g] : groups) {
     if (settings.hygiene.skip_nomap && IsNomapSsid(g.ssid)) {
       ++summary.aps_nomap;
       continue;
     }
-    jobs.push_back({&bssid, &g});
+    jobs.push_back(MakeJob(bssid, g.ssid, std::move(g.usable), g.bad_rssi));
   }
-  summary.aps.resize(jobs.size());
-  std::atomic<std::size_t> next{0};
+  groups.clear();
+
+  const unsigned threads = settings.threads > 0 ? static_cast<unsigned>(settings.threads)
+                                                : std::max(1u, std::thread::hardware_concurrency());
+  // The site prior needs a first pass of every AP without it: progress counts both passes.
+  const bool site_pass = settings.method == Method::kJoint && settings.site_prior;
+  const std::size_t total = jobs.size() * (site_pass ? 2 : 1);
   std::size_t done = 0;
   std::mutex progress_mutex;
-  const auto worker = [&]() {
-    for (std::size_t k = next++; k < jobs.size(); k = next++) {
-      Group& g = *jobs[k].group;
-      // Floor where heard strongest (ties: more measurements); only that floor is used.
-      std::map<int, std::pair<double, std::size_t>> floors;  // floor → (max RSSI, count)
-      for (const Measurement& m : g.usable) {
-        auto [it, inserted] = floors.try_emplace(m.has_floor ? m.floor : 0, m.rssi_dbm, 0);
-        it->second.first = std::max(it->second.first, m.rssi_dbm);
-        ++it->second.second;
-      }
-      std::vector<Measurement> own;
-      int floor = 0;
-      bool has_floor = false;
-      if (floors.size() > 1) {
-        auto best = floors.begin();
-        for (auto it = floors.begin(); it != floors.end(); ++it) {
-          if (it->second > best->second) best = it;
-        }
-        floor = best->first;
-        for (const Measurement& m : g.usable) {
-          if ((m.has_floor ? m.floor : 0) == floor) own.push_back(m);
-        }
-      } else {
-        own = g.usable;
-      }
-      for (const Measurement& m : own) {
-        if (m.has_floor) {
-          has_floor = true;
-          floor = m.floor;
-          break;
-        }
-      }
-      ApResult r = LocateOne(own, settings);
-      r.bssid = *jobs[k].bssid;
-      r.ssid = g.ssid;
-      r.floor = floor;
-      r.has_floor = has_floor;
-      r.flags |= HygieneFlags(own, r.bssid, settings.hygiene);
-      if (g.bad_rssi) r.flags |= kFlagBadRssi;
-      if (floors.size() > 1) r.flags |= kFlagMultiFloor;
-      summary.aps[k] = std::move(r);
+  const auto run = [&](const std::function<LocateSettings(std::size_t)>& settings_of) {
+    std::vector<ApResult> results(jobs.size());
+    ParallelFor(jobs.size(), threads, [&](std::size_t k) {
+      const Job& job = jobs[k];
+      ApResult r = LocateOne(job.own, settings_of(k));
+      r.bssid = job.bssid;
+      r.ssid = job.ssid;
+      r.floor = job.floor;
+      r.has_floor = job.has_floor;
+      r.flags |= HygieneFlags(job.own, r.bssid, settings.hygiene);
+      if (job.bad_rssi) r.flags |= kFlagBadRssi;
+      if (job.multi_floor) r.flags |= kFlagMultiFloor;
+      results[k] = std::move(r);
       if (progress) {
         std::lock_guard<std::mutex> lock(progress_mutex);
-        progress(++done, jobs.size());
+        progress(++done, total);
       }
-    }
+    });
+    return results;
   };
-  unsigned threads = settings.threads > 0 ? static_cast<unsigned>(settings.threads)
-                                          : std::max(1u, std::thread::hardware_concurrency());
-  threads =
-      std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(jobs.size(), 1)));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  if (!site_pass) {
+    summary.aps = run([&](std::size_t) { return settings; });
+    return summary;
+  }
+  LocateSettings first = settings;
+  first.keep_grids = false;
+  const std::vector<ApResult> pass1 = run([&](std::size_t) { return first; });
+  std::vector<double> freqs;
+  for (const Job& job : jobs) freqs.push_back(job.freq_mhz);
+  summary.site_c_prior_dbm = SitePathLossPriors(pass1, freqs, settings);
+  summary.aps = run([&](std::size_t k) {
+    LocateSettings s = settings;
+    const auto it = summary.site_c_prior_dbm.find(RadioBand(jobs[k].freq_mhz));
+    if (it != summary.site_c_prior_dbm.end()) {
+      s.joint.c_prior_dbm = it->second;
+      s.joint.c_prior_std_db = settings.site_c_prior_std_db;
+    }
+    return s;
+  });
   return summary;
 }
 

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <map>
 #include <optional>
 #include <span>
 #include <string>
@@ -44,6 +45,12 @@ struct LocateSettings {
   GridEstimatorSettings grid;  // thesis and loglik (fusion is set from the method)
   JointSettings joint;
   HygieneSettings hygiene;
+  // Site prior (joint only): a first pass fits every AP alone; the median C of the APs whose
+  // fit is well conditioned (per radio band, at least site_prior_min_aps of them) becomes a
+  // prior C ~ N(median, site_c_prior_std_db²) for every AP of that band in a second pass.
+  bool site_prior = true;
+  int site_prior_min_aps = 5;
+  double site_c_prior_std_db = 5.0;
   int min_measurements = 3;  // grid / joint methods need at least this many, else fallback
   int threads = 0;           // 0: std::thread::hardware_concurrency()
   bool keep_grids = false;   // keep each AP's grid (for heatmaps)
@@ -72,9 +79,20 @@ struct ApResult {
 struct LocateSummary {
   std::vector<ApResult> aps;  // sorted by BSSID
   std::size_t measurements_in = 0;
-  std::size_t measurements_unusable = 0;  // non-finite or RSSI ≥ 0 dBm
-  std::size_t aps_nomap = 0;              // skipped `_nomap` APs
+  std::size_t measurements_unusable = 0;   // non-finite or RSSI ≥ 0 dBm
+  std::size_t aps_nomap = 0;               // skipped `_nomap` APs
+  std::map<int, double> site_c_prior_dbm;  // band (RadioBand) → prior C used (site prior)
 };
+
+// 2 (2.4 GHz), 5 (5 GHz), 6 (6 GHz) or 0 (unknown frequency, e.g. BLE data sets).
+int RadioBand(double freq_mhz);
+
+// The site prior's C per band from a first pass (results[k] came from an AP whose median
+// frequency is freq_mhz[k]); bands with fewer than settings.site_prior_min_aps usable fits
+// get none.
+std::map<int, double> SitePathLossPriors(std::span<const ApResult> results,
+                                         std::span<const double> freq_mhz,
+                                         const LocateSettings& settings);
 
 // progress(done, total) is called from worker threads (serialised) as APs finish.
 LocateSummary LocateAccessPoints(

@@ -15,6 +15,9 @@
 namespace apmap::locate {
 namespace {
 
+constexpr double kPi = 3.141592653589793;
+constexpr double kChi2TwoDof95 = 5.991464547107979;  // −2 ln 0.05: 95 % of a 2-D Gaussian
+
 struct Bin {
   double x = 0.0, y = 0.0, rssi = 0.0;
   int count = 0;
@@ -109,6 +112,80 @@ struct PriorResidual {
     return true;
   }
 };
+
+// Robust refinement of (x, y, C, n) from a start, boxed to the grid and the bounds of n and C.
+// jtj: the Gauss–Newton information of the residuals without the loss (4×4, empty when the
+// solve failed).
+struct Refined {
+  bool usable = false;
+  double x = 0.0, y = 0.0, c = 0.0, n = 0.0;
+  Eigen::MatrixXd jtj;
+};
+
+Refined RefineFit(std::span<const Bin> bins, double x0, double y0, double c0, double n0,
+                  const JointSettings& s, const Priors& priors, const GridSpec& spec, double h,
+                  bool want_information) {
+  Refined out;
+  double p[2] = {x0, y0};
+  double c = std::clamp(c0, s.c_min_dbm + 1e-6, s.c_max_dbm - 1e-6);
+  double n = std::clamp(n0, s.n_min + 1e-6, s.n_max - 1e-6);
+  ceres::Problem problem;
+  for (const Bin& b : bins) {
+    auto* cost = new ceres::AutoDiffCostFunction<RssiResidual, 1, 2, 1, 1>(
+        new RssiResidual(b.x, b.y, b.rssi, h, s.robust_scale_db));
+    ceres::LossFunction* loss = s.loss == RobustLoss::kCauchy
+                                    ? static_cast<ceres::LossFunction*>(new ceres::CauchyLoss(1.0))
+                                    : new ceres::HuberLoss(1.0);
+    problem.AddResidualBlock(cost, loss, p, &c, &n);
+  }
+  if (priors.w_n > 0.0) {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorResidual, 1, 1>(new PriorResidual{
+                                 priors.n0, std::sqrt(priors.w_n) / s.robust_scale_db}),
+                             nullptr, &n);
+  }
+  if (priors.w_c > 0.0) {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorResidual, 1, 1>(new PriorResidual{
+                                 priors.c0, std::sqrt(priors.w_c) / s.robust_scale_db}),
+                             nullptr, &c);
+  }
+  problem.SetParameterLowerBound(&n, 0, s.n_min);
+  problem.SetParameterUpperBound(&n, 0, s.n_max);
+  problem.SetParameterLowerBound(&c, 0, s.c_min_dbm);
+  problem.SetParameterUpperBound(&c, 0, s.c_max_dbm);
+  problem.SetParameterLowerBound(p, 0, spec.X(0));
+  problem.SetParameterUpperBound(p, 0, spec.X(spec.nx - 1));
+  problem.SetParameterLowerBound(p, 1, spec.Y(0));
+  problem.SetParameterUpperBound(p, 1, spec.Y(spec.ny - 1));
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = 50;
+  options.num_threads = 1;
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary solver_summary;
+  ceres::Solve(options, &problem, &solver_summary);
+  if (!solver_summary.IsSolutionUsable()) return out;
+  out.usable = true;
+  out.x = p[0];
+  out.y = p[1];
+  out.c = c;
+  out.n = n;
+  if (!want_information) return out;
+  // Information from the Jacobian of the (unweighted-by-loss) residuals at the solution.
+  ceres::Problem::EvaluateOptions eval;
+  eval.apply_loss_function = false;
+  ceres::CRSMatrix jac;
+  double cost = 0.0;
+  problem.Evaluate(eval, &cost, nullptr, nullptr, &jac);
+  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(jac.num_rows, jac.num_cols);
+  for (int r = 0; r < jac.num_rows; ++r) {
+    for (int k = jac.rows[static_cast<std::size_t>(r)];
+         k < jac.rows[static_cast<std::size_t>(r) + 1]; ++k) {
+      j(r, jac.cols[static_cast<std::size_t>(k)]) = jac.values[static_cast<std::size_t>(k)];
+    }
+  }
+  out.jtj = j.transpose() * j;
+  return out;
+}
 
 }  // namespace
 
@@ -228,70 +305,19 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
   }
 
   // --- 3. robust refinement ------------------------------------------------------------------
-  double p[2] = {est.x_m, est.y_m};
-  double c = std::clamp(est.c_dbm, s.c_min_dbm + 1e-6, s.c_max_dbm - 1e-6);
-  double n = std::clamp(est.n, s.n_min + 1e-6, s.n_max - 1e-6);
-  ceres::Problem problem;
-  for (const Bin& b : bins) {
-    auto* cost = new ceres::AutoDiffCostFunction<RssiResidual, 1, 2, 1, 1>(
-        new RssiResidual(b.x, b.y, b.rssi, std::sqrt(h2), s.robust_scale_db));
-    ceres::LossFunction* loss = s.loss == RobustLoss::kCauchy
-                                    ? static_cast<ceres::LossFunction*>(new ceres::CauchyLoss(1.0))
-                                    : new ceres::HuberLoss(1.0);
-    problem.AddResidualBlock(cost, loss, p, &c, &n);
-  }
-  if (priors.w_n > 0.0) {
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<PriorResidual, 1, 1>(
-            new PriorResidual{priors.n0, std::sqrt(priors.w_n) / s.robust_scale_db}),
-        nullptr, &n);
-  }
-  if (priors.w_c > 0.0) {
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<PriorResidual, 1, 1>(
-            new PriorResidual{priors.c0, std::sqrt(priors.w_c) / s.robust_scale_db}),
-        nullptr, &c);
-  }
-  problem.SetParameterLowerBound(&n, 0, s.n_min);
-  problem.SetParameterUpperBound(&n, 0, s.n_max);
-  problem.SetParameterLowerBound(&c, 0, s.c_min_dbm);
-  problem.SetParameterUpperBound(&c, 0, s.c_max_dbm);
-  problem.SetParameterLowerBound(p, 0, spec.X(0));
-  problem.SetParameterUpperBound(p, 0, spec.X(spec.nx - 1));
-  problem.SetParameterLowerBound(p, 1, spec.Y(0));
-  problem.SetParameterUpperBound(p, 1, spec.Y(spec.ny - 1));
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
-  options.max_num_iterations = 50;
-  options.num_threads = 1;
-  options.logging_type = ceres::SILENT;
-  ceres::Solver::Summary solver_summary;
-  ceres::Solve(options, &problem, &solver_summary);
-  if (!solver_summary.IsSolutionUsable()) {
+  const Refined fit = RefineFit(bins, est.x_m, est.y_m, est.c_dbm, est.n, s, priors, spec,
+                                std::sqrt(h2), /*want_information=*/true);
+  if (!fit.usable) {
     est.reason = "refinement failed";
     return est;
   }
-  // Conditioning from the Jacobian of the (unweighted-by-loss) residuals at the solution.
-  ceres::Problem::EvaluateOptions eval;
-  eval.apply_loss_function = false;
-  ceres::CRSMatrix jac;
-  std::vector<double> residuals;
-  double cost = 0.0;
-  problem.Evaluate(eval, &cost, &residuals, nullptr, &jac);
-  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(jac.num_rows, jac.num_cols);
-  for (int r = 0; r < jac.num_rows; ++r) {
-    for (int k = jac.rows[static_cast<std::size_t>(r)];
-         k < jac.rows[static_cast<std::size_t>(r) + 1]; ++k) {
-      j(r, jac.cols[static_cast<std::size_t>(k)]) = jac.values[static_cast<std::size_t>(k)];
-    }
-  }
-  est.x_m = p[0];
-  est.y_m = p[1];
+  const double c = fit.c, n = fit.n;
+  est.x_m = fit.x;
+  est.y_m = fit.y;
   est.c_dbm = c;
   est.n = n;
-  const Eigen::MatrixXd jtj = j.transpose() * j;
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(jtj);
-  if (jac.num_cols != 4 || lu.rank() < 4 || lu.rcond() < 1e-12) {
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(fit.jtj);
+  if (fit.jtj.cols() != 4 || lu.rank() < 4 || lu.rcond() < 1e-12) {
     est.reason = "singular normal equations";
     return est;
   }
@@ -308,6 +334,59 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
   } else {
     est.ill_conditioned = false;
     est.reason.clear();
+  }
+  if (s.model_error) {
+    // --- 4b. model discrepancy ---------------------------------------------------------------
+    // Indoor misfit is spatially structured (a shelf, a wall), so it does not average out over
+    // the bins: treat one residual standard deviation at the nearest bin as a systematic error
+    // and map it to metres through the model's slope there, |dR/dr| = 10 n / (r ln 10).
+    double d2_min = 1e300;
+    for (const Bin& b : bins) {
+      d2_min = std::min(d2_min, (b.x - fit.x) * (b.x - fit.x) + (b.y - fit.y) * (b.y - fit.y));
+    }
+    const double r_near = std::sqrt(d2_min + h2);
+    const double sigma_model = est.residual_std_db * r_near * std::log(10.0) / (10.0 * n);
+    const Eigen::Matrix2d total = cov + Eigen::Matrix2d::Identity() * sigma_model * sigma_model;
+    const double area = kPi * kChi2TwoDof95 * std::sqrt(std::max(total.determinant(), 0.0));
+    est.model_error_m = sigma_model;
+    if (area > est.area95_m2) {
+      est.area95_m2 = area;
+      est.r95_m = std::sqrt(area / kPi);
+    }
+  }
+  if (s.jackknife_sectors > 0) {
+    // --- 5. sector jackknife ---------------------------------------------------------------
+    constexpr double kTwoPi = 6.283185307179586;
+    std::vector<Eigen::Vector2d> leave_outs;
+    std::vector<Bin> subset;
+    for (int k = 0; k < s.jackknife_sectors; ++k) {
+      subset.clear();
+      for (const Bin& b : bins) {
+        const double bearing = std::atan2(b.y - fit.y, b.x - fit.x) + kTwoPi / 2.0;  // [0, 2π]
+        const int sector = std::min(static_cast<int>(bearing / kTwoPi * s.jackknife_sectors),
+                                    s.jackknife_sectors - 1);
+        if (sector != k) subset.push_back(b);
+      }
+      if (subset.size() == bins.size() || static_cast<int>(subset.size()) < s.min_points) continue;
+      const Refined r =
+          RefineFit(subset, fit.x, fit.y, c, n, s, priors, spec, std::sqrt(h2), false);
+      if (r.usable) leave_outs.emplace_back(r.x, r.y);
+    }
+    if (leave_outs.size() >= 3) {
+      Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+      for (const auto& q : leave_outs) mean += q;
+      mean /= static_cast<double>(leave_outs.size());
+      Eigen::Matrix2d cov_j = Eigen::Matrix2d::Zero();
+      for (const auto& q : leave_outs) cov_j += (q - mean) * (q - mean).transpose();
+      const double m = static_cast<double>(leave_outs.size());
+      cov_j *= (m - 1.0) / m;
+      const double area = kPi * kChi2TwoDof95 * std::sqrt(std::max(cov_j.determinant(), 0.0));
+      est.jackknife_area95_m2 = area;
+      if (area > est.area95_m2) {
+        est.area95_m2 = area;
+        est.r95_m = std::sqrt(area / kPi);
+      }
+    }
   }
   return est;
 }

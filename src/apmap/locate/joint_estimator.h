@@ -65,7 +65,9 @@ struct JointSettings {
   double prior_noise_db = 4.0;
   int min_points = 6;  // bins needed for 4 unknowns with redundancy
   double max_position_std_m = 10.0;
-  bool refine = true;  // run step 3
+  bool refine = true;         // run step 3
+  bool model_error = true;    // step 4b
+  int jackknife_sectors = 8;  // step 5 (0: off)
 
   void Validate() const;  // throws std::invalid_argument
 };
@@ -81,8 +83,10 @@ struct JointEstimate {
   double residual_std_db = 0.0;
   double position_std_m = 0.0;
   double a_m2 = 0.0, area95_m2 = 0.0, r95_m = 0.0;
-  int points = 0;  // bins used
-  Grid grid;       // profile log-likelihood (when keep_grid)
+  double model_error_m = 0.0;        // step 4b's σ (0 when not computed)
+  double jackknife_area95_m2 = 0.0;  // step 5's region alone (0 when not computed)
+  int points = 0;                    // bins used
+  Grid grid;                         // profile log-likelihood (when keep_grid)
 };
 
 JointEstimate EstimateJoint(std::span<const Measurement> measurements,
