@@ -55,6 +55,62 @@ TEST(JointEstimator, FewPointsAreIllConditioned) {
   EXPECT_FALSE(EstimateJoint({}, JointSettings{}).ok);
 }
 
+// The coarse-to-fine profile grid finds the same cell as the dense one and nearly the same
+// region on scenes inside, at the edge of and outside the sampled area.
+TEST(JointEstimator, CoarseToFineProfileMatchesDense) {
+  const Scene scenes[] = {{14.0, 9.0, {-42.0, 2.7}, 3.0},
+                          {30.5, 10.0, {-50.0, 2.2}, 4.0},
+                          {-12.0, 25.0, {-35.0, 3.0}, 4.0}};
+  unsigned seed = 40;
+  for (const Scene& scene : scenes) {
+    const auto meas = BoxMeasurements(scene, 0, 30, 0, 20, 400, ++seed);
+    JointSettings dense;
+    dense.coarse_factor = 1;
+    const JointSettings fast;  // defaults: coarse-to-fine
+    const JointEstimate a = EstimateJoint(meas, dense), b = EstimateJoint(meas, fast);
+    ASSERT_TRUE(a.ok && b.ok);
+    EXPECT_DOUBLE_EQ(a.grid_x_m, b.grid_x_m) << scene.ap_x_m;
+    EXPECT_DOUBLE_EQ(a.grid_y_m, b.grid_y_m) << scene.ap_x_m;
+    EXPECT_NEAR(a.x_m, b.x_m, 1e-6);
+    EXPECT_NEAR(a.a_m2, b.a_m2, 0.05 * a.a_m2 + 0.25);
+    EXPECT_NEAR(a.area95_m2, b.area95_m2, 0.05 * a.area95_m2 + 0.25);
+  }
+}
+
+// A site prior on C pulls an AP whose distance the data cannot fix (one-sided, far outside)
+// towards the distance implied by that C, and leaves a well-determined AP where it was.
+TEST(JointEstimator, PriorOnCDecidesOnlyWhatTheDataCannot) {
+  Scene inside{14.0, 9.0, {-42.0, 2.7}, 2.0};
+  auto meas = BoxMeasurements(inside, 0, 30, 0, 20, 600, 51);
+  JointSettings s;
+  const JointEstimate free_fit = EstimateJoint(meas, s);
+  s.c_prior_dbm = -42.0;
+  s.c_prior_std_db = 3.0;
+  const JointEstimate with_prior = EstimateJoint(meas, s);
+  ASSERT_TRUE(free_fit.ok && with_prior.ok);
+  EXPECT_LT(std::hypot(free_fit.x_m - with_prior.x_m, free_fit.y_m - with_prior.y_m), 0.2);
+  // A wrong prior on a well-determined AP moves C, not the position.
+  s.c_prior_dbm = -52.0;
+  const JointEstimate wrong = EstimateJoint(meas, s);
+  EXPECT_LT(std::hypot(wrong.x_m - 14.0, wrong.y_m - 9.0), 0.6);
+
+  // 15 m outside a walked box, heard from one side: C and the distance trade off.
+  Scene outside{45.0, 10.0, {-40.0, 2.5}, 4.0};
+  auto far = BoxMeasurements(outside, 0, 30, 0, 20, 400, 52);
+  JointSettings t;
+  t.near_window_db = 0.0;  // every reading is model-consistent here (no sensitivity floor)
+  const JointEstimate alone = EstimateJoint(far, t);
+  t.c_prior_dbm = -40.0;
+  t.c_prior_std_db = 3.0;
+  const JointEstimate helped = EstimateJoint(far, t);
+  ASSERT_TRUE(alone.ok && helped.ok);
+  const double err_alone = std::hypot(alone.x_m - 45.0, alone.y_m - 10.0);
+  const double err_helped = std::hypot(helped.x_m - 45.0, helped.y_m - 10.0);
+  RecordProperty("outside_error_alone_m", std::to_string(err_alone));
+  RecordProperty("outside_error_with_prior_m", std::to_string(err_helped));
+  EXPECT_LT(err_helped, err_alone);  // achieved 4.8 m against 5.5 m
+}
+
 TEST(JointEstimator, InvalidSettingsThrow) {
   JointSettings s;
   s.n_min = 7.0;

@@ -292,8 +292,13 @@ LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
     summary.aps = run([&](std::size_t) { return settings; });
     return summary;
   }
+  // The first pass only has to deliver the C of well-conditioned fits: a 4× coarser profile
+  // grid (the refinement recovers the resolution) and no uncertainty terms.
   LocateSettings first = settings;
   first.keep_grids = false;
+  first.joint.res_m = 4.0 * settings.joint.res_m;
+  first.joint.model_error = false;
+  first.joint.jackknife_sectors = 0;
   const std::vector<ApResult> pass1 = run([&](std::size_t) { return first; });
   std::vector<double> freqs;
   for (const Job& job : jobs) freqs.push_back(job.freq_mhz);

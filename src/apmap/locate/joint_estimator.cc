@@ -16,6 +16,7 @@ namespace apmap::locate {
 namespace {
 
 constexpr double kPi = 3.141592653589793;
+constexpr std::size_t kDenseProfileCells = 4096;     // smaller profile grids are evaluated densely
 constexpr double kChi2TwoDof95 = 5.991464547107979;  // −2 ln 0.05: 95 % of a 2-D Gaussian
 
 struct Bin {
@@ -196,6 +197,7 @@ void JointSettings::Validate() const {
   if (!(n_min > 0.0 && n_min < n_max) || !(c_min_dbm < c_max_dbm)) {
     throw std::invalid_argument("joint: need 0 < n_min < n_max and c_min < c_max");
   }
+  if (!(coarse_window > 0.0)) throw std::invalid_argument("joint: coarse_window > 0 required");
   if (!(n_prior_std > 0.0) || !(c_prior_std_db > 0.0) || !(prior_noise_db > 0.0)) {
     throw std::invalid_argument("joint: prior standard deviations and prior_noise_db > 0 required");
   }
@@ -257,25 +259,87 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
   Grid grid;
   grid.spec = spec;
   grid.values.resize(spec.size());
+  const auto fit_cell = [&](int i, int j) {
+    const double px = spec.X(i), py = spec.Y(j);
+    double sl = 0.0, sll = 0.0, srl = 0.0;
+    for (const Bin& b : bins) {
+      const double l = 0.5 * std::log10((px - b.x) * (px - b.x) + (py - b.y) * (py - b.y) + h2);
+      sl += l;
+      sll += l * l;
+      srl += b.rssi * l;
+    }
+    return FitSums(sw, sl, sll, sr, srl, srr, s, priors);
+  };
+  const int dof = std::max(est.points - 4, 1);
   std::vector<FitAtPoint> fits(spec.size());
+  const auto index = [&](int i, int j) {
+    return static_cast<std::size_t>(j) * static_cast<std::size_t>(spec.nx) +
+           static_cast<std::size_t>(i);
+  };
   std::size_t best = 0;
-  for (int j = 0; j < spec.ny; ++j) {
-    for (int i = 0; i < spec.nx; ++i) {
-      const double px = spec.X(i), py = spec.Y(j);
-      double sl = 0.0, sll = 0.0, srl = 0.0;
-      for (const Bin& b : bins) {
-        const double l = 0.5 * std::log10((px - b.x) * (px - b.x) + (py - b.y) * (py - b.y) + h2);
-        sl += l;
-        sll += l * l;
-        srl += b.rssi * l;
+  const int f = s.coarse_factor;
+  if (f <= 1 || spec.size() <= kDenseProfileCells) {
+    for (int j = 0; j < spec.ny; ++j) {
+      for (int i = 0; i < spec.nx; ++i) {
+        const std::size_t k = index(i, j);
+        fits[k] = fit_cell(i, j);
+        if (fits[k].cost < fits[best].cost) best = k;
       }
-      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(spec.nx) +
-                            static_cast<std::size_t>(i);
-      fits[k] = FitSums(sw, sl, sll, sr, srl, srr, s, priors);
-      if (fits[k].cost < fits[best].cost) best = k;
+    }
+  } else {
+    // Coarse-to-fine: one cell per f×f block first (its centre cell); blocks whose coarse
+    // log-likelihood is within coarse_window of the coarse best, and their 8 neighbours, are
+    // then evaluated cell by cell. Every other cell keeps its block's value, so it weighs
+    // < e^−coarse_window of the maximum in A and the 95 % region (the profile L is smooth on
+    // the scale of h and of the bin spacing, ≥ f·res here).
+    const int bx = (spec.nx + f - 1) / f, by = (spec.ny + f - 1) / f;
+    std::vector<FitAtPoint> coarse(static_cast<std::size_t>(bx) * static_cast<std::size_t>(by));
+    std::size_t coarse_best = 0;
+    for (int cj = 0; cj < by; ++cj) {
+      for (int ci = 0; ci < bx; ++ci) {
+        const std::size_t k = static_cast<std::size_t>(cj) * static_cast<std::size_t>(bx) +
+                              static_cast<std::size_t>(ci);
+        coarse[k] =
+            fit_cell(std::min(ci * f + f / 2, spec.nx - 1), std::min(cj * f + f / 2, spec.ny - 1));
+        if (coarse[k].cost < coarse[coarse_best].cost) coarse_best = k;
+      }
+    }
+    const double s2_coarse = std::max(coarse[coarse_best].ssr / dof, 0.25);
+    const double limit = coarse[coarse_best].cost + 2.0 * s2_coarse * s.coarse_window;
+    std::vector<char> refine(coarse.size(), 0);
+    for (int cj = 0; cj < by; ++cj) {
+      for (int ci = 0; ci < bx; ++ci) {
+        if (coarse[static_cast<std::size_t>(cj) * static_cast<std::size_t>(bx) +
+                   static_cast<std::size_t>(ci)]
+                .cost > limit) {
+          continue;
+        }
+        for (int dj = std::max(cj - 1, 0); dj <= std::min(cj + 1, by - 1); ++dj) {
+          for (int di = std::max(ci - 1, 0); di <= std::min(ci + 1, bx - 1); ++di) {
+            refine[static_cast<std::size_t>(dj) * static_cast<std::size_t>(bx) +
+                   static_cast<std::size_t>(di)] = 1;
+          }
+        }
+      }
+    }
+    bool have_best = false;
+    for (int j = 0; j < spec.ny; ++j) {
+      for (int i = 0; i < spec.nx; ++i) {
+        const std::size_t c = static_cast<std::size_t>(j / f) * static_cast<std::size_t>(bx) +
+                              static_cast<std::size_t>(i / f);
+        const std::size_t k = index(i, j);
+        if (!refine[c]) {
+          fits[k] = coarse[c];
+          continue;
+        }
+        fits[k] = fit_cell(i, j);
+        if (!have_best || fits[k].cost < fits[best].cost) {
+          best = k;
+          have_best = true;
+        }
+      }
     }
   }
-  const int dof = std::max(est.points - 4, 1);
   const double s2 = std::max(fits[best].ssr / dof, 0.25);  // ≥ (0.5 dB)²: 1 dB quantisation
   for (std::size_t k = 0; k < fits.size(); ++k) grid.values[k] = -fits[k].cost / (2.0 * s2);
   GridEstimate summary = SummariseGrid(std::move(grid), Fusion::kLogLikelihood, 0.75, 0.95);

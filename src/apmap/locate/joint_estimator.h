@@ -50,6 +50,8 @@ struct JointSettings {
   double res_m = 0.5;               // profile grid cell, m, > 0 (coarsened to ≤ max_cells)
   double margin_m = 30.0;           // profile grid = bbox + margin, m, ≥ 0
   std::size_t max_cells = 62'500;   // profile-grid cells (res coarsened beyond: 250 × 250)
+  int coarse_factor = 4;            // profile grid: coarse pass on f×f blocks (≤ 1: dense)
+  double coarse_window = 10.0;      // … refining blocks within this many log-units of the best
   std::size_t max_bins = 500;       // bin_m doubles until at most this many bins (speed)
   double n_min = 1.5, n_max = 6.0;  // bounds on n (issue 4)
   double c_min_dbm = -120.0, c_max_dbm = 0.0;  // C above 0 dBm at 1 m is not physical
