@@ -52,7 +52,7 @@ TEST(JointEstimator, FewPointsAreIllConditioned) {
   const JointEstimate est = EstimateJoint(meas, JointSettings{});
   EXPECT_TRUE(est.ill_conditioned);
   EXPECT_FALSE(est.reason.empty());
-  EXPECT_FALSE(EstimateJoint({}, JointSettings{}).ok);
+  EXPECT_FALSE(EstimateJoint(std::span<const Measurement>{}, JointSettings{}).ok);
 }
 
 // The coarse-to-fine profile grid finds the same cell as the dense one and nearly the same
@@ -109,6 +109,38 @@ TEST(JointEstimator, PriorOnCDecidesOnlyWhatTheDataCannot) {
   RecordProperty("outside_error_alone_m", std::to_string(err_alone));
   RecordProperty("outside_error_with_prior_m", std::to_string(err_helped));
   EXPECT_LT(err_helped, err_alone);  // achieved 4.8 m against 5.5 m
+}
+
+// A dual-band AP: two BSSIDs, one position, each band with its own (C, n). Fitted together
+// they share the position and keep their own path loss.
+TEST(JointEstimator, GroupsShareThePositionNotThePathLoss) {
+  const Scene band24{12.0, 8.0, {-38.0, 2.4}, 3.0}, band5{12.0, 8.0, {-47.0, 3.0}, 3.0};
+  const auto a = BoxMeasurements(band24, 0, 30, 0, 20, 150, 61);
+  const auto b = BoxMeasurements(band5, 0, 30, 0, 20, 150, 62);
+  JointSettings s;
+  s.height_offset_m = 0.0;
+  s.near_window_db = 0.0;
+  const JointGroup groups[] = {{a}, {b}};
+  const JointEstimate both = EstimateJoint(groups, s);
+  const JointEstimate only_a = EstimateJoint(a, s), only_b = EstimateJoint(b, s);
+  ASSERT_TRUE(both.ok && only_a.ok && only_b.ok);
+  EXPECT_FALSE(both.ill_conditioned) << both.reason;
+  ASSERT_EQ(both.group_c_dbm.size(), 2u);
+  EXPECT_NEAR(both.group_c_dbm[0], -38.0, 2.0);
+  EXPECT_NEAR(both.group_c_dbm[1], -47.0, 2.0);
+  EXPECT_NEAR(both.group_n[0], 2.4, 0.25);
+  EXPECT_NEAR(both.group_n[1], 3.0, 0.25);
+  EXPECT_EQ(both.c_dbm, both.group_c_dbm[0]);
+  const double err_both = std::hypot(both.x_m - 12.0, both.y_m - 8.0);
+  EXPECT_LT(err_both, 0.5);
+  EXPECT_LT(both.position_std_m, std::min(only_a.position_std_m, only_b.position_std_m));
+  // A second group with too few positions is left out, not fitted on nothing.
+  const auto tiny = BoxMeasurements(band5, 0, 30, 0, 20, 2, 63);
+  const JointGroup with_tiny[] = {{a}, {tiny}};
+  const JointEstimate left_out = EstimateJoint(with_tiny, s);
+  ASSERT_TRUE(left_out.ok);
+  EXPECT_TRUE(std::isnan(left_out.group_c_dbm[1]));
+  EXPECT_NEAR(left_out.x_m, only_a.x_m, 1e-9);
 }
 
 TEST(JointEstimator, InvalidSettingsThrow) {

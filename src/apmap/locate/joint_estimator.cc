@@ -1,191 +1,51 @@
 #include "apmap/locate/joint_estimator.h"
 
-#include <ceres/ceres.h>
-
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <stdexcept>
 #include <utility>
 #include <vector>
 
 #include "apmap/locate/grid_estimator.h"
+#include "apmap/locate/joint_model.h"
 
 namespace apmap::locate {
 namespace {
 
+using joint::Bin;
+using joint::BinGroup;
+using joint::FitAtPoint;
+using joint::Priors;
+
 constexpr double kPi = 3.141592653589793;
-constexpr std::size_t kDenseProfileCells = 4096;     // smaller profile grids are evaluated densely
 constexpr double kChi2TwoDof95 = 5.991464547107979;  // −2 ln 0.05: 95 % of a 2-D Gaussian
+constexpr std::size_t kDenseProfileCells = 4096;     // smaller profile grids are evaluated densely
+constexpr std::size_t kMinGroupBins = 3;             // a group's own (C, n) needs redundancy
 
-struct Bin {
-  double x = 0.0, y = 0.0, rssi = 0.0;
-  int count = 0;
-};
-
-std::vector<Bin> BinMeasurements(std::span<const Measurement> measurements, double bin_m) {
-  std::map<std::pair<long long, long long>, Bin> bins;
-  for (const Measurement& m : measurements) {
-    const auto key = std::make_pair(static_cast<long long>(std::floor(m.x_m / bin_m)),
-                                    static_cast<long long>(std::floor(m.y_m / bin_m)));
-    Bin& b = bins[key];
-    b.x += m.x_m;
-    b.y += m.y_m;
-    b.rssi += m.rssi_dbm;
-    ++b.count;
+// Priors n ~ N(n_prior, n_prior_std²), C ~ N(c_prior, c_prior_std²) as penalties in dB²:
+// SSR/s² + (n − n0)²/σn² + (C − c0)²/σc², times s² with s the nominal shadowing.
+Priors PriorsOf(const JointSettings& s, double c_prior_dbm) {
+  Priors priors;
+  if (std::isfinite(s.n_prior)) {
+    priors.w_n = (s.prior_noise_db / s.n_prior_std) * (s.prior_noise_db / s.n_prior_std);
+    priors.n0 = s.n_prior;
   }
-  std::vector<Bin> out;
-  out.reserve(bins.size());
-  for (auto& [key, b] : bins) {
-    b.x /= b.count;
-    b.y /= b.count;
-    b.rssi /= b.count;
-    out.push_back(b);
+  if (std::isfinite(c_prior_dbm)) {
+    priors.w_c = (s.prior_noise_db / s.c_prior_std_db) * (s.prior_noise_db / s.c_prior_std_db);
+    priors.c0 = c_prior_dbm;
   }
-  return out;
+  return priors;
 }
 
-struct FitAtPoint {
-  double c = 0.0, n = 0.0;
-  double ssr = 0.0;   // Σ residual², dB²
-  double cost = 0.0;  // ssr + the prior's penalty
-};
-
-// Gaussian priors on n and C as penalties in dB²: w_n·(n − n0)² + w_c·(C − c0)² (w = 0: none).
-struct Priors {
-  double w_n = 0.0, n0 = 0.0, w_c = 0.0, c0 = 0.0;
-  double Penalty(double c, double n) const {
-    return w_n * (n - n0) * (n - n0) + w_c * (c - c0) * (c - c0);
-  }
-};
-
-// Constrained, penalised least squares of R = C − 10 n l given the sums over the bins. In
-// β = −10 n the normal equations are
-//   (Σw + w_c)·C + Σl·β = ΣR + w_c·c0,   Σl·C + (Σl² + w_n/100)·β = ΣRl + (w_n/100)·β0;
-// the box on (n, C) is handled by clamping n, re-solving C, clamping C, re-solving n (convex).
-FitAtPoint FitSums(double sw, double sl, double sll, double sr, double srl, double srr,
-                   const JointSettings& s, const Priors& pr) {
-  const auto ssr_of = [&](double c, double n) {
-    const double beta = -10.0 * n;
-    const double ssr = srr - 2.0 * c * sr - 2.0 * beta * srl + c * c * sw + 2.0 * c * beta * sl +
-                       beta * beta * sll;
-    return std::max(ssr, 0.0);
-  };
-  const double wb = pr.w_n / 100.0, beta0 = -10.0 * pr.n0;
-  const double a11 = sw + pr.w_c, a12 = sl, a22 = sll + wb;
-  const double b1 = sr + pr.w_c * pr.c0, b2 = srl + wb * beta0;
-  const double det = a11 * a22 - a12 * a12;
-  double n = det > 1e-12 * std::max(a11 * a22, 1e-300) ? -((a11 * b2 - a12 * b1) / det) / 10.0
-             : pr.w_n > 0.0                            ? pr.n0
-                                                       : 0.5 * (s.n_min + s.n_max);
-  n = std::clamp(n, s.n_min, s.n_max);
-  double c = (b1 + 10.0 * n * sl) / a11;
-  if (c < s.c_min_dbm || c > s.c_max_dbm) {
-    c = std::clamp(c, s.c_min_dbm, s.c_max_dbm);
-    n = a22 > 1e-12 ? -((b2 - sl * c) / a22) / 10.0 : n;
-    n = std::clamp(n, s.n_min, s.n_max);
-  }
-  const double ssr = ssr_of(c, n);
-  return {c, n, ssr, ssr + pr.Penalty(c, n)};
+bool OnBound(double c, double n, const JointSettings& s) {
+  return n <= s.n_min + 1e-3 || n >= s.n_max - 1e-3 || c <= s.c_min_dbm + 1e-3 ||
+         c >= s.c_max_dbm - 1e-3;
 }
 
-struct RssiResidual {
-  RssiResidual(double x, double y, double rssi, double h, double scale)
-      : x_(x), y_(y), rssi_(rssi), h2_(h * h), inv_scale_(1.0 / scale) {}
-  template <typename T>
-  bool operator()(const T* p, const T* c, const T* n, T* residual) const {
-    const T dx = p[0] - x_, dy = p[1] - y_;
-    const T r2 = dx * dx + dy * dy + h2_;
-    // log10(sqrt(r2)) = 0.5·log10(r2); r2 ≥ h² > 0 or ≥ 1e-6 (see below).
-    residual[0] = (T(rssi_) - (c[0] - T(5.0) * n[0] * log10(r2))) * inv_scale_;
-    return true;
-  }
-  double x_, y_, rssi_, h2_, inv_scale_;
-};
-
-// A prior on one parameter as one more residual, in the same units as RssiResidual.
-struct PriorResidual {
-  double mean, sqrt_w;
-  template <typename T>
-  bool operator()(const T* v, T* residual) const {
-    residual[0] = (v[0] - T(mean)) * sqrt_w;
-    return true;
-  }
-};
-
-// Robust refinement of (x, y, C, n) from a start, boxed to the grid and the bounds of n and C.
-// jtj: the Gauss–Newton information of the residuals without the loss (4×4, empty when the
-// solve failed).
-struct Refined {
-  bool usable = false;
-  double x = 0.0, y = 0.0, c = 0.0, n = 0.0;
-  Eigen::MatrixXd jtj;
-};
-
-Refined RefineFit(std::span<const Bin> bins, double x0, double y0, double c0, double n0,
-                  const JointSettings& s, const Priors& priors, const GridSpec& spec, double h,
-                  bool want_information) {
-  Refined out;
-  double p[2] = {x0, y0};
-  double c = std::clamp(c0, s.c_min_dbm + 1e-6, s.c_max_dbm - 1e-6);
-  double n = std::clamp(n0, s.n_min + 1e-6, s.n_max - 1e-6);
-  ceres::Problem problem;
-  for (const Bin& b : bins) {
-    auto* cost = new ceres::AutoDiffCostFunction<RssiResidual, 1, 2, 1, 1>(
-        new RssiResidual(b.x, b.y, b.rssi, h, s.robust_scale_db));
-    ceres::LossFunction* loss = s.loss == RobustLoss::kCauchy
-                                    ? static_cast<ceres::LossFunction*>(new ceres::CauchyLoss(1.0))
-                                    : new ceres::HuberLoss(1.0);
-    problem.AddResidualBlock(cost, loss, p, &c, &n);
-  }
-  if (priors.w_n > 0.0) {
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorResidual, 1, 1>(new PriorResidual{
-                                 priors.n0, std::sqrt(priors.w_n) / s.robust_scale_db}),
-                             nullptr, &n);
-  }
-  if (priors.w_c > 0.0) {
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorResidual, 1, 1>(new PriorResidual{
-                                 priors.c0, std::sqrt(priors.w_c) / s.robust_scale_db}),
-                             nullptr, &c);
-  }
-  problem.SetParameterLowerBound(&n, 0, s.n_min);
-  problem.SetParameterUpperBound(&n, 0, s.n_max);
-  problem.SetParameterLowerBound(&c, 0, s.c_min_dbm);
-  problem.SetParameterUpperBound(&c, 0, s.c_max_dbm);
-  problem.SetParameterLowerBound(p, 0, spec.X(0));
-  problem.SetParameterUpperBound(p, 0, spec.X(spec.nx - 1));
-  problem.SetParameterLowerBound(p, 1, spec.Y(0));
-  problem.SetParameterUpperBound(p, 1, spec.Y(spec.ny - 1));
-  ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_QR;
-  options.max_num_iterations = 50;
-  options.num_threads = 1;
-  options.logging_type = ceres::SILENT;
-  ceres::Solver::Summary solver_summary;
-  ceres::Solve(options, &problem, &solver_summary);
-  if (!solver_summary.IsSolutionUsable()) return out;
-  out.usable = true;
-  out.x = p[0];
-  out.y = p[1];
-  out.c = c;
-  out.n = n;
-  if (!want_information) return out;
-  // Information from the Jacobian of the (unweighted-by-loss) residuals at the solution.
-  ceres::Problem::EvaluateOptions eval;
-  eval.apply_loss_function = false;
-  ceres::CRSMatrix jac;
-  double cost = 0.0;
-  problem.Evaluate(eval, &cost, nullptr, nullptr, &jac);
-  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(jac.num_rows, jac.num_cols);
-  for (int r = 0; r < jac.num_rows; ++r) {
-    for (int k = jac.rows[static_cast<std::size_t>(r)];
-         k < jac.rows[static_cast<std::size_t>(r) + 1]; ++k) {
-      j(r, jac.cols[static_cast<std::size_t>(k)]) = jac.values[static_cast<std::size_t>(k)];
-    }
-  }
-  out.jtj = j.transpose() * j;
-  return out;
+// Area of the 95 % ellipse of a 2-D Gaussian with covariance cov.
+double Area95(const Eigen::Matrix2d& cov) {
+  return kPi * kChi2TwoDof95 * std::sqrt(std::max(cov.determinant(), 0.0));
 }
 
 }  // namespace
@@ -209,27 +69,62 @@ void JointSettings::Validate() const {
 
 JointEstimate EstimateJoint(std::span<const Measurement> measurements, const JointSettings& s,
                             bool keep_grid) {
+  const JointGroup group{measurements, s.c_prior_dbm};
+  return EstimateJoint(std::span<const JointGroup>(&group, 1), s, keep_grid);
+}
+
+JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettings& s,
+                            bool keep_grid) {
   JointEstimate est;
-  if (measurements.empty()) {
+  est.group_c_dbm.assign(input.size(), kNoFit);
+  est.group_n.assign(input.size(), kNoFit);
+  std::vector<Measurement> all;
+  for (const JointGroup& g : input)
+    all.insert(all.end(), g.measurements.begin(), g.measurements.end());
+  if (all.empty()) {
     est.reason = "no measurements";
     return est;
   }
+  // --- 1. bins, per group, one bin size for all --------------------------------------------
   double bin_m = s.bin_m;
-  std::vector<Bin> bins = BinMeasurements(measurements, bin_m);
-  while (bins.size() > s.max_bins) {
+  std::vector<std::vector<Bin>> binned;
+  for (;;) {
+    binned.clear();
+    std::size_t total = 0;
+    for (const JointGroup& g : input) {
+      binned.push_back(joint::BinMeasurements(g.measurements, bin_m));
+      total += binned.back().size();
+    }
+    if (total <= s.max_bins) break;
     bin_m *= 2.0;
-    bins = BinMeasurements(measurements, bin_m);
   }
-  if (s.near_window_db > 0.0) {
-    double strongest = -1e300;
-    for (const Bin& b : bins) strongest = std::max(strongest, b.rssi);
-    std::erase_if(bins, [&](const Bin& b) { return b.rssi < strongest - s.near_window_db; });
+  std::vector<BinGroup> groups;
+  std::vector<std::size_t> group_index;  // groups[k] is input[group_index[k]]
+  for (std::size_t g = 0; g < input.size(); ++g) {
+    std::vector<Bin>& bins = binned[g];
+    if (s.near_window_db > 0.0 && !bins.empty()) {
+      double strongest = -1e300;
+      for (const Bin& b : bins) strongest = std::max(strongest, b.rssi);
+      std::erase_if(bins, [&](const Bin& b) { return b.rssi < strongest - s.near_window_db; });
+    }
+    // A second BSSID with too few bins of its own is left out rather than fitted on nothing.
+    if (bins.empty() || (input.size() > 1 && bins.size() < kMinGroupBins)) continue;
+    const double c_prior =
+        std::isfinite(input[g].c_prior_dbm) ? input[g].c_prior_dbm : s.c_prior_dbm;
+    groups.push_back({std::move(bins), {}, PriorsOf(s, c_prior)});
+    groups.back().sums = joint::SumsOf(groups.back().bins);
+    group_index.push_back(g);
   }
-  est.points = static_cast<int>(bins.size());
+  if (groups.empty()) {
+    est.reason = "too few distinct positions";
+    return est;
+  }
+  for (const BinGroup& g : groups) est.points += static_cast<int>(g.bins.size());
+  const int unknowns = 2 + 2 * static_cast<int>(groups.size());
   const double h2 = std::max(s.height_offset_m * s.height_offset_m, 1e-6);
 
   // --- 2. profile grid ---------------------------------------------------------------------
-  const Box box = BoundingBox(measurements);
+  const Box box = BoundingBox(all);
   const double wx = box.max_x_m - box.min_x_m + 2.0 * s.margin_m;
   const double wy = box.max_y_m - box.min_y_m + 2.0 * s.margin_m;
   const double res =
@@ -239,39 +134,31 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
     est.reason = "profile grid too large";
     return est;
   }
-  double sr = 0.0, srr = 0.0;
-  for (const Bin& b : bins) {
-    sr += b.rssi;
-    srr += b.rssi * b.rssi;
-  }
-  const double sw = static_cast<double>(bins.size());
-  // Priors n ~ N(n_prior, n_prior_std²), C ~ N(c_prior, c_prior_std²) as penalties in dB²:
-  // SSR/s² + (n − n0)²/σn² + (C − c0)²/σc², times s² with s the nominal shadowing.
-  Priors priors;
-  if (std::isfinite(s.n_prior)) {
-    priors.w_n = (s.prior_noise_db / s.n_prior_std) * (s.prior_noise_db / s.n_prior_std);
-    priors.n0 = s.n_prior;
-  }
-  if (std::isfinite(s.c_prior_dbm)) {
-    priors.w_c = (s.prior_noise_db / s.c_prior_std_db) * (s.prior_noise_db / s.c_prior_std_db);
-    priors.c0 = s.c_prior_dbm;
-  }
-  Grid grid;
-  grid.spec = spec;
-  grid.values.resize(spec.size());
-  const auto fit_cell = [&](int i, int j) {
-    const double px = spec.X(i), py = spec.Y(j);
+  struct CellFit {
+    double ssr = 0.0, cost = 0.0;
+  };
+  // Per group: the closed-form (C, n) at (px, py); the cell's cost is the sum over groups.
+  const auto fit_group = [&](const BinGroup& g, double px, double py) {
     double sl = 0.0, sll = 0.0, srl = 0.0;
-    for (const Bin& b : bins) {
+    for (const Bin& b : g.bins) {
       const double l = 0.5 * std::log10((px - b.x) * (px - b.x) + (py - b.y) * (py - b.y) + h2);
       sl += l;
       sll += l * l;
       srl += b.rssi * l;
     }
-    return FitSums(sw, sl, sll, sr, srl, srr, s, priors);
+    return joint::FitSums(g.sums, sl, sll, srl, s, g.priors);
   };
-  const int dof = std::max(est.points - 4, 1);
-  std::vector<FitAtPoint> fits(spec.size());
+  const auto fit_cell = [&](int i, int j) {
+    CellFit cell;
+    for (const BinGroup& g : groups) {
+      const FitAtPoint f = fit_group(g, spec.X(i), spec.Y(j));
+      cell.ssr += f.ssr;
+      cell.cost += f.cost;
+    }
+    return cell;
+  };
+  const int dof = std::max(est.points - unknowns, 1);
+  std::vector<CellFit> fits(spec.size());
   const auto index = [&](int i, int j) {
     return static_cast<std::size_t>(j) * static_cast<std::size_t>(spec.nx) +
            static_cast<std::size_t>(i);
@@ -293,12 +180,15 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
     // < e^−coarse_window of the maximum in A and the 95 % region (the profile L is smooth on
     // the scale of h and of the bin spacing, ≥ f·res here).
     const int bx = (spec.nx + f - 1) / f, by = (spec.ny + f - 1) / f;
-    std::vector<FitAtPoint> coarse(static_cast<std::size_t>(bx) * static_cast<std::size_t>(by));
+    const auto block = [&](int ci, int cj) {
+      return static_cast<std::size_t>(cj) * static_cast<std::size_t>(bx) +
+             static_cast<std::size_t>(ci);
+    };
+    std::vector<CellFit> coarse(static_cast<std::size_t>(bx) * static_cast<std::size_t>(by));
     std::size_t coarse_best = 0;
     for (int cj = 0; cj < by; ++cj) {
       for (int ci = 0; ci < bx; ++ci) {
-        const std::size_t k = static_cast<std::size_t>(cj) * static_cast<std::size_t>(bx) +
-                              static_cast<std::size_t>(ci);
+        const std::size_t k = block(ci, cj);
         coarse[k] =
             fit_cell(std::min(ci * f + f / 2, spec.nx - 1), std::min(cj * f + f / 2, spec.ny - 1));
         if (coarse[k].cost < coarse[coarse_best].cost) coarse_best = k;
@@ -309,15 +199,10 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
     std::vector<char> refine(coarse.size(), 0);
     for (int cj = 0; cj < by; ++cj) {
       for (int ci = 0; ci < bx; ++ci) {
-        if (coarse[static_cast<std::size_t>(cj) * static_cast<std::size_t>(bx) +
-                   static_cast<std::size_t>(ci)]
-                .cost > limit) {
-          continue;
-        }
+        if (coarse[block(ci, cj)].cost > limit) continue;
         for (int dj = std::max(cj - 1, 0); dj <= std::min(cj + 1, by - 1); ++dj) {
           for (int di = std::max(ci - 1, 0); di <= std::min(ci + 1, bx - 1); ++di) {
-            refine[static_cast<std::size_t>(dj) * static_cast<std::size_t>(bx) +
-                   static_cast<std::size_t>(di)] = 1;
+            refine[block(di, dj)] = 1;
           }
         }
       }
@@ -325,9 +210,7 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
     bool have_best = false;
     for (int j = 0; j < spec.ny; ++j) {
       for (int i = 0; i < spec.nx; ++i) {
-        const std::size_t c = static_cast<std::size_t>(j / f) * static_cast<std::size_t>(bx) +
-                              static_cast<std::size_t>(i / f);
-        const std::size_t k = index(i, j);
+        const std::size_t c = block(i / f, j / f), k = index(i, j);
         if (!refine[c]) {
           fits[k] = coarse[c];
           continue;
@@ -341,16 +224,31 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
     }
   }
   const double s2 = std::max(fits[best].ssr / dof, 0.25);  // ≥ (0.5 dB)²: 1 dB quantisation
+  Grid grid;
+  grid.spec = spec;
+  grid.values.resize(spec.size());
   for (std::size_t k = 0; k < fits.size(); ++k) grid.values[k] = -fits[k].cost / (2.0 * s2);
   GridEstimate summary = SummariseGrid(std::move(grid), Fusion::kLogLikelihood, 0.75, 0.95);
   est.ok = summary.ok;
   est.grid_x_m = est.x_m = summary.x_m;
   est.grid_y_m = est.y_m = summary.y_m;
-  est.c_dbm = fits[best].c;
-  est.n = fits[best].n;
+  std::vector<double> c(groups.size()), n(groups.size());
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    const FitAtPoint fit = fit_group(groups[g], est.x_m, est.y_m);
+    c[g] = fit.c;
+    n[g] = fit.n;
+    est.grid_at_bound = est.grid_at_bound || OnBound(fit.c, fit.n, s);
+  }
+  const auto report_parameters = [&]() {
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      est.group_c_dbm[group_index[g]] = c[g];
+      est.group_n[group_index[g]] = n[g];
+    }
+    est.c_dbm = c[0];
+    est.n = n[0];
+  };
+  report_parameters();
   est.residual_std_db = std::sqrt(fits[best].ssr / dof);
-  est.grid_at_bound = est.n <= s.n_min + 1e-3 || est.n >= s.n_max - 1e-3 ||
-                      est.c_dbm <= s.c_min_dbm + 1e-3 || est.c_dbm >= s.c_max_dbm - 1e-3;
   est.a_m2 = summary.a_m2;
   est.area95_m2 = summary.area95_m2;
   est.r95_m = summary.r95_m;
@@ -369,19 +267,21 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
   }
 
   // --- 3. robust refinement ------------------------------------------------------------------
-  const Refined fit = RefineFit(bins, est.x_m, est.y_m, est.c_dbm, est.n, s, priors, spec,
-                                std::sqrt(h2), /*want_information=*/true);
+  const double h = std::sqrt(h2);
+  const joint::Refined fit =
+      joint::RefineFit(groups, est.x_m, est.y_m, c, n, s, spec, h, /*want_information=*/true);
   if (!fit.usable) {
     est.reason = "refinement failed";
     return est;
   }
-  const double c = fit.c, n = fit.n;
+  c = fit.c;
+  n = fit.n;
   est.x_m = fit.x;
   est.y_m = fit.y;
-  est.c_dbm = c;
-  est.n = n;
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(fit.jtj);
-  if (fit.jtj.cols() != 4 || lu.rank() < 4 || lu.rcond() < 1e-12) {
+  report_parameters();
+  // --- 4. conditioning and the position covariance --------------------------------------------
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(fit.information);
+  if (fit.information.cols() != unknowns || lu.rank() < unknowns || lu.rcond() < 1e-12) {
     est.reason = "singular normal equations";
     return est;
   }
@@ -389,8 +289,11 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
   const double scaled_s2 = s2 / (s.robust_scale_db * s.robust_scale_db);
   const Eigen::Matrix2d cov = lu.inverse().topLeftCorner(2, 2) * scaled_s2;
   est.position_std_m = std::sqrt(std::max(cov.eigenvalues().real().maxCoeff(), 0.0));
-  const bool n_at_bound = n <= s.n_min + 1e-3 || n >= s.n_max - 1e-3;
-  const bool c_at_bound = c <= s.c_min_dbm + 1e-3 || c >= s.c_max_dbm - 1e-3;
+  bool n_at_bound = false, c_at_bound = false;
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    n_at_bound = n_at_bound || n[g] <= s.n_min + 1e-3 || n[g] >= s.n_max - 1e-3;
+    c_at_bound = c_at_bound || c[g] <= s.c_min_dbm + 1e-3 || c[g] >= s.c_max_dbm - 1e-3;
+  }
   if (n_at_bound || c_at_bound) {
     est.reason = n_at_bound ? "n at its bound" : "C at its bound";
   } else if (!(est.position_std_m <= s.max_position_std_m)) {
@@ -399,41 +302,57 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
     est.ill_conditioned = false;
     est.reason.clear();
   }
+  const auto widen = [&](double area) {
+    if (area > est.area95_m2) {
+      est.area95_m2 = area;
+      est.r95_m = std::sqrt(area / kPi);
+    }
+  };
   if (s.model_error) {
     // --- 4b. model discrepancy ---------------------------------------------------------------
     // Indoor misfit is spatially structured (a shelf, a wall), so it does not average out over
     // the bins: treat one residual standard deviation at the nearest bin as a systematic error
     // and map it to metres through the model's slope there, |dR/dr| = 10 n / (r ln 10).
-    double d2_min = 1e300;
-    for (const Bin& b : bins) {
-      d2_min = std::min(d2_min, (b.x - fit.x) * (b.x - fit.x) + (b.y - fit.y) * (b.y - fit.y));
+    double d2_min = 1e300, n_near = n[0];
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      for (const Bin& b : groups[g].bins) {
+        const double d2 = (b.x - fit.x) * (b.x - fit.x) + (b.y - fit.y) * (b.y - fit.y);
+        if (d2 < d2_min) {
+          d2_min = d2;
+          n_near = n[g];
+        }
+      }
     }
     const double r_near = std::sqrt(d2_min + h2);
-    const double sigma_model = est.residual_std_db * r_near * std::log(10.0) / (10.0 * n);
-    const Eigen::Matrix2d total = cov + Eigen::Matrix2d::Identity() * sigma_model * sigma_model;
-    const double area = kPi * kChi2TwoDof95 * std::sqrt(std::max(total.determinant(), 0.0));
+    const double sigma_model = est.residual_std_db * r_near * std::log(10.0) / (10.0 * n_near);
     est.model_error_m = sigma_model;
-    if (area > est.area95_m2) {
-      est.area95_m2 = area;
-      est.r95_m = std::sqrt(area / kPi);
-    }
+    widen(Area95(cov + Eigen::Matrix2d::Identity() * sigma_model * sigma_model));
   }
   if (s.jackknife_sectors > 0) {
     // --- 5. sector jackknife ---------------------------------------------------------------
-    constexpr double kTwoPi = 6.283185307179586;
+    // Leave out the bins in one bearing sector around the estimate at a time and refit: the
+    // spread shows how much the estimate rests on one direction (one-sided geometry, one
+    // obstructed side), which the likelihood alone cannot see.
+    constexpr double kTwoPi = 2.0 * kPi;
+    const int sectors = s.jackknife_sectors;
+    const auto sector_of = [&](const Bin& b) {
+      const double bearing = std::atan2(b.y - fit.y, b.x - fit.x) + kPi;  // [0, 2π]
+      return std::min(static_cast<int>(bearing / kTwoPi * sectors), sectors - 1);
+    };
     std::vector<Eigen::Vector2d> leave_outs;
-    std::vector<Bin> subset;
-    for (int k = 0; k < s.jackknife_sectors; ++k) {
-      subset.clear();
-      for (const Bin& b : bins) {
-        const double bearing = std::atan2(b.y - fit.y, b.x - fit.x) + kTwoPi / 2.0;  // [0, 2π]
-        const int sector = std::min(static_cast<int>(bearing / kTwoPi * s.jackknife_sectors),
-                                    s.jackknife_sectors - 1);
-        if (sector != k) subset.push_back(b);
+    std::vector<BinGroup> subset(groups.size());
+    for (int k = 0; k < sectors; ++k) {
+      int kept = 0;
+      for (std::size_t g = 0; g < groups.size(); ++g) {
+        subset[g].priors = groups[g].priors;
+        subset[g].bins.clear();
+        for (const Bin& b : groups[g].bins) {
+          if (sector_of(b) != k) subset[g].bins.push_back(b);
+        }
+        kept += static_cast<int>(subset[g].bins.size());
       }
-      if (subset.size() == bins.size() || static_cast<int>(subset.size()) < s.min_points) continue;
-      const Refined r =
-          RefineFit(subset, fit.x, fit.y, c, n, s, priors, spec, std::sqrt(h2), false);
+      if (kept == est.points || kept < s.min_points) continue;
+      const joint::Refined r = joint::RefineFit(subset, fit.x, fit.y, c, n, s, spec, h, false);
       if (r.usable) leave_outs.emplace_back(r.x, r.y);
     }
     if (leave_outs.size() >= 3) {
@@ -444,12 +363,8 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
       for (const auto& q : leave_outs) cov_j += (q - mean) * (q - mean).transpose();
       const double m = static_cast<double>(leave_outs.size());
       cov_j *= (m - 1.0) / m;
-      const double area = kPi * kChi2TwoDof95 * std::sqrt(std::max(cov_j.determinant(), 0.0));
-      est.jackknife_area95_m2 = area;
-      if (area > est.area95_m2) {
-        est.area95_m2 = area;
-        est.r95_m = std::sqrt(area / kPi);
-      }
+      est.jackknife_area95_m2 = Area95(cov_j);
+      widen(est.jackknife_area95_m2);
     }
   }
   return est;

@@ -34,6 +34,7 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "apmap/core/measurement.h"
 #include "apmap/locate/grid.h"
@@ -74,14 +75,17 @@ struct JointSettings {
   void Validate() const;  // throws std::invalid_argument
 };
 
+inline constexpr double kNoFit = std::numeric_limits<double>::quiet_NaN();
+
 struct JointEstimate {
   bool ok = false;  // a position exists (grid or refined)
   bool ill_conditioned = true;
-  bool grid_at_bound = false;             // the best profile-grid cell has n or C on its bound
-  std::string reason;                     // why ill-conditioned
-  double grid_x_m = 0.0, grid_y_m = 0.0;  // best profile-grid cell
-  double x_m = 0.0, y_m = 0.0;            // refined (equals grid when not refined)
-  double c_dbm = 0.0, n = 0.0;
+  bool grid_at_bound = false;                // the best profile-grid cell has n or C on its bound
+  std::string reason;                        // why ill-conditioned
+  double grid_x_m = 0.0, grid_y_m = 0.0;     // best profile-grid cell
+  double x_m = 0.0, y_m = 0.0;               // refined (equals grid when not refined)
+  double c_dbm = 0.0, n = 0.0;               // of the first group
+  std::vector<double> group_c_dbm, group_n;  // per input group (NaN: left out)
   double residual_std_db = 0.0;
   double position_std_m = 0.0;
   double a_m2 = 0.0, area95_m2 = 0.0, r95_m = 0.0;
@@ -93,5 +97,15 @@ struct JointEstimate {
 
 JointEstimate EstimateJoint(std::span<const Measurement> measurements,
                             const JointSettings& settings, bool keep_grid = false);
+
+// Several BSSIDs of one physical AP (dual-band radios, virtual BSSIDs): one shared position,
+// one (C, n) per group (bands differ in transmit power and loss). A group after the first
+// with fewer than 3 bins is left out (its group_c_dbm/group_n stay NaN).
+struct JointGroup {
+  std::span<const Measurement> measurements;
+  double c_prior_dbm = std::numeric_limits<double>::quiet_NaN();  // NaN: settings.c_prior_dbm
+};
+JointEstimate EstimateJoint(std::span<const JointGroup> groups, const JointSettings& settings,
+                            bool keep_grid = false);
 
 }  // namespace apmap::locate
