@@ -113,6 +113,7 @@ struct LocateOptions {
   std::string heatmaps, truth, output, geojson, origin;
   int threads = 0;
   bool json = false;
+  bool negative_info = false, no_site_prior = false;
 };
 
 void RunLocate(const LocateOptions& o) {
@@ -128,6 +129,8 @@ void RunLocate(const LocateOptions& o) {
   s.grid.margin_m = s.joint.margin_m = o.margin_m;
   s.threads = o.threads;
   s.keep_grids = !o.heatmaps.empty();
+  s.joint.negative_information = o.negative_info;
+  s.site_prior = !o.no_site_prior;
   try {
     s.Validate();
   } catch (const std::invalid_argument& e) {
@@ -443,6 +446,10 @@ void RegisterLocateCommands(CLI::App& app, CLI::App& simulate) {
                     "LAT,LON[,H] of the local frame origin (GeoJSON in WGS84)");
     cmd->add_option("--threads", o->threads, "worker threads (default: all cores)")
         ->check(CLI::NonNegativeNumber);
+    cmd->add_flag("--negative-info", o->negative_info,
+                  "joint: also use where each AP was not heard (slower; docs/locate.md)");
+    cmd->add_flag("--no-site-prior", o->no_site_prior,
+                  "joint: fit every AP's C alone (no prior from the other APs of the site)");
     cmd->add_flag("--json", o->json, "print one JSON document");
     cmd->callback([o]() { RunLocate(*o); });
   }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <map>
+#include <random>
 #include <vector>
 
 #include "apmap/locate/ap_evaluation.h"
@@ -170,6 +171,64 @@ TEST(IncrementalGrid, MatchesBatchWithMovingExtent) {
     EXPECT_EQ(est.i, batch.i);
     EXPECT_EQ(est.j, batch.j);
   }
+}
+
+// Negative information: two parallel corridors 20 m apart, APs beyond the first one heard in
+// it only. From the first corridor alone an AP at distance d on either side fits equally (the
+// mirror image lies between the corridors); that the second corridor never heard it decides.
+TEST(ApLocator, NegativeInformationResolvesTheMirrorImage) {
+  std::mt19937 rng(115);
+  std::normal_distribution<double> shadow(0.0, 3.0);
+  std::uniform_real_distribution<double> along(0.0, 60.0), across(0.0, 3.0), where(0.0, 1.0);
+  const radio::PathLossModel model{-40.0, 3.0};
+  struct Truth {
+    double x, y;
+  };
+  std::vector<Truth> truths;
+  std::vector<Measurement> all;
+  const auto walk = [&](double y0) {
+    Measurement m;
+    m.x_m = along(rng);
+    m.y_m = y0 + across(rng);
+    return m;
+  };
+  for (int a = 0; a < 10; ++a) {
+    const Truth t{10.0 + 40.0 * where(rng), -6.0 - 4.0 * where(rng)};
+    truths.push_back(t);
+    for (int k = 0; k < 1200; ++k) {
+      Measurement m = walk(k % 2 == 0 ? 0.0 : 20.0);
+      m.bssid = "00:00:00:00:0a:" + std::to_string(10 + a);
+      const double r =
+          std::sqrt((m.x_m - t.x) * (m.x_m - t.x) + (m.y_m - t.y) * (m.y_m - t.y) + 1.0);
+      m.rssi_dbm = std::round(model.RssiAtDistance(r) + shadow(rng));
+      if (m.rssi_dbm < -80.0) continue;  // below the receiver's floor: no record
+      all.push_back(m);
+    }
+  }
+  // APs heard everywhere in both corridors mark the places scanned.
+  for (int k = 0; k < 2000; ++k) {
+    Measurement m = walk(k % 2 == 0 ? 0.0 : 20.0);
+    m.bssid = "00:00:00:00:0b:0" + std::to_string(k % 3);
+    m.rssi_dbm = -60.0 + std::round(shadow(rng));
+    all.push_back(m);
+  }
+  double sum_without = 0.0, sum_with = 0.0;
+  int right_side = 0;
+  for (bool negative : {false, true}) {
+    LocateSettings s;
+    s.joint.negative_information = negative;
+    const LocateSummary sum = LocateAccessPoints(all, s);
+    ASSERT_EQ(sum.aps.size(), truths.size() + 3);
+    for (std::size_t a = 0; a < truths.size(); ++a) {
+      const double err = std::hypot(sum.aps[a].x_m - truths[a].x, sum.aps[a].y_m - truths[a].y);
+      (negative ? sum_with : sum_without) += err;
+      if (negative && sum.aps[a].y_m < 0.0) ++right_side;
+    }
+  }
+  RecordProperty("mean_error_without_m", std::to_string(sum_without / 10.0));
+  RecordProperty("mean_error_with_m", std::to_string(sum_with / 10.0));
+  EXPECT_GE(right_side, 9);                 // achieved 9 (one falls back to its strongest sample)
+  EXPECT_LT(sum_with, 0.65 * sum_without);  // achieved 4.3 m against 7.7 m
 }
 
 }  // namespace

@@ -143,6 +143,20 @@ TEST(JointEstimator, GroupsShareThePositionNotThePathLoss) {
   EXPECT_NEAR(left_out.x_m, only_a.x_m, 1e-9);
 }
 
+// The tabulated miss log-likelihood against the formula it tabulates.
+TEST(JointEstimator, MissModelTableMatchesFormula) {
+  const joint::MissModel model(-90.0, 4.0, 0.1);
+  double worst = 0.0;
+  for (double z = -12.0; z <= 12.0; z += 0.0037) {
+    const double exact = std::log(0.1 + 0.9 * 0.5 * std::erfc(-z / std::sqrt(2.0)));
+    worst = std::max(worst, std::abs(model.LogP(z) - exact));
+  }
+  EXPECT_LT(worst, 1e-5);
+  EXPECT_NEAR(model.LogP(-1e9), std::log(0.1), 1e-9);
+  EXPECT_NEAR(model.LogP(1e9), 0.0, 1e-12);
+  EXPECT_NEAR(model.LogP(std::nan("")), std::log(0.1), 1e-9);  // NaN: the conservative end
+}
+
 TEST(JointEstimator, InvalidSettingsThrow) {
   JointSettings s;
   s.n_min = 7.0;

@@ -51,6 +51,12 @@ struct LocateSettings {
   bool site_prior = true;
   int site_prior_min_aps = 5;
   double site_c_prior_std_db = 5.0;
+  // Negative information (joint, when settings.joint.negative_information): the places scanned
+  // are the miss_cell_m squares (per floor) where any BSSID was heard; a BSSID's misses are
+  // those of them within the profile-grid margin where it was never heard, at most max_misses
+  // of them, the nearest to its strongest reading.
+  double miss_cell_m = 2.0;
+  std::size_t max_misses = 100;
   int min_measurements = 3;  // grid / joint methods need at least this many, else fallback
   int threads = 0;           // 0: std::thread::hardware_concurrency()
   bool keep_grids = false;   // keep each AP's grid (for heatmaps)
@@ -100,6 +106,8 @@ LocateSummary LocateAccessPoints(
     const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 // One AP's measurements (already filtered to one BSSID and floor) with the given method.
-ApResult LocateOne(std::span<const Measurement> measurements, const LocateSettings& settings);
+// misses: scanned places where it was never heard (joint only; see JointSettings).
+ApResult LocateOne(std::span<const Measurement> measurements, const LocateSettings& settings,
+                   std::span<const MissPoint> misses = {});
 
 }  // namespace apmap::locate

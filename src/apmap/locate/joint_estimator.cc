@@ -58,6 +58,9 @@ void JointSettings::Validate() const {
     throw std::invalid_argument("joint: need 0 < n_min < n_max and c_min < c_max");
   }
   if (!(coarse_window > 0.0)) throw std::invalid_argument("joint: coarse_window > 0 required");
+  if (!(miss_probability > 0.0 && miss_probability < 1.0)) {
+    throw std::invalid_argument("joint: miss_probability in (0, 1) required");
+  }
   if (!(n_prior_std > 0.0) || !(c_prior_std_db > 0.0) || !(prior_noise_db > 0.0)) {
     throw std::invalid_argument("joint: prior standard deviations and prior_noise_db > 0 required");
   }
@@ -69,7 +72,7 @@ void JointSettings::Validate() const {
 
 JointEstimate EstimateJoint(std::span<const Measurement> measurements, const JointSettings& s,
                             bool keep_grid) {
-  const JointGroup group{measurements, s.c_prior_dbm};
+  const JointGroup group{measurements, {}, s.c_prior_dbm};
   return EstimateJoint(std::span<const JointGroup>(&group, 1), s, keep_grid);
 }
 
@@ -111,7 +114,10 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
     if (bins.empty() || (input.size() > 1 && bins.size() < kMinGroupBins)) continue;
     const double c_prior =
         std::isfinite(input[g].c_prior_dbm) ? input[g].c_prior_dbm : s.c_prior_dbm;
-    groups.push_back({std::move(bins), {}, PriorsOf(s, c_prior)});
+    groups.push_back({std::move(bins), {}, PriorsOf(s, c_prior), {}});
+    if (s.negative_information) {
+      groups.back().misses.assign(input[g].misses.begin(), input[g].misses.end());
+    }
     groups.back().sums = joint::SumsOf(groups.back().bins);
     group_index.push_back(g);
   }
@@ -120,6 +126,15 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
     return est;
   }
   for (const BinGroup& g : groups) est.points += static_cast<int>(g.bins.size());
+  bool any_misses = false;
+  for (const BinGroup& g : groups) any_misses = any_misses || !g.misses.empty();
+  double floor_dbm = s.miss_floor_dbm;
+  if (!std::isfinite(floor_dbm)) {  // no receiver floor given: this AP's weakest reading
+    floor_dbm = 0.0;
+    for (const Measurement& m : all) floor_dbm = std::min(floor_dbm, m.rssi_dbm);
+  }
+  const joint::MissModel miss_model(floor_dbm, s.prior_noise_db,
+                                    any_misses ? s.miss_probability : 0.5);
   const int unknowns = 2 + 2 * static_cast<int>(groups.size());
   const double h2 = std::max(s.height_offset_m * s.height_offset_m, 1e-6);
 
@@ -134,9 +149,12 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
     est.reason = "profile grid too large";
     return est;
   }
+  // cost: data + priors, in dB²; miss_ll: log-likelihood of the misses; search: the value
+  // searched, cost − 2σ²·miss_ll with the nominal σ (the fitted s is known only afterwards).
   struct CellFit {
-    double ssr = 0.0, cost = 0.0;
+    double ssr = 0.0, cost = 0.0, miss_ll = 0.0, search = 0.0;
   };
+  const double nominal_s2 = s.prior_noise_db * s.prior_noise_db;
   // Per group: the closed-form (C, n) at (px, py); the cell's cost is the sum over groups.
   const auto fit_group = [&](const BinGroup& g, double px, double py) {
     double sl = 0.0, sll = 0.0, srl = 0.0;
@@ -150,11 +168,16 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
   };
   const auto fit_cell = [&](int i, int j) {
     CellFit cell;
+    const double px = spec.X(i), py = spec.Y(j);
     for (const BinGroup& g : groups) {
-      const FitAtPoint f = fit_group(g, spec.X(i), spec.Y(j));
+      const FitAtPoint f = fit_group(g, px, py);
       cell.ssr += f.ssr;
       cell.cost += f.cost;
+      if (!g.misses.empty()) {
+        cell.miss_ll += joint::MissLogLikelihood(g.misses, px, py, f.c, f.n, h2, miss_model);
+      }
     }
+    cell.search = cell.cost - 2.0 * nominal_s2 * cell.miss_ll;
     return cell;
   };
   const int dof = std::max(est.points - unknowns, 1);
@@ -170,7 +193,7 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
       for (int i = 0; i < spec.nx; ++i) {
         const std::size_t k = index(i, j);
         fits[k] = fit_cell(i, j);
-        if (fits[k].cost < fits[best].cost) best = k;
+        if (fits[k].search < fits[best].search) best = k;
       }
     }
   } else {
@@ -191,15 +214,16 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
         const std::size_t k = block(ci, cj);
         coarse[k] =
             fit_cell(std::min(ci * f + f / 2, spec.nx - 1), std::min(cj * f + f / 2, spec.ny - 1));
-        if (coarse[k].cost < coarse[coarse_best].cost) coarse_best = k;
+        if (coarse[k].search < coarse[coarse_best].search) coarse_best = k;
       }
     }
     const double s2_coarse = std::max(coarse[coarse_best].ssr / dof, 0.25);
-    const double limit = coarse[coarse_best].cost + 2.0 * s2_coarse * s.coarse_window;
+    const double window_s2 = any_misses ? std::max(s2_coarse, nominal_s2) : s2_coarse;
+    const double limit = coarse[coarse_best].search + 2.0 * window_s2 * s.coarse_window;
     std::vector<char> refine(coarse.size(), 0);
     for (int cj = 0; cj < by; ++cj) {
       for (int ci = 0; ci < bx; ++ci) {
-        if (coarse[block(ci, cj)].cost > limit) continue;
+        if (coarse[block(ci, cj)].search > limit) continue;
         for (int dj = std::max(cj - 1, 0); dj <= std::min(cj + 1, by - 1); ++dj) {
           for (int di = std::max(ci - 1, 0); di <= std::min(ci + 1, bx - 1); ++di) {
             refine[block(di, dj)] = 1;
@@ -216,7 +240,7 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
           continue;
         }
         fits[k] = fit_cell(i, j);
-        if (!have_best || fits[k].cost < fits[best].cost) {
+        if (!have_best || fits[k].search < fits[best].search) {
           best = k;
           have_best = true;
         }
@@ -227,7 +251,9 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
   Grid grid;
   grid.spec = spec;
   grid.values.resize(spec.size());
-  for (std::size_t k = 0; k < fits.size(); ++k) grid.values[k] = -fits[k].cost / (2.0 * s2);
+  for (std::size_t k = 0; k < fits.size(); ++k) {
+    grid.values[k] = -fits[k].cost / (2.0 * s2) + fits[k].miss_ll;
+  }
   GridEstimate summary = SummariseGrid(std::move(grid), Fusion::kLogLikelihood, 0.75, 0.95);
   est.ok = summary.ok;
   est.grid_x_m = est.x_m = summary.x_m;
@@ -268,8 +294,8 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
 
   // --- 3. robust refinement ------------------------------------------------------------------
   const double h = std::sqrt(h2);
-  const joint::Refined fit =
-      joint::RefineFit(groups, est.x_m, est.y_m, c, n, s, spec, h, /*want_information=*/true);
+  const joint::Refined fit = joint::RefineFit(groups, est.x_m, est.y_m, c, n, s, spec, h,
+                                              /*want_information=*/true, miss_model, std::sqrt(s2));
   if (!fit.usable) {
     est.reason = "refinement failed";
     return est;
@@ -345,6 +371,7 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
       int kept = 0;
       for (std::size_t g = 0; g < groups.size(); ++g) {
         subset[g].priors = groups[g].priors;
+        subset[g].misses = groups[g].misses;
         subset[g].bins.clear();
         for (const Bin& b : groups[g].bins) {
           if (sector_of(b) != k) subset[g].bins.push_back(b);
@@ -352,7 +379,8 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
         kept += static_cast<int>(subset[g].bins.size());
       }
       if (kept == est.points || kept < s.min_points) continue;
-      const joint::Refined r = joint::RefineFit(subset, fit.x, fit.y, c, n, s, spec, h, false);
+      const joint::Refined r = joint::RefineFit(subset, fit.x, fit.y, c, n, s, spec, h, false,
+                                                miss_model, std::sqrt(s2));
       if (r.usable) leave_outs.emplace_back(r.x, r.y);
     }
     if (leave_outs.size() >= 3) {

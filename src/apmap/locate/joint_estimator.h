@@ -38,6 +38,7 @@
 
 #include "apmap/core/measurement.h"
 #include "apmap/locate/grid.h"
+#include "apmap/locate/joint_model.h"
 
 namespace apmap::locate {
 
@@ -68,9 +69,14 @@ struct JointSettings {
   double prior_noise_db = 4.0;
   int min_points = 6;  // bins needed for 4 unknowns with redundancy
   double max_position_std_m = 10.0;
-  bool refine = true;         // run step 3
-  bool model_error = true;    // step 4b
-  int jackknife_sectors = 8;  // step 5 (0: off)
+  bool refine = true;  // run step 3
+  // Step 2b, negative information: misses (places scanned without hearing the BSSID) lower the
+  // likelihood of cells from where the AP would have been heard there (joint_model.h).
+  bool negative_information = false;  // off by default: see docs/locate.md
+  double miss_probability = 0.1;      // q: an audible AP missed by a scan anyway
+  double miss_floor_dbm = std::numeric_limits<double>::quiet_NaN();  // NaN: weakest reading
+  bool model_error = true;                                           // step 4b
+  int jackknife_sectors = 8;                                         // step 5 (0: off)
 
   void Validate() const;  // throws std::invalid_argument
 };
@@ -103,6 +109,7 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements,
 // with fewer than 3 bins is left out (its group_c_dbm/group_n stay NaN).
 struct JointGroup {
   std::span<const Measurement> measurements;
+  std::span<const MissPoint> misses = {};  // negative information (step 2b), when enabled
   double c_prior_dbm = std::numeric_limits<double>::quiet_NaN();  // NaN: settings.c_prior_dbm
 };
 JointEstimate EstimateJoint(std::span<const JointGroup> groups, const JointSettings& settings,

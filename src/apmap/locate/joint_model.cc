@@ -36,7 +36,54 @@ struct PriorResidual {
   }
 };
 
+// −2 log P(miss) as a residual √(−2 log P)·weight; P ≤ 1, and the small offset keeps the
+// derivative finite where P → 1.
+struct MissResidual {
+  double x, y, h2, floor_dbm, sigma_db, q, weight;
+  template <typename T>
+  bool operator()(const T* p, const T* c, const T* n, T* residual) const {
+    const T dx = p[0] - x, dy = p[1] - y;
+    const T predicted = c[0] - T(5.0) * n[0] * log10(dx * dx + dy * dy + h2);
+    const T z = (T(floor_dbm) - predicted) / sigma_db;
+    const T prob = T(q) + T(1.0 - q) * T(0.5) * erfc(-z / T(1.4142135623730951));
+    residual[0] = sqrt(T(-2.0) * log(prob) + T(1e-12)) * weight;
+    return true;
+  }
+};
+
 }  // namespace
+
+constexpr double kZMax = 8.0, kZStep = 0.01;
+
+MissModel::MissModel(double floor, double sigma, double q_miss)
+    : floor_dbm(floor), sigma_db(sigma), q(q_miss) {
+  const int n = static_cast<int>(2.0 * kZMax / kZStep) + 1;
+  log_p.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    const double z = -kZMax + k * kZStep;
+    log_p[static_cast<std::size_t>(k)] =
+        std::log(q + (1.0 - q) * 0.5 * std::erfc(-z / 1.4142135623730951));
+  }
+}
+
+double MissModel::LogP(double z) const {
+  if (!(z > -kZMax)) return log_p.front();
+  if (z >= kZMax) return log_p.back();
+  const double u = (z + kZMax) / kZStep;
+  const auto k = static_cast<std::size_t>(u);
+  const double w = u - static_cast<double>(k);
+  return k + 1 < log_p.size() ? log_p[k] + w * (log_p[k + 1] - log_p[k]) : log_p.back();
+}
+
+double MissLogLikelihood(std::span<const MissPoint> misses, double px, double py, double c,
+                         double n, double h2, const MissModel& model) {
+  double sum = 0.0;
+  for (const MissPoint& m : misses) {
+    const double r2 = (px - m.x) * (px - m.x) + (py - m.y) * (py - m.y) + h2;
+    sum += model.LogP((model.floor_dbm - (c - 5.0 * n * std::log10(r2))) / model.sigma_db);
+  }
+  return sum;
+}
 
 std::vector<Bin> BinMeasurements(std::span<const Measurement> measurements, double bin_m) {
   std::map<std::pair<long long, long long>, Bin> bins;
@@ -101,7 +148,8 @@ FitAtPoint FitSums(const GroupSums& g, double sl, double sll, double srl, const 
 
 Refined RefineFit(std::span<const BinGroup> groups, double x0, double y0,
                   std::span<const double> start_c, std::span<const double> start_n,
-                  const JointSettings& s, const GridSpec& spec, double h, bool want_information) {
+                  const JointSettings& s, const GridSpec& spec, double h, bool want_information,
+                  const MissModel& miss_model, double s_db) {
   Refined out;
   double p[2] = {x0, y0};
   std::vector<double> c(groups.size()), n(groups.size());
@@ -120,6 +168,12 @@ Refined RefineFit(std::span<const BinGroup> groups, double x0, double y0,
               ? static_cast<ceres::LossFunction*>(new ceres::CauchyLoss(1.0))
               : new ceres::HuberLoss(1.0);
       problem.AddResidualBlock(cost, loss, p, &c[g], &n[g]);
+    }
+    for (const MissPoint& m : groups[g].misses) {
+      auto* cost = new ceres::AutoDiffCostFunction<MissResidual, 1, 2, 1, 1>(
+          new MissResidual{m.x, m.y, h * h, miss_model.floor_dbm, miss_model.sigma_db, miss_model.q,
+                           s_db / s.robust_scale_db});
+      problem.AddResidualBlock(cost, nullptr, p, &c[g], &n[g]);
     }
     const Priors& pr = groups[g].priors;
     if (pr.w_n > 0.0) {

@@ -17,6 +17,11 @@ namespace apmap::locate {
 
 struct JointSettings;
 
+// A place (cell centre, local frame) where the phone scanned but never heard the BSSID.
+struct MissPoint {
+  double x = 0.0, y = 0.0;
+};
+
 namespace joint {
 
 // Mean position and RSSI of the measurements in one bin_m square.
@@ -51,11 +56,30 @@ struct FitAtPoint {
 FitAtPoint FitSums(const GroupSums& g, double sl, double sll, double srl, const JointSettings& s,
                    const Priors& priors);
 
-// One group of bins with its own (C, n) and priors.
+// Negative information (thesis §11.2.4): a place where the phone scanned but never heard this
+// BSSID. With the fitted (C, n) the predicted RSSI there is R̂ = C − 10 n log10 r; the reading
+// was missing because it fell below the receiver's floor R_f (shadowing σ) or because the scan
+// missed it anyway (probability q, busy channels, short dwell):
+//   P(miss | p) = q + (1 − q)·Φ((R_f − R̂)/σ).
+struct MissModel {
+  MissModel(double floor_dbm, double sigma_db, double q);  // tabulates log P over z
+  double floor_dbm;                                        // R_f
+  double sigma_db;                                         // σ
+  double q;                                                // miss probability of an audible AP
+  // log(q + (1 − q)·Φ(z)) at z = −8 … 8 in steps of 1/100 (linear interpolation between;
+  // log q below, 0 above: |error| < 1e-5).
+  std::vector<double> log_p;
+  double LogP(double z) const;
+};
+double MissLogLikelihood(std::span<const MissPoint> misses, double px, double py, double c,
+                         double n, double h2, const MissModel& model);
+
+// One group of bins with its own (C, n) and priors, and the places where it was not heard.
 struct BinGroup {
   std::vector<Bin> bins;
   GroupSums sums;
   Priors priors;
+  std::vector<MissPoint> misses;
 };
 
 // Robust refinement of the shared (x, y) and each group's (C, n) from a start, boxed to the
@@ -69,9 +93,12 @@ struct Refined {
 };
 // groups[g].bins may be empty (that group's C, n then stay at their start). start_c/start_n
 // have one value per group.
+// The misses enter with the weight of residual std s_db (so that the objective is the profile
+// log-likelihood of joint_estimator.h up to a constant factor).
 Refined RefineFit(std::span<const BinGroup> groups, double x0, double y0,
                   std::span<const double> start_c, std::span<const double> start_n,
-                  const JointSettings& s, const GridSpec& spec, double h, bool want_information);
+                  const JointSettings& s, const GridSpec& spec, double h, bool want_information,
+                  const MissModel& miss_model, double s_db);
 
 }  // namespace joint
 }  // namespace apmap::locate
