@@ -1,9 +1,20 @@
-apmap_add_library(locate SOURCES grid.cc rings.cc ring_kernel.cc grid_estimator.cc baselines
-                      .cc hygiene.cc joint_model.cc joint_estimator.cc ap_locator
-                      .cc survey_simulator.cc ap_evaluation.cc incremental_grid.cc DEPS
-                          apmap::radio apmap::core Ceres::ceres Threads::Threads)
-#The kernel's loops vectorise only when sqrt need not set errno (its inputs are ≥ 0) and
-#comparisons / selects may be done unconditionally(no FP exceptions are relied on anywhere).
-#Neither changes any result : IEEE arithmetic and rounding stay as they are.
-    set_source_files_properties(ring_kernel.cc PROPERTIES COMPILE_OPTIONS
-                                "-fno-math-errno;-fno-trapping-math")
+apmap_add_library(locate
+  SOURCES
+    grid.cc
+    rings.cc
+    ring_kernel.cc
+    grid_estimator.cc
+    baselines.cc
+    hygiene.cc
+    joint_model.cc
+    joint_estimator.cc
+    ap_locator.cc
+    survey_simulator.cc
+    ap_evaluation.cc
+    incremental_grid.cc
+  DEPS apmap::radio apmap::core Ceres::ceres Threads::Threads)
+# The kernel's loops vectorise only when sqrt need not set errno (its inputs are ≥ 0) and
+# comparisons/selects may be done unconditionally (no FP exceptions are relied on anywhere).
+# Neither changes any result: IEEE arithmetic and rounding stay as they are.
+set_source_files_properties(ring_kernel.cc PROPERTIES COMPILE_OPTIONS
+  "-fno-math-errno;-fno-trapping-math")
