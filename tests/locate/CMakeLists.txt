@@ -3,6 +3,7 @@ apmap_add_test(apmap_locate_tests
     grid_estimator_test.cc
     joint_estimator_test.cc
     baselines_hygiene_test.cc
+    dual_band_test.cc
     ap_locator_test.cc
     uncertainty_test.cc
   DEPS apmap::locate)
@@ -10,4 +11,5 @@ apmap_add_test(apmap_locate_tests
 apmap_add_test(apmap_locate_real_data_tests
   SOURCES
     real_data_test.cc
+    dual_band_real_data_test.cc
   DEPS apmap::locate apmap::formats)

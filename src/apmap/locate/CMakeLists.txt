@@ -6,6 +6,7 @@ apmap_add_library(locate
     grid_estimator.cc
     baselines.cc
     hygiene.cc
+    dual_band.cc
     joint_estimator.cc
     ap_locator.cc
     survey_simulator.cc
