@@ -7,6 +7,7 @@ apmap_add_library(locate
     baselines.cc
     hygiene.cc
     joint_model.cc
+    dual_band.cc
     joint_estimator.cc
     ap_locator.cc
     survey_simulator.cc
