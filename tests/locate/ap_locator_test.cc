@@ -231,5 +231,43 @@ TEST(ApLocator, NegativeInformationResolvesTheMirrorImage) {
   EXPECT_LT(sum_with, 0.65 * sum_without);  // achieved 4.3 m against 7.7 m
 }
 
+// A dual-band AP (two BSSIDs of one address block, one SSID, 2.4 and 5 GHz with their own
+// path loss) gets one position; two APs with neighbouring MACs on one channel 15 m apart are
+// told apart by the likelihood-ratio test and keep their own positions.
+TEST(ApLocator, DualBandMergedNeighboursNot) {
+  const auto ap = [](const std::string& bssid, double x, double y, radio::PathLossModel model,
+                     double freq, unsigned seed) {
+    auto v = BoxMeasurements(Scene{x, y, model, 3.0}, 0, 40, 0, 30, 300, seed);
+    for (auto& m : v) {
+      m.bssid = bssid;
+      m.ssid = "corp";
+      m.freq_mhz = freq;
+    }
+    return v;
+  };
+  std::vector<Measurement> all = ap("00:11:22:33:44:50", 20, 15, {-38.0, 2.4}, 2437.0, 71);
+  const auto five = ap("00:11:22:33:44:51", 20, 15, {-47.0, 3.0}, 5180.0, 72);
+  const auto n1 = ap("00:11:22:33:55:40", 8, 8, {-40.0, 2.5}, 2412.0, 73);
+  const auto n2 = ap("00:11:22:33:55:41", 21, 14, {-40.0, 2.5}, 2412.0, 74);
+  for (const auto* v : {&five, &n1, &n2}) all.insert(all.end(), v->begin(), v->end());
+  const LocateSummary sum = LocateAccessPoints(all, LocateSettings{});
+  ASSERT_EQ(sum.aps.size(), 4u);
+  const ApResult &a = sum.aps[0], &b = sum.aps[1], &c = sum.aps[2], &d = sum.aps[3];
+  EXPECT_NE(a.flags & kFlagMerged, 0u);
+  EXPECT_NE(b.flags & kFlagMerged, 0u);
+  EXPECT_EQ(a.x_m, b.x_m);
+  EXPECT_EQ(a.y_m, b.y_m);
+  EXPECT_LT(std::hypot(a.x_m - 20.0, a.y_m - 15.0), 1.0);
+  EXPECT_NEAR(a.c_dbm - b.c_dbm, 9.0, 3.0);  // each keeps its own path loss
+  EXPECT_EQ(a.note, "one AP with 00:11:22:33:44:51");
+  EXPECT_EQ(c.flags & kFlagMerged, 0u);
+  EXPECT_EQ(d.flags & kFlagMerged, 0u);
+  EXPECT_LT(std::hypot(c.x_m - 8.0, c.y_m - 8.0), 2.0);
+  EXPECT_LT(std::hypot(d.x_m - 21.0, d.y_m - 14.0), 2.0);
+  LocateSettings apart;
+  apart.merge_bssids.enabled = false;
+  EXPECT_EQ(LocateAccessPoints(all, apart).aps[0].flags & kFlagMerged, 0u);
+}
+
 }  // namespace
 }  // namespace apmap::locate

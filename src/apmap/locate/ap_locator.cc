@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "apmap/locate/baselines.h"
+#include "apmap/locate/dual_band.h"
 
 namespace apmap::locate {
 namespace {
@@ -36,6 +37,31 @@ void Fallback(ApResult& r, std::span<const Measurement> m, std::string note) {
   r.a_m2 = r.area95_m2 = r.r95_m = kNoValue;
 }
 
+// The joint estimate into r (shared by single BSSIDs and merged groups).
+void SetJoint(ApResult& r, JointEstimate est, std::span<const Measurement> m, bool keep_grid) {
+  if (keep_grid) r.grid = std::move(est.grid);
+  if (!est.ok || (est.ill_conditioned && est.grid_at_bound)) {
+    // Nothing trustworthy: the profile grid itself ended on a bound of n or C.
+    Fallback(r, m, est.reason);
+    return;
+  }
+  if (est.ill_conditioned) {  // the grid estimate stands; the refinement is not used
+    est.x_m = est.grid_x_m;
+    est.y_m = est.grid_y_m;
+    r.flags |= kFlagFallback;
+    r.note = est.reason + " (grid estimate kept)";
+  }
+  r.has_position = true;
+  r.x_m = est.x_m;
+  r.y_m = est.y_m;
+  r.method = "joint";
+  r.a_m2 = est.a_m2;
+  r.area95_m2 = est.area95_m2;
+  r.r95_m = est.r95_m;
+  r.c_dbm = est.c_dbm;
+  r.n = est.n;
+}
+
 }  // namespace
 
 std::string_view MethodName(Method method) {
@@ -55,6 +81,7 @@ std::optional<Method> MethodFromName(std::string_view name) {
 void LocateSettings::Validate() const {
   grid.Validate();
   joint.Validate();
+  merge_bssids.Validate();
   if (min_measurements < 1 || threads < 0) {
     throw std::invalid_argument("min_measurements >= 1 and threads >= 0 required");
   }
@@ -111,29 +138,10 @@ ApResult LocateOne(std::span<const Measurement> measurements, const LocateSettin
     }
     case Method::kJoint: {
       const JointGroup group{measurements, misses, settings.joint.c_prior_dbm};
-      JointEstimate est = EstimateJoint(std::span<const JointGroup>(&group, 1), settings.joint,
-                                        settings.keep_grids);
-      if (settings.keep_grids) r.grid = std::move(est.grid);
-      if (!est.ok || (est.ill_conditioned && est.grid_at_bound)) {
-        // Nothing trustworthy: the profile grid itself ended on a bound of n or C.
-        Fallback(r, measurements, est.reason);
-        break;
-      }
-      if (est.ill_conditioned) {  // the grid estimate stands; the refinement is not used
-        est.x_m = est.grid_x_m;
-        est.y_m = est.grid_y_m;
-        r.flags |= kFlagFallback;
-        r.note = est.reason + " (grid estimate kept)";
-      }
-      r.has_position = true;
-      r.x_m = est.x_m;
-      r.y_m = est.y_m;
-      r.method = "joint";
-      r.a_m2 = est.a_m2;
-      r.area95_m2 = est.area95_m2;
-      r.r95_m = est.r95_m;
-      r.c_dbm = est.c_dbm;
-      r.n = est.n;
+      SetJoint(r,
+               EstimateJoint(std::span<const JointGroup>(&group, 1), settings.joint,
+                             settings.keep_grids),
+               measurements, settings.keep_grids);
       break;
     }
   }
@@ -242,6 +250,46 @@ Job MakeJob(std::string bssid, std::string ssid, std::vector<Measurement> usable
     job.freq_mhz = freqs[freqs.size() / 2];
   }
   return job;
+}
+
+// Likelihood-ratio test of "one position" against "one position per BSSID": the shared fit
+// has 2(G − 1) fewer unknowns; with s² the separate fits' residual variance,
+// (SSR_shared − Σ SSR_alone)/s² is χ² with 2(G − 1) degrees of freedom when the BSSIDs are
+// one AP. Rejected above the 99.9 % quantile (Wilson–Hilferty): a false merge costs more
+// than a missed one, and spatially correlated residuals make the test reject too often, not
+// too rarely.
+bool SharedPositionFits(const JointEstimate& shared, std::span<const JointEstimate> alone) {
+  double ssr = 0.0, dof = 0.0;
+  for (const JointEstimate& a : alone) {
+    if (!a.ok) return false;
+    ssr += a.ssr_db2;
+    dof += std::max(a.points - a.unknowns, 1);
+  }
+  const double s2 = std::max(ssr / dof, 0.25);
+  const double df = 2.0 * static_cast<double>(alone.size() - 1);
+  constexpr double kZ999 = 3.090232306167813;
+  const double w = 2.0 / (9.0 * df);
+  const double quantile = df * std::pow(1.0 - w + kZ999 * std::sqrt(w), 3.0);
+  return (shared.ssr_db2 - ssr) / s2 <= quantile;
+}
+
+BssidSummary SummaryOf(const Job& job) {
+  BssidSummary b;
+  b.bssid = job.bssid;
+  b.ssid = job.ssid;
+  b.freq_mhz = job.freq_mhz;
+  b.n_meas = job.own.size();
+  b.floor = job.floor;
+  b.has_floor = job.has_floor;
+  if (!job.own.empty()) {
+    const Measurement& strongest = *std::max_element(
+        job.own.begin(), job.own.end(),
+        [](const Measurement& a, const Measurement& c) { return a.rssi_dbm < c.rssi_dbm; });
+    b.x_m = strongest.x_m;
+    b.y_m = strongest.y_m;
+    b.max_rssi_dbm = strongest.rssi_dbm;
+  }
+  return b;
 }
 
 // Runs fn(k) for k in [0, count) on `threads` threads (dynamic assignment).
@@ -355,28 +403,93 @@ LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
   const std::size_t total = jobs.size() * (site_pass ? 2 : 1);
   std::size_t done = 0;
   std::mutex progress_mutex;
-  const auto run = [&](const std::function<LocateSettings(std::size_t)>& settings_of) {
+  // Units of work: one BSSID, or (joint, merge_bssids) the BSSIDs of one physical AP.
+  std::vector<std::vector<std::size_t>> units;
+  {
+    std::vector<std::vector<std::size_t>> merged;
+    if (settings.method == Method::kJoint && settings.merge_bssids.enabled) {
+      std::vector<BssidSummary> summaries;
+      for (const Job& job : jobs) summaries.push_back(SummaryOf(job));
+      merged = GroupDualBand(summaries, settings.merge_bssids);
+    }
+    std::vector<char> in_group(jobs.size(), 0);
+    for (const auto& g : merged) {
+      for (std::size_t k : g) in_group[k] = 1;
+    }
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+      if (!in_group[k]) units.push_back({k});
+    }
+    for (auto& g : merged) units.push_back(std::move(g));
+  }
+  const auto finish = [&](ApResult& r, const Job& job) {
+    r.bssid = job.bssid;
+    r.ssid = job.ssid;
+    r.floor = job.floor;
+    r.has_floor = job.has_floor;
+    r.flags |= HygieneFlags(job.own, r.bssid, settings.hygiene);
+    if (job.bad_rssi) r.flags |= kFlagBadRssi;
+    if (job.multi_floor) r.flags |= kFlagMultiFloor;
+  };
+  const auto run = [&](const std::function<LocateSettings(std::size_t)>& settings_of,
+                       bool use_groups) {
     std::vector<ApResult> results(jobs.size());
-    ParallelFor(jobs.size(), threads, [&](std::size_t k) {
-      const Job& job = jobs[k];
-      ApResult r = LocateOne(job.own, settings_of(k), job.misses);
-      r.bssid = job.bssid;
-      r.ssid = job.ssid;
-      r.floor = job.floor;
-      r.has_floor = job.has_floor;
-      r.flags |= HygieneFlags(job.own, r.bssid, settings.hygiene);
-      if (job.bad_rssi) r.flags |= kFlagBadRssi;
-      if (job.multi_floor) r.flags |= kFlagMultiFloor;
+    const auto report = [&](std::size_t count) {
+      if (!progress) return;
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      done += count;
+      progress(done, total);
+    };
+    const auto single = [&](std::size_t k) {
+      ApResult r = LocateOne(jobs[k].own, settings_of(k), jobs[k].misses);
+      finish(r, jobs[k]);
       results[k] = std::move(r);
-      if (progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        progress(++done, total);
+    };
+    ParallelFor(units.size(), threads, [&](std::size_t u) {
+      const std::vector<std::size_t>& unit = units[u];
+      if (unit.size() == 1 || !use_groups) {
+        for (std::size_t k : unit) single(k);
+        report(unit.size());
+        return;
       }
+      const LocateSettings s = settings_of(unit.front());
+      std::vector<JointGroup> members;
+      for (std::size_t k : unit) {
+        members.push_back({jobs[k].own, jobs[k].misses, settings_of(k).joint.c_prior_dbm});
+      }
+      const JointEstimate est = EstimateJoint(members, s.joint, s.keep_grids);
+      std::vector<JointEstimate> alone;
+      for (const JointGroup& m : members) {
+        alone.push_back(EstimateJoint(std::span<const JointGroup>(&m, 1), s.joint, false));
+      }
+      if (!est.ok || est.ill_conditioned || !SharedPositionFits(est, alone)) {
+        // each BSSID on its own, as if not merged
+        for (std::size_t k : unit) single(k);
+        report(unit.size());
+        return;
+      }
+      for (std::size_t g = 0; g < unit.size(); ++g) {
+        const Job& job = jobs[unit[g]];
+        ApResult r;
+        r.n_meas = job.own.size();
+        if (s.keep_grids) r.used = job.own;
+        SetJoint(r, est, job.own, s.keep_grids);
+        r.c_dbm = est.group_c_dbm[g];
+        r.n = est.group_n[g];
+        r.flags |= kFlagMerged;
+        std::string others;
+        for (std::size_t h : unit) {
+          if (h != unit[g]) others += (others.empty() ? "" : " ") + jobs[h].bssid;
+        }
+        r.note = "one AP with " + others;
+        finish(r, job);
+        results[unit[g]] = std::move(r);
+      }
+      report(unit.size());
     });
     return results;
   };
   if (!site_pass) {
-    summary.aps = run([&](std::size_t) { return base; });
+    summary.aps = run([&](std::size_t) { return base; }, true);
     return summary;
   }
   // The first pass only has to deliver the C of well-conditioned fits: a 4× coarser profile
@@ -386,19 +499,21 @@ LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
   first.joint.res_m = 4.0 * settings.joint.res_m;
   first.joint.model_error = false;
   first.joint.jackknife_sectors = 0;
-  const std::vector<ApResult> pass1 = run([&](std::size_t) { return first; });
+  const std::vector<ApResult> pass1 = run([&](std::size_t) { return first; }, false);
   std::vector<double> freqs;
   for (const Job& job : jobs) freqs.push_back(job.freq_mhz);
   summary.site_c_prior_dbm = SitePathLossPriors(pass1, freqs, settings);
-  summary.aps = run([&](std::size_t k) {
-    LocateSettings s = base;
-    const auto it = summary.site_c_prior_dbm.find(RadioBand(jobs[k].freq_mhz));
-    if (it != summary.site_c_prior_dbm.end()) {
-      s.joint.c_prior_dbm = it->second;
-      s.joint.c_prior_std_db = settings.site_c_prior_std_db;
-    }
-    return s;
-  });
+  summary.aps = run(
+      [&](std::size_t k) {
+        LocateSettings s = base;
+        const auto it = summary.site_c_prior_dbm.find(RadioBand(jobs[k].freq_mhz));
+        if (it != summary.site_c_prior_dbm.end()) {
+          s.joint.c_prior_dbm = it->second;
+          s.joint.c_prior_std_db = settings.site_c_prior_std_db;
+        }
+        return s;
+      },
+      true);
   return summary;
 }
 

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "apmap/core/measurement.h"
+#include "apmap/locate/dual_band.h"
 #include "apmap/locate/grid_estimator.h"
 #include "apmap/locate/hygiene.h"
 #include "apmap/locate/joint_estimator.h"
@@ -57,6 +58,10 @@ struct LocateSettings {
   // of them, the nearest to its strongest reading.
   double miss_cell_m = 2.0;
   std::size_t max_misses = 100;
+  // Joint: BSSIDs that are one physical AP (dual_band.h) get one shared position (one joint
+  // fit with a (C, n) per BSSID, flag merged); when that fit is ill-conditioned each BSSID is
+  // estimated on its own. The site prior's first pass fits every BSSID alone.
+  DualBandSettings merge_bssids;
   int min_measurements = 3;  // grid / joint methods need at least this many, else fallback
   int threads = 0;           // 0: std::thread::hardware_concurrency()
   bool keep_grids = false;   // keep each AP's grid (for heatmaps)

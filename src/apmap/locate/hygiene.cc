@@ -9,9 +9,9 @@
 namespace apmap::locate {
 namespace {
 constexpr std::pair<ApFlag, const char*> kNames[] = {
-    {kFlagBadRssi, "bad_rssi"},      {kFlagFewScans, "few_scans"},     {kFlagSpread, "spread"},
-    {kFlagLocalMac, "local_mac"},    {kFlagMultiFloor, "multi_floor"}, {kFlagFallback, "fallback"},
-    {kFlagNoEstimate, "no_estimate"}};
+    {kFlagBadRssi, "bad_rssi"},       {kFlagFewScans, "few_scans"},     {kFlagSpread, "spread"},
+    {kFlagLocalMac, "local_mac"},     {kFlagMultiFloor, "multi_floor"}, {kFlagFallback, "fallback"},
+    {kFlagNoEstimate, "no_estimate"}, {kFlagMerged, "merged"}};
 
 int HexDigit(char c) {
   if (c >= '0' && c <= '9') return c - '0';

@@ -12,6 +12,8 @@
 //   multi_floor heard on several floors; estimated on the floor where heard strongest.
 //   fallback    the method could not give a trustworthy estimate; a simpler one was used.
 //   no_estimate nothing usable remained (no position written).
+//   merged      one physical AP with other BSSIDs (dual_band.h): they share one position,
+//               each keeps its own C and n; the note names the others.
 #pragma once
 
 #include <cstdint>
@@ -31,6 +33,7 @@ enum ApFlag : std::uint32_t {
   kFlagMultiFloor = 1u << 4,
   kFlagFallback = 1u << 5,
   kFlagNoEstimate = 1u << 6,
+  kFlagMerged = 1u << 7,
 };
 
 struct HygieneSettings {

@@ -88,18 +88,16 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
     est.reason = "no measurements";
     return est;
   }
-  // --- 1. bins, per group, one bin size for all --------------------------------------------
-  double bin_m = s.bin_m;
+  // --- 1. bins, per group (each group binned as it would be alone, so that the SSR of a
+  // shared fit compares with the groups' separate fits) -----------------------------------------
   std::vector<std::vector<Bin>> binned;
-  for (;;) {
-    binned.clear();
-    std::size_t total = 0;
-    for (const JointGroup& g : input) {
-      binned.push_back(joint::BinMeasurements(g.measurements, bin_m));
-      total += binned.back().size();
+  for (const JointGroup& g : input) {
+    double bin_m = s.bin_m;
+    binned.push_back(joint::BinMeasurements(g.measurements, bin_m));
+    while (binned.back().size() > s.max_bins) {
+      bin_m *= 2.0;
+      binned.back() = joint::BinMeasurements(g.measurements, bin_m);
     }
-    if (total <= s.max_bins) break;
-    bin_m *= 2.0;
   }
   std::vector<BinGroup> groups;
   std::vector<std::size_t> group_index;  // groups[k] is input[group_index[k]]
@@ -275,6 +273,8 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
   };
   report_parameters();
   est.residual_std_db = std::sqrt(fits[best].ssr / dof);
+  est.ssr_db2 = fits[best].ssr;
+  est.unknowns = unknowns;
   est.a_m2 = summary.a_m2;
   est.area95_m2 = summary.area95_m2;
   est.r95_m = summary.r95_m;

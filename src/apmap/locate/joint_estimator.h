@@ -54,7 +54,7 @@ struct JointSettings {
   std::size_t max_cells = 62'500;   // profile-grid cells (res coarsened beyond: 250 × 250)
   int coarse_factor = 4;            // profile grid: coarse pass on f×f blocks (≤ 1: dense)
   double coarse_window = 10.0;      // … refining blocks within this many log-units of the best
-  std::size_t max_bins = 500;       // bin_m doubles until at most this many bins (speed)
+  std::size_t max_bins = 500;       // per group: bin_m doubles until at most this many (speed)
   double n_min = 1.5, n_max = 6.0;  // bounds on n (issue 4)
   double c_min_dbm = -120.0, c_max_dbm = 0.0;  // C above 0 dBm at 1 m is not physical
   double robust_scale_db = 8.0;  // loss scale, dB: ≈ 2× indoor shadowing (see step 3)
@@ -93,6 +93,8 @@ struct JointEstimate {
   double c_dbm = 0.0, n = 0.0;               // of the first group
   std::vector<double> group_c_dbm, group_n;  // per input group (NaN: left out)
   double residual_std_db = 0.0;
+  double ssr_db2 = 0.0;  // Σ residual² at the best profile-grid cell (residual_std² · dof)
+  int unknowns = 4;      // 2 + 2 per group fitted
   double position_std_m = 0.0;
   double a_m2 = 0.0, area95_m2 = 0.0, r95_m = 0.0;
   double model_error_m = 0.0;        // step 4b's σ (0 when not computed)
