@@ -165,6 +165,13 @@ TEST(PedestrianTracker, CachedSightingsArePlacedAtTheirTimeAndCountedOnce) {
   EXPECT_EQ(out.size(), 2u);
   EXPECT_EQ(tracker.status().repeated_observations, 1);
   EXPECT_EQ(tracker.status().stale_observations, 1);
+  // A repeat whose t_scan − age differs from the first only by rounding (12.3 − 5.8 is
+  // 6.500000000000001 in doubles) is the same sighting too.
+  WifiScan again;
+  again.t_s = 12.3;
+  again.observations = {{"aa:bb:cc:dd:ee:02", "", -70.0, 2412.0, 5.8}};
+  EXPECT_EQ(tracker.PushWifiScan(again, &out), 0);
+  EXPECT_EQ(tracker.status().repeated_observations, 2);
 
   // The thesis mode keeps every observation at the position when the scan completed.
   PedestrianTracker thesis([] {

@@ -240,7 +240,10 @@ int PedestrianTracker::PushWifiScan(const WifiScan& scan, std::vector<Measuremen
     if (settings_.place_at_sighting_time) {
       const auto [it, inserted] = last_sighting_s_.try_emplace(obs.bssid, m.t_s);
       if (!inserted) {
-        if (m.t_s <= it->second) {
+        // Same sighting when within 1 ms: t_scan − age of one cached sighting varies in the
+        // last bits between scans, and the logs' clocks tick in milliseconds.
+        constexpr double kSameSighting_s = 1e-3;
+        if (m.t_s <= it->second + kSameSighting_s) {
           ++repeated_observations_;
           continue;
         }
