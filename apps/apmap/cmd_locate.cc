@@ -67,6 +67,9 @@ formats::ApRecord ToRecord(const locate::ApResult& r) {
   rec.r95_m = r.r95_m;
   rec.n_meas = r.n_meas;
   rec.flags = locate::FlagsToString(r.flags);
+  rec.c_dbm = r.c_dbm;
+  rec.n = r.n;
+  rec.note = r.note;
   return rec;
 }
 

@@ -103,5 +103,16 @@ TEST(ApGeoJson, LocalAndGeodetic) {
   EXPECT_NE(text.find("13.2015"), std::string::npos) << text;
 }
 
+TEST(ApGeoJson, PropertiesCarryThePathLossAndNote) {
+  ApRecord a;
+  a.bssid = "00:00:00:00:00:01";
+  a.c_dbm = -41.5;
+  a.note = "one AP with 00:00:00:00:00:02";
+  const nlohmann::json j = ApRecordJson(a);
+  EXPECT_DOUBLE_EQ(j.at("c_dbm").get<double>(), -41.5);
+  EXPECT_TRUE(j.at("n").is_null());  // unknown stays null, never NaN in JSON
+  EXPECT_EQ(j.at("note"), "one AP with 00:00:00:00:00:02");
+}
+
 }  // namespace
 }  // namespace apmap::formats

@@ -46,6 +46,9 @@ struct ApRecord {
   double a_m2 = kNone, area95_m2 = kNone, r95_m = kNone;
   std::size_t n_meas = 0;
   std::string flags;
+  // Not in the CSV (its header is fixed); in --json and GeoJSON properties.
+  double c_dbm = kNone, n = kNone;  // fitted path loss (joint)
+  std::string note;                 // why a fallback, which BSSIDs were merged
 
   bool has_position() const { return std::isfinite(x_m) && std::isfinite(y_m); }
 };

@@ -24,7 +24,10 @@ nlohmann::json ApRecordJson(const ApRecord& r) {
           {"area95_m2", NumberOrNull(r.area95_m2)},
           {"r95_m", NumberOrNull(r.r95_m)},
           {"n_meas", r.n_meas},
-          {"flags", r.flags}};
+          {"flags", r.flags},
+          {"c_dbm", NumberOrNull(r.c_dbm)},
+          {"n", NumberOrNull(r.n)},
+          {"note", r.note}};
 }
 
 void WriteApGeoJson(std::ostream& out, const std::vector<ApRecord>& records,
