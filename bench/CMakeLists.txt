@@ -26,3 +26,5 @@ apmap_add_benchmark(imu_benchmark SOURCES imu_benchmark.cc DEPS apmap::imu apmap
 # --- server side: AP localisation (issue 4) --------------------------------------------------
 apmap_add_benchmark(locate_benchmark SOURCES locate_benchmark.cc DEPS apmap::locate fmt::fmt)
 
+# The default joint method on many small APs ("mall").
+apmap_add_benchmark(joint_benchmark SOURCES joint_benchmark.cc DEPS apmap::locate fmt::fmt)

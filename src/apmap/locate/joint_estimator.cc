@@ -218,14 +218,28 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
     const double s2_coarse = std::max(coarse[coarse_best].ssr / dof, 0.25);
     const double window_s2 = any_misses ? std::max(s2_coarse, nominal_s2) : s2_coarse;
     const double limit = coarse[coarse_best].search + 2.0 * window_s2 * s.coarse_window;
+    // A flat likelihood (a weak AP) would refine nearly every block although its region spans
+    // many blocks anyway: then only the max_refined_blocks best are refined (ties by index).
+    std::vector<std::size_t> candidates;
+    for (std::size_t k = 0; k < coarse.size(); ++k) {
+      if (coarse[k].search <= limit) candidates.push_back(k);
+    }
+    if (candidates.size() > s.max_refined_blocks) {
+      std::nth_element(candidates.begin(),
+                       candidates.begin() + static_cast<std::ptrdiff_t>(s.max_refined_blocks),
+                       candidates.end(), [&](std::size_t a, std::size_t b) {
+                         return coarse[a].search < coarse[b].search ||
+                                (coarse[a].search == coarse[b].search && a < b);
+                       });
+      candidates.resize(s.max_refined_blocks);
+    }
     std::vector<char> refine(coarse.size(), 0);
-    for (int cj = 0; cj < by; ++cj) {
-      for (int ci = 0; ci < bx; ++ci) {
-        if (coarse[block(ci, cj)].search > limit) continue;
-        for (int dj = std::max(cj - 1, 0); dj <= std::min(cj + 1, by - 1); ++dj) {
-          for (int di = std::max(ci - 1, 0); di <= std::min(ci + 1, bx - 1); ++di) {
-            refine[block(di, dj)] = 1;
-          }
+    for (std::size_t k : candidates) {
+      const int ci = static_cast<int>(k % static_cast<std::size_t>(bx));
+      const int cj = static_cast<int>(k / static_cast<std::size_t>(bx));
+      for (int dj = std::max(cj - 1, 0); dj <= std::min(cj + 1, by - 1); ++dj) {
+        for (int di = std::max(ci - 1, 0); di <= std::min(ci + 1, bx - 1); ++di) {
+          refine[block(di, dj)] = 1;
         }
       }
     }

@@ -49,13 +49,14 @@ struct JointSettings {
   double bin_m = 0.5;            // position bins, m, > 0
   // Only bins whose mean RSSI is within this many dB of the strongest bin are fitted (≤ 0: all).
   double near_window_db = 20.0;
-  double res_m = 0.5;               // profile grid cell, m, > 0 (coarsened to ≤ max_cells)
-  double margin_m = 30.0;           // profile grid = bbox + margin, m, ≥ 0
-  std::size_t max_cells = 62'500;   // profile-grid cells (res coarsened beyond: 250 × 250)
-  int coarse_factor = 4;            // profile grid: coarse pass on f×f blocks (≤ 1: dense)
-  double coarse_window = 10.0;      // … refining blocks within this many log-units of the best
-  std::size_t max_bins = 500;       // per group: bin_m doubles until at most this many (speed)
-  double n_min = 1.5, n_max = 6.0;  // bounds on n (issue 4)
+  double res_m = 0.5;              // profile grid cell, m, > 0 (coarsened to ≤ max_cells)
+  double margin_m = 30.0;          // profile grid = bbox + margin, m, ≥ 0
+  std::size_t max_cells = 62'500;  // profile-grid cells (res coarsened beyond: 250 × 250)
+  int coarse_factor = 4;           // profile grid: coarse pass on f×f blocks (≤ 1: dense)
+  double coarse_window = 10.0;     // … refining blocks within this many log-units of the best
+  std::size_t max_refined_blocks = 64;  // … at most this many of them (and their neighbours)
+  std::size_t max_bins = 500;           // per group: bin_m doubles until at most this many (speed)
+  double n_min = 1.5, n_max = 6.0;      // bounds on n (issue 4)
   double c_min_dbm = -120.0, c_max_dbm = 0.0;  // C above 0 dBm at 1 m is not physical
   double robust_scale_db = 8.0;  // loss scale, dB: ≈ 2× indoor shadowing (see step 3)
   RobustLoss loss = RobustLoss::kHuber;
