@@ -420,6 +420,16 @@ LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
       if (!in_group[k]) units.push_back({k});
     }
     for (auto& g : merged) units.push_back(std::move(g));
+    // Largest first, so that one big AP does not start last and leave the other threads idle
+    // (results do not depend on the order: each unit writes its own rows).
+    const auto size_of = [&](const std::vector<std::size_t>& unit) {
+      std::size_t n = 0;
+      for (std::size_t k : unit) n += jobs[k].own.size();
+      return n;
+    };
+    std::stable_sort(units.begin(), units.end(), [&](const auto& a, const auto& b) {
+      return size_of(a) > size_of(b);
+    });
   }
   const auto finish = [&](ApResult& r, const Job& job) {
     r.bssid = job.bssid;
