@@ -106,6 +106,20 @@ static void TestWalk(void) {
   CHECK(apmap_nav_read_measurements(nav, m, 4, &got) == APMAP_OK && got == 1);
   CHECK(m[0].rssi_dbm == -71.0 && m[0].ssid[0] == '\0' && m[0].freq_mhz == 0.0);
 
+  /* Aged scans: a cached repeat of ee:01's sighting (same t − age) is skipped; ee:03, seen
+   * 0.5 s before this scan completed, is placed at that time. */
+  const char* aged_bssids[2] = {"aa:bb:cc:dd:ee:01", "aa:bb:cc:dd:ee:03"};
+  const double aged_rssi[2] = {-60.0, -75.0};
+  const double ages[2] = {1.0, 0.5};
+  CHECK(apmap_nav_push_wifi_scan_aged(nav, state.t_s + 1.0, 2, aged_bssids, NULL, aged_rssi, NULL,
+                                      ages) == APMAP_OK);
+  CHECK(apmap_nav_read_measurements(nav, m, 4, &got) == APMAP_OK && got == 1);
+  CHECK(strcmp(m[0].bssid, "aa:bb:cc:dd:ee:03") == 0);
+  CHECK(fabs(m[0].t_s - (state.t_s + 0.5)) < 1e-9);
+  const double negative_age[1] = {-1.0};
+  CHECK(apmap_nav_push_wifi_scan_aged(nav, state.t_s + 2.0, 1, aged_bssids, NULL, aged_rssi, NULL,
+                                      negative_age) == APMAP_ERROR_INVALID_ARGUMENT);
+
   /* Out-of-order samples are dropped, not errors. */
   CHECK(apmap_nav_push_gyroscope(nav, 0.0, 0.0, 0.0, 1.0) == APMAP_OK);
   apmap_nav_state after;

@@ -243,6 +243,13 @@ apmap_status apmap_nav_push_magnetometer(apmap_nav* nav, double t_s, double x, d
 apmap_status apmap_nav_push_wifi_scan(apmap_nav* nav, double t_s, size_t count,
                                       const char* const* bssids, const char* const* ssids,
                                       const double* rssi_dbm, const double* freq_mhz) {
+  return apmap_nav_push_wifi_scan_aged(nav, t_s, count, bssids, ssids, rssi_dbm, freq_mhz, nullptr);
+}
+
+apmap_status apmap_nav_push_wifi_scan_aged(apmap_nav* nav, double t_s, size_t count,
+                                           const char* const* bssids, const char* const* ssids,
+                                           const double* rssi_dbm, const double* freq_mhz,
+                                           const double* age_s) {
   if (nav == nullptr) return APMAP_ERROR_NULL_ARGUMENT;
   if (count > 0 && (bssids == nullptr || rssi_dbm == nullptr)) return APMAP_ERROR_NULL_ARGUMENT;
   if (!std::isfinite(t_s)) return APMAP_ERROR_INVALID_ARGUMENT;
@@ -258,6 +265,10 @@ apmap_status apmap_nav_push_wifi_scan(apmap_nav* nav, double t_s, size_t count,
       if (ssids != nullptr && ssids[i] != nullptr) obs.ssid = ssids[i];
       obs.rssi_dbm = rssi_dbm[i];
       obs.freq_mhz = freq_mhz != nullptr ? freq_mhz[i] : 0.0;
+      if (age_s != nullptr && std::isfinite(age_s[i])) {
+        if (age_s[i] < 0.0) return APMAP_ERROR_INVALID_ARGUMENT;
+        obs.age_s = age_s[i];
+      }
       scan.observations.push_back(std::move(obs));
     }
     nav->scratch.clear();

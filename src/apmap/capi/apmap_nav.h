@@ -104,6 +104,16 @@ apmap_status apmap_nav_push_wifi_scan(apmap_nav* nav, double t_s, size_t count,
                                       const char* const* bssids, const char* const* ssids,
                                       const double* rssi_dbm, const double* freq_mhz);
 
+/* The same with each AP's age: age_s[i] ≥ 0 s since the AP was last seen when the scan
+ * completed (Android: now − ScanResult.timestamp; may be NULL: all 0; NaN: unknown = 0). With
+ * apmap_nav_options_default each is placed where the phone was at t_s − age_s[i] and a repeat
+ * of an earlier sighting (a cached scan result) is skipped; apmap_nav_options_thesis places
+ * every one at t_s (thesis §10.1.1). A negative age is APMAP_ERROR_INVALID_ARGUMENT. */
+apmap_status apmap_nav_push_wifi_scan_aged(apmap_nav* nav, double t_s, size_t count,
+                                           const char* const* bssids, const char* const* ssids,
+                                           const double* rssi_dbm, const double* freq_mhz,
+                                           const double* age_s);
+
 typedef struct apmap_nav_state {
   double t_s; /* latest sample time */
   double x_m; /* dead-reckoned position, local frame */
