@@ -60,6 +60,27 @@ TEST(RingKernel, FastAgreesWithReferenceEverywhere) {
   }
 }
 
+// The batched kernel (several points per pass over the rings, used by the grid searches)
+// gives bit for bit the values of one call per point.
+TEST(RingKernel, BatchedEqualsOneByOne) {
+  const auto meas = BoxMeasurements(Scene{10.0, 12.0}, 0, 30, 0, 25, 3000, 4);  // 12 chunks
+  for (Fusion f : {Fusion::kSum, Fusion::kLogLikelihood}) {
+    RingSettings rs;
+    rs.fusion = f;
+    const RingSet rings = BuildRings(meas, rs, -5.0, -5.0);
+    std::vector<double> xs, ys;
+    for (int k = 0; k < 37; ++k) {
+      xs.push_back(1.3 * k - 3.0);
+      ys.push_back(40.0 - 0.7 * k);
+    }
+    std::vector<double> values(xs.size());
+    EvaluateFastPoints(rings, xs, ys, values);
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      EXPECT_EQ(values[k], EvaluateFast(rings, xs[k], ys[k])) << k;
+    }
+  }
+}
+
 // Coarse-to-fine returns exactly the cell and A of the dense fast grid, and the dense
 // reference's cell; A differs from the reference only by cells tied with the threshold.
 TEST(GridEstimator, CoarseToFineEqualsDense) {

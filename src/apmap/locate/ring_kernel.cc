@@ -4,12 +4,16 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <span>
 
 // Function multi-versioning: an AVX2+FMA clone next to the portable one, chosen at load time
-// (x86-64 Linux with GCC ≥ 11 or Clang ≥ 14); elsewhere just the portable code.
+// (x86-64 Linux with GCC ≥ 11 or Clang ≥ 14); elsewhere just the portable code. Not in
+// sanitizer builds: the clones' resolvers run during relocation, before the sanitizer
+// runtime is set up (the ThreadSanitizer build crashed there).
 #if defined(__x86_64__) && defined(__linux__) && !defined(__SANITIZE_ADDRESS__) && \
-    (defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 11))
+    !defined(__SANITIZE_THREAD__) && (defined(__clang__) || (defined(__GNUC__) && __GNUC__ >= 11))
 #define APMAP_KERNEL_CLONES \
   __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
@@ -154,7 +158,12 @@ double EvaluateReference(const RingSet& rings, double x_rel_m, double y_rel_m) {
 void EvaluateGridReference(const RingSet& rings, const GridSpec& spec,
                            std::vector<double>& values) {
   values.assign(spec.size(), 0.0);
-  for (int j = 0; j < spec.ny; ++j) {
+  EvaluateRowsReference(rings, spec, 0, spec.ny, values);
+}
+
+void EvaluateRowsReference(const RingSet& rings, const GridSpec& spec, int j0, int j1,
+                           std::vector<double>& values) {
+  for (int j = std::max(j0, 0); j < std::min(j1, spec.ny); ++j) {
     for (int i = 0; i < spec.nx; ++i) {
       values[static_cast<std::size_t>(j) * static_cast<std::size_t>(spec.nx) +
              static_cast<std::size_t>(i)] =
@@ -164,35 +173,56 @@ void EvaluateGridReference(const RingSet& rings, const GridSpec& spec,
 }
 
 double EvaluateFast(const RingSet& rings, double x_rel_m, double y_rel_m) {
+  double value = 0.0;
+  EvaluateFastPoints(rings, {&x_rel_m, 1}, {&y_rel_m, 1}, {&value, 1});
+  return value;
+}
+
+void EvaluateFastPoints(const RingSet& rings, std::span<const double> x_rel_m,
+                        std::span<const double> y_rel_m, std::span<double> out) {
   alignas(64) std::array<float, kChunk> terms;
-  const float px = static_cast<float>(x_rel_m);
-  const float py = static_cast<float>(y_rel_m);
-  double total = 0.0;
+  const std::size_t points = std::min({x_rel_m.size(), y_rel_m.size(), out.size()});
+  std::fill(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(points), 0.0);
   const std::size_t n = rings.padded();
   for (std::size_t k0 = 0; k0 < n; k0 += kChunk) {
     const std::size_t len = std::min(kChunk, n - k0);
-    if (rings.fusion == Fusion::kSum) {
-      TermsSum(&rings.x[k0], &rings.y[k0], &rings.d[k0], &rings.c[k0], &rings.w[k0], len, px, py,
-               rings.q_cut, terms.data());
-    } else {
-      TermsLog(&rings.x[k0], &rings.y[k0], &rings.d[k0], &rings.c[k0], &rings.w[k0], len, px, py,
-               terms.data());
+    for (std::size_t p = 0; p < points; ++p) {
+      const float px = static_cast<float>(x_rel_m[p]);
+      const float py = static_cast<float>(y_rel_m[p]);
+      if (rings.fusion == Fusion::kSum) {
+        TermsSum(&rings.x[k0], &rings.y[k0], &rings.d[k0], &rings.c[k0], &rings.w[k0], len, px, py,
+                 rings.q_cut, terms.data());
+      } else {
+        TermsLog(&rings.x[k0], &rings.y[k0], &rings.d[k0], &rings.c[k0], &rings.w[k0], len, px, py,
+                 terms.data());
+      }
+      out[p] += LaneSum(terms.data(), len);
     }
-    total += LaneSum(terms.data(), len);
   }
-  g_ring_evaluations += n;
-  return total;
+  g_ring_evaluations += n * points;
 }
 
 void AccumulateRegionFast(const RingSet& rings, const GridSpec& spec, int i0, int i1, int j0,
                           int j1, std::vector<double>& values) {
+  // Row segments of up to kSegment cells share each pass over the rings.
+  constexpr int kSegment = 64;
+  std::array<double, kSegment> xs, ys, v;
   const double ox = spec.x0_m - rings.ref_x_m;
   const double oy = spec.y0_m - rings.ref_y_m;
+  const int ib = std::max(i0, 0), ie = std::min(i1, spec.nx);
   for (int j = std::max(j0, 0); j < std::min(j1, spec.ny); ++j) {
-    for (int i = std::max(i0, 0); i < std::min(i1, spec.nx); ++i) {
-      values[static_cast<std::size_t>(j) * static_cast<std::size_t>(spec.nx) +
-             static_cast<std::size_t>(i)] +=
-          EvaluateFast(rings, ox + spec.res_m * i, oy + spec.res_m * j);
+    for (int s0 = ib; s0 < ie; s0 += kSegment) {
+      const int len = std::min(kSegment, ie - s0);
+      for (int t = 0; t < len; ++t) {
+        xs[static_cast<std::size_t>(t)] = ox + spec.res_m * (s0 + t);
+        ys[static_cast<std::size_t>(t)] = oy + spec.res_m * j;
+      }
+      const std::size_t count = static_cast<std::size_t>(len);
+      EvaluateFastPoints(rings, {xs.data(), count}, {ys.data(), count}, {v.data(), count});
+      for (int t = 0; t < len; ++t) {
+        values[static_cast<std::size_t>(j) * static_cast<std::size_t>(spec.nx) +
+               static_cast<std::size_t>(s0 + t)] += v[static_cast<std::size_t>(t)];
+      }
     }
   }
 }

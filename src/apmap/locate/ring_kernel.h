@@ -16,6 +16,7 @@
 // the coarse-to-fine search of grid_search.h exact.
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "apmap/locate/grid.h"
@@ -27,10 +28,23 @@ namespace apmap::locate {
 double EvaluateReference(const RingSet& rings, double x_rel_m, double y_rel_m);
 // Dense reference grid (values resized to spec.size()).
 void EvaluateGridReference(const RingSet& rings, const GridSpec& spec, std::vector<double>& values);
+// Reference values of the rows [j0, j1) of spec written into values (already spec.size());
+// other rows are not touched, so disjoint row ranges may be filled from different threads.
+void EvaluateRowsReference(const RingSet& rings, const GridSpec& spec, int j0, int j1,
+                           std::vector<double>& values);
 
 // Fast value at a point relative to rings.ref.
 double EvaluateFast(const RingSet& rings, double x_rel_m, double y_rel_m);
-// Adds the fast values of the cells [i0, i1) × [j0, j1) of spec into values (spec.size()).
+// Fast values at points relative to rings.ref (out[p] for (x[p], y[p]); the shortest of the
+// three spans sets the count). Each out[p] is bit-identical to EvaluateFast at that point —
+// same terms, same summation order, EvaluateFast is this with one point — but every chunk
+// of rings is loaded once for all points, so a ring set larger than the cache (100 000
+// rings are 2 MB) is read once per batch instead of once per cell: 0.73 instead of 0.85 ns
+// per ring and point for 100 000 rings in batches of 16 (thesis sum, this 2-core box).
+void EvaluateFastPoints(const RingSet& rings, std::span<const double> x_rel_m,
+                        std::span<const double> y_rel_m, std::span<double> out);
+// Adds the fast values of the cells [i0, i1) × [j0, j1) of spec into values (spec.size());
+// only those cells are touched (disjoint regions may be filled from different threads).
 void AccumulateRegionFast(const RingSet& rings, const GridSpec& spec, int i0, int i1, int j0,
                           int j1, std::vector<double>& values);
 
@@ -43,6 +57,7 @@ ValueBounds BlockBoundsFast(const RingSet& rings, double cx_rel_m, double cy_rel
                             double half_diagonal_m);
 
 // Number of ring evaluations done by the fast functions of this thread (for benchmarks).
+// EstimateOnGrid adds the evaluations of its worker threads to the calling thread's count.
 unsigned long long& RingEvaluationCounter();
 
 }  // namespace apmap::locate
