@@ -1,9 +1,16 @@
 #include "apmap/locate/grid_estimator.h"
 
 #include <algorithm>
+#include <array>
+#include <atomic>
+#include <cassert>
 #include <cmath>
+#include <condition_variable>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
+#include <system_error>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -48,40 +55,186 @@ void FinishCredible(GridEstimate& est, std::vector<Piece>& pieces, Fusion fusion
   est.r95_m = std::sqrt(est.area95_m2 / kPi);
 }
 
+// The worker threads of one EstimateOnGrid call. Run(count, task) calls task(k) once for
+// every k in [0, count), on the calling thread and on the helpers (items are claimed one at
+// a time, so a helper that the OS does not schedule just leaves its share to the others),
+// and returns when every call has returned. A task writes only its own result slot, so the
+// outcome does not depend on which thread ran which item; tasks must not throw (they only
+// evaluate rings into preallocated slots). Helpers are started at the first Run with more
+// than one item (at most count − 1 of them, up to threads − 1), and if the system cannot
+// start a thread the others go on without it. Their ring evaluations are added to the
+// calling thread's RingEvaluationCounter when the Workers are destroyed.
+class Workers {
+ public:
+  explicit Workers(int threads) : threads_(std::max(threads, 1)) {}
+  Workers(const Workers&) = delete;
+  Workers& operator=(const Workers&) = delete;
+  ~Workers();
+
+  int threads() const { return threads_; }
+  int started() const { return 1 + static_cast<int>(helpers_.size()); }
+
+  template <class Task>
+  void Run(std::size_t count, const Task& task) {
+    RunErased(
+        count, [](const void* t, std::size_t k) { (*static_cast<const Task*>(t))(k); }, &task);
+  }
+
+ private:
+  using Call = void (*)(const void*, std::size_t);
+  void RunErased(std::size_t count, Call call, const void* task);
+  void Help();
+
+  const int threads_;
+  std::vector<std::thread> helpers_;
+  std::mutex mutex_;
+  std::condition_variable work_cv_, done_cv_;
+  // The current job; guarded by mutex_, except next_ (the next unclaimed item).
+  Call call_ = nullptr;
+  const void* task_ = nullptr;
+  std::size_t count_ = 0;
+  std::atomic<std::size_t> next_{0};
+  unsigned long long generation_ = 0;
+  bool open_ = false;  // helpers may join the current job
+  int active_ = 0;     // helpers that joined it and are not done
+  bool stop_ = false;
+  unsigned long long helper_evaluations_ = 0;
+};
+
+Workers::~Workers() {
+  if (helpers_.empty()) return;
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  work_cv_.notify_all();
+  for (std::thread& t : helpers_) t.join();
+  RingEvaluationCounter() += helper_evaluations_;
+}
+
+void Workers::RunErased(std::size_t count, Call call, const void* task) {
+  const std::size_t wanted =
+      std::min(static_cast<std::size_t>(threads_ - 1), count > 0 ? count - 1 : 0);
+  while (helpers_.size() < wanted) {
+    try {
+      helpers_.emplace_back([this] { Help(); });
+    } catch (const std::system_error&) {
+      break;  // no more threads available: carry on with those there are
+    }
+  }
+  if (helpers_.empty() || count <= 1) {
+    for (std::size_t k = 0; k < count; ++k) call(task, k);
+    return;
+  }
+  {
+    std::lock_guard lock(mutex_);
+    call_ = call;
+    task_ = task;
+    count_ = count;
+    next_.store(0, std::memory_order_relaxed);
+    open_ = true;
+    ++generation_;
+  }
+  work_cv_.notify_all();
+  for (std::size_t k; (k = next_.fetch_add(1, std::memory_order_relaxed)) < count;) call(task, k);
+  std::unique_lock lock(mutex_);
+  open_ = false;
+  done_cv_.wait(lock, [this] { return active_ == 0; });
+}
+
+void Workers::Help() {
+  unsigned long long seen = 0;
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    work_cv_.wait(lock, [&] { return stop_ || (open_ && generation_ != seen); });
+    if (stop_) break;
+    seen = generation_;
+    ++active_;
+    const Call call = call_;
+    const void* const task = task_;
+    const std::size_t count = count_;
+    lock.unlock();
+    for (std::size_t k; (k = next_.fetch_add(1, std::memory_order_relaxed)) < count;) {
+      call(task, k);
+    }
+    lock.lock();
+    if (--active_ == 0) done_cv_.notify_one();
+  }
+  helper_evaluations_ += RingEvaluationCounter();
+}
+
+// Threads worth using for a job of about `evaluations` ring evaluations.
+int ThreadsFor(const GridEstimatorSettings& s, double evaluations) {
+  return evaluations < static_cast<double>(s.min_parallel_evaluations) ? 1 : std::max(s.threads, 1);
+}
+
 struct Block {
   int i0, j0, w, h;
   ValueBounds bounds;
 };
 
-ValueBounds Bound(const RingSet& rings, const GridSpec& spec, int i0, int j0, int w, int h) {
-  const double cx = spec.res_m * (i0 + 0.5 * (w - 1));
-  const double cy = spec.res_m * (j0 + 0.5 * (h - 1));
-  const double half = 0.5 * spec.res_m * std::hypot(w - 1, h - 1);
+ValueBounds Bound(const RingSet& rings, const GridSpec& spec, const Block& b) {
+  const double cx = spec.res_m * (b.i0 + 0.5 * (b.w - 1));
+  const double cy = spec.res_m * (b.j0 + 0.5 * (b.h - 1));
+  const double half = 0.5 * spec.res_m * std::hypot(b.w - 1, b.h - 1);
   return BlockBoundsFast(rings, cx, cy, half);
 }
 
+// Block sides in cells: top-level blocks, and the largest blocks evaluated cell by cell.
+constexpr int kTopCells = 32, kLeafCells = 4;
+// Undecided blocks a window may hold after its first leaf block, per thread (header).
+constexpr std::size_t kSpeculativeBlocksPerThread = 4;
+
+enum class Step { kPiece, kLeaf, kSplit };
+
+// What a worker computed for an undecided block: its leaf cells (row-major within the block)
+// or its children with their bounds.
+struct Outcome {
+  std::array<double, kLeafCells * kLeafCells> cells;
+  std::array<Block, 4> children;
+  int child_count;
+};
+
 GridEstimate CoarseToFine(const RingSet& rings, const GridSpec& spec,
-                          const GridEstimatorSettings& s) {
-  constexpr int kTop = 32, kLeaf = 4;
+                          const GridEstimatorSettings& s, Workers& workers) {
   const Fusion fusion = rings.fusion;
   GridEstimate est;
   std::vector<Block> active;
-  for (int j0 = 0; j0 < spec.ny; j0 += kTop) {
-    for (int i0 = 0; i0 < spec.nx; i0 += kTop) {
-      const int w = std::min(kTop, spec.nx - i0), h = std::min(kTop, spec.ny - j0);
-      active.push_back({i0, j0, w, h, Bound(rings, spec, i0, j0, w, h)});
+  for (int j0 = 0; j0 < spec.ny; j0 += kTopCells) {
+    for (int i0 = 0; i0 < spec.nx; i0 += kTopCells) {
+      const int w = std::min(kTopCells, spec.nx - i0), h = std::min(kTopCells, spec.ny - j0);
+      active.push_back({i0, j0, w, h, {}});
     }
   }
+  workers.Run(active.size(),
+              [&](std::size_t k) { active[k].bounds = Bound(rings, spec, active[k]); });
   struct Leaf {
     std::size_t index;
     double value;
   };
   std::vector<Leaf> leaves;
-  std::vector<Piece> pieces;
+  std::vector<Piece> pieces;                 // undivided blocks; values filled in after the search
+  std::vector<double> centres_x, centres_y;  // of pieces
   std::size_t in_cells = 0;
   double best_lower = -std::numeric_limits<double>::infinity();
   double leaf_max = -std::numeric_limits<double>::infinity();
+  // The one-thread decision for block b under the proven lower bound `lower` of the maximum:
+  // discard it (out), count it whole into A (in), or work on it. Both out and in can only
+  // switch on as `lower` rises.
+  const auto decide = [&](const Block& b, double lower, double in_threshold, bool& in) {
+    const bool out = b.bounds.upper < Threshold(lower, fusion, s.a_fraction);
+    in = b.bounds.lower >= in_threshold && b.bounds.upper < lower;
+    if (out || in) return Step::kPiece;
+    return b.w <= kLeafCells && b.h <= kLeafCells ? Step::kLeaf : Step::kSplit;
+  };
+  const std::size_t speculation =
+      workers.threads() > 1
+          ? kSpeculativeBlocksPerThread * static_cast<std::size_t>(workers.threads())
+          : 0;
   std::vector<Block> next;
+  std::vector<Step> steps;
+  std::vector<std::size_t> undecided;
+  std::vector<Outcome> outcomes;
   while (!active.empty()) {
     double upper_max = leaf_max;
     for (const Block& b : active) {
@@ -90,41 +243,99 @@ GridEstimate CoarseToFine(const RingSet& rings, const GridSpec& spec,
     }
     const double in_threshold = Threshold(upper_max, fusion, s.a_fraction);
     next.clear();
-    for (const Block& b : active) {
-      const bool out = b.bounds.upper < Threshold(best_lower, fusion, s.a_fraction);
-      const bool in = b.bounds.lower >= in_threshold && b.bounds.upper < best_lower;
-      if (out || in) {
-        if (in) in_cells += static_cast<std::size_t>(b.w) * static_cast<std::size_t>(b.h);
-        const double cx = spec.res_m * (b.i0 + (b.w - 1) / 2);
-        const double cy = spec.res_m * (b.j0 + (b.h - 1) / 2);
-        pieces.push_back({EvaluateFast(rings, cx, cy), spec.cell_area_m2() * b.w * b.h});
-        continue;
+    for (std::size_t w0 = 0; w0 < active.size();) {
+      // The window [w0, w1), classified under the bound at its start.
+      const double window_lower = best_lower;
+      std::size_t w1 = w0, after_leaf = 0;
+      bool leaf_seen = false;
+      steps.clear();
+      undecided.clear();
+      for (; w1 < active.size(); ++w1) {
+        bool in = false;
+        const Step step = decide(active[w1], window_lower, in_threshold, in);
+        if (step != Step::kPiece) {
+          if (leaf_seen && after_leaf++ == speculation) break;
+          leaf_seen = leaf_seen || step == Step::kLeaf;
+          undecided.push_back(w1);
+        }
+        steps.push_back(step);
       }
-      if (b.w <= kLeaf && b.h <= kLeaf) {
-        for (int j = b.j0; j < b.j0 + b.h; ++j) {
-          for (int i = b.i0; i < b.i0 + b.w; ++i) {
-            const double v = EvaluateFast(rings, spec.res_m * i, spec.res_m * j);
-            leaves.push_back({static_cast<std::size_t>(j) * static_cast<std::size_t>(spec.nx) +
-                                  static_cast<std::size_t>(i),
-                              v});
-            leaf_max = std::max(leaf_max, v);
-            best_lower = std::max(best_lower, v);
+      outcomes.resize(undecided.size());
+      workers.Run(undecided.size(), [&](std::size_t u) {
+        const Block& b = active[undecided[u]];
+        Outcome& o = outcomes[u];
+        if (steps[undecided[u] - w0] == Step::kLeaf) {
+          std::array<double, kLeafCells * kLeafCells> xs, ys;
+          std::size_t c = 0;
+          for (int j = b.j0; j < b.j0 + b.h; ++j) {
+            for (int i = b.i0; i < b.i0 + b.w; ++i, ++c) {
+              xs[c] = spec.res_m * i;
+              ys[c] = spec.res_m * j;
+            }
+          }
+          EvaluateFastPoints(rings, {xs.data(), c}, {ys.data(), c}, {o.cells.data(), c});
+          return;
+        }
+        const int w1h = (b.w + 1) / 2, h1 = (b.h + 1) / 2;
+        const int ws[2] = {w1h, b.w - w1h}, hs[2] = {h1, b.h - h1};
+        o.child_count = 0;
+        for (int a = 0; a < 2; ++a) {
+          for (int c = 0; c < 2; ++c) {
+            if (ws[a] <= 0 || hs[c] <= 0) continue;
+            Block& child = o.children[static_cast<std::size_t>(o.child_count++)];
+            child = {b.i0 + a * w1h, b.j0 + c * h1, ws[a], hs[c], {}};
+            child.bounds = Bound(rings, spec, child);
           }
         }
-        continue;
-      }
-      const int w1 = (b.w + 1) / 2, h1 = (b.h + 1) / 2;
-      const int ws[2] = {w1, b.w - w1}, hs[2] = {h1, b.h - h1};
-      for (int a = 0; a < 2; ++a) {
-        for (int c = 0; c < 2; ++c) {
-          if (ws[a] <= 0 || hs[c] <= 0) continue;
-          const int i0 = b.i0 + a * w1, j0 = b.j0 + c * h1;
-          next.push_back({i0, j0, ws[a], hs[c], Bound(rings, spec, i0, j0, ws[a], hs[c])});
+      });
+      // Replay of the one-thread decisions, in order, with the running bound. A block that
+      // is still undecided was undecided under the (lower) window bound, so its outcome is
+      // there (and of the same kind: leaf or split depends on its size only).
+      std::size_t u = 0;
+      for (std::size_t k = w0; k < w1; ++k) {
+        const Block& b = active[k];
+        const Outcome* o = steps[k - w0] != Step::kPiece ? &outcomes[u++] : nullptr;
+        bool in = false;
+        const Step step = decide(b, best_lower, in_threshold, in);
+        if (step == Step::kPiece) {
+          if (in) in_cells += static_cast<std::size_t>(b.w) * static_cast<std::size_t>(b.h);
+          centres_x.push_back(spec.res_m * (b.i0 + (b.w - 1) / 2));
+          centres_y.push_back(spec.res_m * (b.j0 + (b.h - 1) / 2));
+          pieces.push_back({0.0, spec.cell_area_m2() * b.w * b.h});
+          continue;
+        }
+        assert(o != nullptr);
+        if (step == Step::kLeaf) {
+          std::size_t c = 0;
+          for (int j = b.j0; j < b.j0 + b.h; ++j) {
+            for (int i = b.i0; i < b.i0 + b.w; ++i) {
+              const double v = o->cells[c++];
+              leaves.push_back({static_cast<std::size_t>(j) * static_cast<std::size_t>(spec.nx) +
+                                    static_cast<std::size_t>(i),
+                                v});
+              leaf_max = std::max(leaf_max, v);
+              best_lower = std::max(best_lower, v);
+            }
+          }
+          continue;
+        }
+        for (int c = 0; c < o->child_count; ++c) {
+          next.push_back(o->children[static_cast<std::size_t>(c)]);
         }
       }
+      w0 = w1;
     }
     std::swap(active, next);
   }
+  // Centre values of the pieces, kBatch per item (EvaluateFastPoints).
+  constexpr std::size_t kBatch = 16;
+  const std::size_t centres = centres_x.size();
+  std::vector<double> centre_values(centres);
+  workers.Run((centres + kBatch - 1) / kBatch, [&](std::size_t item) {
+    const std::size_t k0 = item * kBatch, n = std::min(kBatch, centres - k0);
+    EvaluateFastPoints(rings, {&centres_x[k0], n}, {&centres_y[k0], n}, {&centre_values[k0], n});
+  });
+  for (std::size_t k = 0; k < centres; ++k) pieces[k].value = centre_values[k];
   if (leaves.empty()) {
     est.failure = "search found no candidate cell (non-finite values)";
     return est;
@@ -166,6 +377,7 @@ void GridEstimatorSettings::Validate() const {
   if (!(credible_mass > 0.0 && credible_mass < 1.0)) {
     throw std::invalid_argument("credible mass must be in (0, 1)");
   }
+  if (threads < 1) throw std::invalid_argument("threads must be >= 1");
 }
 
 GridEstimate SummariseGrid(Grid grid, Fusion fusion, double a_fraction, double credible_mass) {
@@ -220,17 +432,34 @@ GridEstimate EstimateOnGrid(std::span<const Measurement> measurements,
   const RingSet rings = BuildRings(measurements, settings.rings, spec.x0_m, spec.y0_m);
   GridSearch mode = settings.search;
   if (settings.keep_grid && mode == GridSearch::kCoarseToFine) mode = GridSearch::kDenseFast;
-  if (mode == GridSearch::kCoarseToFine) return CoarseToFine(rings, spec, settings);
+  const double dense_evaluations =
+      static_cast<double>(spec.size()) * static_cast<double>(rings.padded());
+  if (mode == GridSearch::kCoarseToFine) {
+    Workers workers(ThreadsFor(settings, dense_evaluations / 32.0));
+    GridEstimate c2f = CoarseToFine(rings, spec, settings, workers);
+    c2f.threads_used = workers.started();
+    return c2f;
+  }
   Grid grid;
   grid.spec = spec;
+  grid.values.assign(spec.size(), 0.0);
+  Workers workers(ThreadsFor(settings, dense_evaluations));
+  // One row per item: every cell is written by exactly one thread, and its value does not
+  // depend on which.
   if (mode == GridSearch::kDenseReference) {
-    EvaluateGridReference(rings, spec, grid.values);
+    workers.Run(static_cast<std::size_t>(spec.ny), [&](std::size_t j) {
+      EvaluateRowsReference(rings, spec, static_cast<int>(j), static_cast<int>(j) + 1, grid.values);
+    });
   } else {
-    grid.values.assign(spec.size(), 0.0);
-    AccumulateRegionFast(rings, spec, 0, spec.nx, 0, spec.ny, grid.values);
+    workers.Run(static_cast<std::size_t>(spec.ny), [&](std::size_t j) {
+      AccumulateRegionFast(rings, spec, 0, spec.nx, static_cast<int>(j), static_cast<int>(j) + 1,
+                           grid.values);
+    });
   }
-  return SummariseGrid(std::move(grid), settings.rings.fusion, settings.a_fraction,
-                       settings.credible_mass);
+  GridEstimate dense = SummariseGrid(std::move(grid), settings.rings.fusion, settings.a_fraction,
+                                     settings.credible_mass);
+  dense.threads_used = workers.started();
+  return dense;
 }
 
 }  // namespace apmap::locate

@@ -23,6 +23,24 @@
 //                    cells can differ only where two values tie to within that tolerance.
 //                    The credible region here uses the centre value of each undivided block
 //                    (midpoint rule), so area95 is approximate in this mode (not A or the cell).
+//
+// Threads (settings.threads): one grid can be evaluated by several threads, and every result
+// field is bit-identical for every thread count (tests/locate/grid_threads_test.cc). Each
+// cell value, block bound and block-centre value is a pure function of its position (also
+// when evaluated in a batch, ring_kernel.h), computed by one thread into its own slot; what
+// combines them (argmax with its tie rule, A, the credible region, the branch-and-bound
+// decisions) runs on the calling thread in the order of the one-thread code.
+//   Dense modes: rows are handed out to the threads.
+//   kCoarseToFine: the blocks of one level are worked on in windows. Within a level the
+//   proven lower bound of the maximum only rises (leaf cells raise it), and a block
+//   discarded or counted in under a lower bound stays so under any higher one. So a window
+//   is classified under the bound at its start, its undecided blocks are split (four child
+//   bounds) or evaluated (leaf cells) in parallel, and then the one-thread decisions are
+//   replayed in order with the exact running bound, using those results. A block that the
+//   replay discards after all was worked on in vain (speculation); a window holds at most
+//   4 × threads undecided blocks after its first leaf, which bounds that waste, and with one
+//   thread a window ends before any speculative block, i.e. the plain serial algorithm.
+//   Block-centre values (which feed only the credible region) are evaluated at the end.
 #pragma once
 
 #include <cstddef>
@@ -47,6 +65,19 @@ struct GridEstimatorSettings {
   bool keep_grid = false;              // also return the full grid (heatmaps); forces kDenseFast
                                        // unless kDenseReference is asked for
   std::size_t max_cells = 40'000'000;  // refuse larger grids (≈ 2000 × 2000 m at 0.5 m)
+  // Threads for this one grid, ≥ 1, the calling thread included (threads above the number
+  // of cores only add overhead). Results do not depend on it (see "Threads" above).
+  int threads = 1;
+  // Expected ring evaluations below which the grid is evaluated on the calling thread alone
+  // and no thread is started, whatever threads says: cells × rings in the dense modes,
+  // cells × rings / 32 in kCoarseToFine (what it evaluates with the thesis sum for an AP
+  // heard within 80 m on a 0.5 m grid, for 2 000 and for 100 000 measurements alike; 1/125
+  // with the log-likelihood, 1/6–1/40 on small grids). The default, 2^24 ≈ 1.7·10⁷, is
+  // ≈ 10 ms on one core at the kernel's ≈ 1.7·10⁹ evaluations/s, against 10–100 µs to start
+  // and join a thread (measured here) plus a hand-over per level and window — a campus
+  // AP of 2 000 measurements (1.2·10⁷) stays on one thread, one of 100 000 (6·10⁸) does not.
+  // 0 forces the threads (tests).
+  std::size_t min_parallel_evaluations = std::size_t{1} << 24;
 
   void Validate() const;  // throws std::invalid_argument
 };
@@ -61,6 +92,7 @@ struct GridEstimate {
   double area95_m2 = 0.0;           // credible region area
   double r95_m = 0.0;               // sqrt(area95/π)
   std::size_t cells_evaluated = 0;  // cells evaluated exactly (all cells in dense modes)
+  int threads_used = 1;             // threads that evaluated the grid (1 below the threshold)
   Grid grid;                        // filled when keep_grid (or a dense mode)
 };
 
