@@ -92,6 +92,26 @@ TEST(ApLocator, ThreadsDoNotChangeResults) {
     EXPECT_EQ(one.aps[k].x_m, three.aps[k].x_m);
     EXPECT_EQ(one.aps[k].a_m2, three.aps[k].a_m2);
   }
+  // One AP of a few small ones is large: its grid is shared between the threads (forced here
+  // with no minimum work), with the same result.
+  auto big = Ap("00:00:00:00:02:00", 18, 12, 3000, 20);
+  all.insert(all.end(), big.begin(), big.end());
+  s.grid.min_parallel_evaluations = 0;
+  for (Method method : {Method::kThesis, Method::kLogLikelihood}) {
+    s.method = method;
+    s.threads = 1;
+    const LocateSummary serial = LocateAccessPoints(all, s);
+    s.threads = 2;
+    const LocateSummary shared = LocateAccessPoints(all, s);
+    ASSERT_EQ(serial.aps.size(), 7u);
+    EXPECT_EQ(serial.aps[6].bssid, "00:00:00:00:02:00");
+    for (std::size_t k = 0; k < serial.aps.size(); ++k) {
+      EXPECT_EQ(serial.aps[k].x_m, shared.aps[k].x_m);
+      EXPECT_EQ(serial.aps[k].y_m, shared.aps[k].y_m);
+      EXPECT_EQ(serial.aps[k].a_m2, shared.aps[k].a_m2);
+      EXPECT_EQ(serial.aps[k].area95_m2, shared.aps[k].area95_m2);
+    }
+  }
 }
 
 TEST(MethodNames, RoundTrip) {

@@ -401,6 +401,8 @@ LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
   // The site prior needs a first pass of every AP without it: progress counts both passes.
   const bool site_pass = settings.method == Method::kJoint && settings.site_prior;
   const std::size_t total = jobs.size() * (site_pass ? 2 : 1);
+  std::size_t usable_total = 0;
+  for (const Job& job : jobs) usable_total += job.own.size();
   std::size_t done = 0;
   std::mutex progress_mutex;
   // Units of work: one BSSID, or (joint, merge_bssids) the BSSIDs of one physical AP.
@@ -427,9 +429,8 @@ LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
       for (std::size_t k : unit) n += jobs[k].own.size();
       return n;
     };
-    std::stable_sort(units.begin(), units.end(), [&](const auto& a, const auto& b) {
-      return size_of(a) > size_of(b);
-    });
+    std::stable_sort(units.begin(), units.end(),
+                     [&](const auto& a, const auto& b) { return size_of(a) > size_of(b); });
   }
   const auto finish = [&](ApResult& r, const Job& job) {
     r.bssid = job.bssid;
@@ -450,7 +451,12 @@ LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
       progress(done, total);
     };
     const auto single = [&](std::size_t k) {
-      ApResult r = LocateOne(jobs[k].own, settings_of(k), jobs[k].misses);
+      LocateSettings s = settings_of(k);
+      // A large AP (or a job of fewer APs than threads) shares its grid between all threads;
+      // EstimateOnGrid itself starts none for small grids, and results do not depend on it.
+      const bool large = units.size() < threads || jobs[k].own.size() * threads >= usable_total;
+      s.grid.threads = large ? static_cast<int>(threads) : 1;
+      ApResult r = LocateOne(jobs[k].own, s, jobs[k].misses);
       finish(r, jobs[k]);
       results[k] = std::move(r);
     };

@@ -39,13 +39,38 @@ double CredibleArea(std::vector<Piece>& pieces, double vmax, Fusion fusion, doub
   double total = 0.0;
   for (const Piece& p : pieces) total += Density(p.value, vmax, fusion) * p.area_m2;
   if (!(total > 0.0)) return 0.0;
-  std::sort(pieces.begin(), pieces.end(),
-            [](const Piece& a, const Piece& b) { return a.value > b.value; });
+  // The pieces in descending value until their mass reaches the target. Instead of sorting all
+  // of them, the largest `chunk` are selected (nth_element) and taken whole while the target
+  // lies beyond them, the chunk doubling each time; only the chunk holding the boundary is
+  // sorted. Same pieces as a full sort (ties at the boundary aside, unordered there too).
+  const auto greater = [](const Piece& a, const Piece& b) { return a.value > b.value; };
+  const double target = mass * total;
   double acc = 0.0, area = 0.0;
-  for (const Piece& p : pieces) {
-    acc += Density(p.value, vmax, fusion) * p.area_m2;
-    area += p.area_m2;
-    if (acc >= mass * total) break;
+  auto first = pieces.begin();
+  std::size_t chunk = std::max<std::size_t>(256, pieces.size() / 256);
+  while (first != pieces.end()) {
+    const auto left = static_cast<std::size_t>(pieces.end() - first);
+    const auto mid = first + static_cast<std::ptrdiff_t>(std::min(chunk, left));
+    if (mid != pieces.end()) std::nth_element(first, mid, pieces.end(), greater);
+    double chunk_mass = 0.0, chunk_area = 0.0;
+    for (auto it = first; it != mid; ++it) {
+      chunk_mass += Density(it->value, vmax, fusion) * it->area_m2;
+      chunk_area += it->area_m2;
+    }
+    if (acc + chunk_mass < target && mid != pieces.end()) {
+      acc += chunk_mass;
+      area += chunk_area;
+      first = mid;
+      chunk *= 2;
+      continue;
+    }
+    std::sort(first, mid, greater);
+    for (auto it = first; it != mid; ++it) {
+      acc += Density(it->value, vmax, fusion) * it->area_m2;
+      area += it->area_m2;
+      if (acc >= target) break;
+    }
+    break;
   }
   return area;
 }
