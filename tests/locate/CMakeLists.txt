@@ -6,6 +6,7 @@ apmap_add_test(apmap_locate_tests
     baselines_hygiene_test.cc
     dual_band_test.cc
     ap_locator_test.cc
+    scan_coverage_test.cc
     uncertainty_test.cc
   DEPS apmap::locate)
 

@@ -9,6 +9,7 @@ apmap_add_library(locate
     joint_model.cc
     dual_band.cc
     joint_estimator.cc
+    scan_coverage.cc
     ap_locator.cc
     survey_simulator.cc
     ap_evaluation.cc

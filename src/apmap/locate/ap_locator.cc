@@ -3,17 +3,15 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <limits>
 #include <map>
 #include <mutex>
-#include <set>
 #include <stdexcept>
 #include <thread>
-#include <tuple>
 #include <utility>
 
 #include "apmap/locate/baselines.h"
 #include "apmap/locate/dual_band.h"
+#include "apmap/locate/scan_coverage.h"
 
 namespace apmap::locate {
 namespace {
@@ -162,55 +160,6 @@ struct Job {
   double freq_mhz = 0.0;          // median frequency of its measurements (0: unknown)
   std::vector<MissPoint> misses;  // scanned places where it was never heard (negative info)
 };
-
-// Cells (miss_cell_m squares per floor) where any BSSID was heard: the places scanned.
-using CellKey = std::tuple<int, long long, long long>;
-CellKey KeyOf(const Measurement& m, double cell_m) {
-  return {m.has_floor ? m.floor : 0, static_cast<long long>(std::floor(m.x_m / cell_m)),
-          static_cast<long long>(std::floor(m.y_m / cell_m))};
-}
-struct ScannedCell {
-  double x = 0.0, y = 0.0;
-  int count = 0;
-};
-
-// The scanned cells on the job's floor within margin_m of its measurements' bounding box where
-// it was never heard.
-std::vector<MissPoint> MissesOf(const Job& job, const std::map<CellKey, ScannedCell>& scanned,
-                                double cell_m, double margin_m, std::size_t max_misses) {
-  std::vector<MissPoint> misses;
-  if (job.own.empty()) return misses;
-  std::set<CellKey> heard;
-  const Box box = BoundingBox(job.own);
-  for (const Measurement& m : job.own) heard.insert(KeyOf(m, cell_m));
-  const int floor = job.own.front().has_floor ? job.own.front().floor : 0;
-  const auto lo = scanned.lower_bound({floor, std::numeric_limits<long long>::min(), 0});
-  for (auto it = lo; it != scanned.end() && std::get<0>(it->first) == floor; ++it) {
-    const ScannedCell& c = it->second;
-    if (c.x < box.min_x_m - margin_m || c.x > box.max_x_m + margin_m ||
-        c.y < box.min_y_m - margin_m || c.y > box.max_y_m + margin_m) {
-      continue;
-    }
-    if (!heard.contains(it->first)) misses.push_back({c.x, c.y});
-  }
-  // The nearest to the strongest reading bound the AP best; far ones barely change any cell.
-  const Measurement& strongest = *std::max_element(
-      job.own.begin(), job.own.end(),
-      [](const Measurement& a, const Measurement& b) { return a.rssi_dbm < b.rssi_dbm; });
-  const auto d2 = [&](const MissPoint& p) {
-    return (p.x - strongest.x_m) * (p.x - strongest.x_m) +
-           (p.y - strongest.y_m) * (p.y - strongest.y_m);
-  };
-  if (misses.size() > max_misses) {
-    std::nth_element(misses.begin(), misses.begin() + static_cast<std::ptrdiff_t>(max_misses),
-                     misses.end(), [&](const MissPoint& a, const MissPoint& b) {
-                       return d2(a) < d2(b) ||
-                              (d2(a) == d2(b) && (a.x < b.x || (a.x == b.x && a.y < b.y)));
-                     });
-    misses.resize(max_misses);
-  }
-  return misses;
-}
 
 Job MakeJob(std::string bssid, std::string ssid, std::vector<Measurement> usable, bool bad_rssi) {
   Job job{std::move(bssid), std::move(ssid), {}, 0, false, false, bad_rssi, 0.0, {}};
@@ -366,33 +315,16 @@ LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
   groups.clear();
   LocateSettings base = settings;
   if (settings.method == Method::kJoint && settings.joint.negative_information) {
-    // The receivers' floor: the 1st percentile of every reading (a few odd values aside, the
-    // weakest RSSI the phones report).
-    std::vector<double> rssi;
+    ScanCoverage coverage(settings.miss_cell_m);
+    std::vector<Measurement> all;
     for (const Job& job : jobs) {
-      for (const Measurement& m : job.own) rssi.push_back(m.rssi_dbm);
+      coverage.Add(job.own);
+      all.insert(all.end(), job.own.begin(), job.own.end());
     }
-    if (!std::isfinite(base.joint.miss_floor_dbm) && !rssi.empty()) {
-      const auto k = static_cast<std::ptrdiff_t>(0.01 * static_cast<double>(rssi.size() - 1));
-      std::nth_element(rssi.begin(), rssi.begin() + k, rssi.end());
-      base.joint.miss_floor_dbm = rssi[static_cast<std::size_t>(k)];
-    }
-    std::map<CellKey, ScannedCell> scanned;
-    for (const Job& job : jobs) {
-      for (const Measurement& m : job.own) {
-        ScannedCell& c = scanned[KeyOf(m, settings.miss_cell_m)];
-        c.x += m.x_m;
-        c.y += m.y_m;
-        ++c.count;
-      }
-    }
-    for (auto& [key, c] : scanned) {
-      c.x /= c.count;
-      c.y /= c.count;
-    }
+    if (!std::isfinite(base.joint.miss_floor_dbm))
+      base.joint.miss_floor_dbm = ReceiverFloorDbm(all);
     for (Job& job : jobs) {
-      job.misses = MissesOf(job, scanned, settings.miss_cell_m, settings.joint.margin_m,
-                            settings.max_misses);
+      job.misses = coverage.MissesOf(job.own, settings.joint.margin_m, settings.max_misses);
     }
   }
 
