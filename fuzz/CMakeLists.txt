@@ -38,3 +38,6 @@ apmap_add_fuzzer(fuzz_ap_files SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_ap_files.c
 apmap_add_fuzzer(fuzz_ble_datasets SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_ble_datasets.cc
   DEPS apmap::formats CORPUS fuzz_ble_datasets)
 
+# The whole locate path on any measurement file (reader, hygiene, grid, joint fit, merging).
+apmap_add_fuzzer(fuzz_locate SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_locate.cc
+  DEPS apmap::formats apmap::locate CORPUS fuzz_locate)
