@@ -36,41 +36,48 @@ struct Piece {
 };
 
 double CredibleArea(std::vector<Piece>& pieces, double vmax, Fusion fusion, double mass) {
-  double total = 0.0;
-  for (const Piece& p : pieces) total += Density(p.value, vmax, fusion) * p.area_m2;
+  double total = 0.0, total_area = 0.0;
+  for (const Piece& p : pieces) {
+    total += Density(p.value, vmax, fusion) * p.area_m2;
+    total_area += p.area_m2;
+  }
   if (!(total > 0.0)) return 0.0;
-  // The pieces in descending value until their mass reaches the target. Instead of sorting all
-  // of them, the largest `chunk` are selected (nth_element) and taken whole while the target
-  // lies beyond them, the chunk doubling each time; only the chunk holding the boundary is
-  // sorted. Same pieces as a full sort (ties at the boundary aside, unordered there too).
+  // Pieces of density below d_t = ½(1 − mass)·total / total_area hold less than ½(1 − mass) of
+  // the mass together, so the denser ones alone exceed the target: in descending order the
+  // region is complete before the first of them. Dropping them first is exact and leaves few
+  // pieces to select among when the posterior is peaked (most real APs).
+  const double d_t = 0.5 * (1.0 - mass) * total / total_area;
+  const double v_t = fusion == Fusion::kSum ? d_t : vmax + std::log(d_t);
+  const auto kept_end =
+      std::partition(pieces.begin(), pieces.end(), [&](const Piece& p) { return p.value >= v_t; });
+  // The pieces in descending value until their mass reaches the target, by selection instead
+  // of a sort: the denser half of [lo, hi) is selected (nth_element); if the target lies
+  // beyond it, it is taken whole and the search goes on in the other half, else in it. O(n)
+  // expected; the same pieces as a full sort (ties at the boundary aside).
   const auto greater = [](const Piece& a, const Piece& b) { return a.value > b.value; };
   const double target = mass * total;
   double acc = 0.0, area = 0.0;
-  auto first = pieces.begin();
-  std::size_t chunk = std::max<std::size_t>(256, pieces.size() / 256);
-  while (first != pieces.end()) {
-    const auto left = static_cast<std::size_t>(pieces.end() - first);
-    const auto mid = first + static_cast<std::ptrdiff_t>(std::min(chunk, left));
-    if (mid != pieces.end()) std::nth_element(first, mid, pieces.end(), greater);
-    double chunk_mass = 0.0, chunk_area = 0.0;
-    for (auto it = first; it != mid; ++it) {
-      chunk_mass += Density(it->value, vmax, fusion) * it->area_m2;
-      chunk_area += it->area_m2;
+  auto lo = pieces.begin(), hi = kept_end;
+  while (hi - lo > 32) {
+    const auto mid = lo + (hi - lo) / 2;
+    std::nth_element(lo, mid, hi, greater);
+    double half_mass = 0.0, half_area = 0.0;
+    for (auto it = lo; it != mid; ++it) {
+      half_mass += Density(it->value, vmax, fusion) * it->area_m2;
+      half_area += it->area_m2;
     }
-    if (acc + chunk_mass < target && mid != pieces.end()) {
-      acc += chunk_mass;
-      area += chunk_area;
-      first = mid;
-      chunk *= 2;
-      continue;
+    if (acc + half_mass < target) {
+      acc += half_mass;
+      area += half_area;
+      lo = mid;
+    } else {
+      hi = mid;
     }
-    std::sort(first, mid, greater);
-    for (auto it = first; it != mid; ++it) {
-      acc += Density(it->value, vmax, fusion) * it->area_m2;
-      area += it->area_m2;
-      if (acc >= target) break;
-    }
-    break;
+  }
+  std::sort(lo, hi, greater);
+  for (auto it = lo; it != hi && acc < target; ++it) {
+    acc += Density(it->value, vmax, fusion) * it->area_m2;
+    area += it->area_m2;
   }
   return area;
 }
