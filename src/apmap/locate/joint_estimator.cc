@@ -154,21 +154,40 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
   };
   const double nominal_s2 = s.prior_noise_db * s.prior_noise_db;
   // Per group: the closed-form (C, n) at (px, py); the cell's cost is the sum over groups.
-  const auto fit_group = [&](const BinGroup& g, double px, double py) {
-    double sl = 0.0, sll = 0.0, srl = 0.0;
-    for (const Bin& b : g.bins) {
-      const double l = 0.5 * std::log10((px - b.x) * (px - b.x) + (py - b.y) * (py - b.y) + h2);
-      sl += l;
-      sll += l * l;
-      srl += b.rssi * l;
+  // The bins as arrays, so that the log-distances of one cell are one vectorised Eigen
+  // expression (the profile grid's cost is nearly all in these logarithms).
+  struct BinArrays {
+    Eigen::ArrayXd x, y, rssi;
+  };
+  std::vector<BinArrays> arrays;
+  Eigen::Index most_bins = 0;
+  for (const BinGroup& g : groups) {
+    const auto count = static_cast<Eigen::Index>(g.bins.size());
+    BinArrays a{Eigen::ArrayXd(count), Eigen::ArrayXd(count), Eigen::ArrayXd(count)};
+    for (Eigen::Index k = 0; k < count; ++k) {
+      const Bin& b = g.bins[static_cast<std::size_t>(k)];
+      a.x[k] = b.x;
+      a.y[k] = b.y;
+      a.rssi[k] = b.rssi;
     }
-    return joint::FitSums(g.sums, sl, sll, srl, s, g.priors);
+    arrays.push_back(std::move(a));
+    most_bins = std::max(most_bins, count);
+  }
+  Eigen::ArrayXd log_r(most_bins);  // scratch: log10 r of each bin (r² = d² + h²)
+  const double half_inv_ln10 = 0.5 / std::log(10.0);
+  const auto fit_group = [&](std::size_t g, double px, double py) {
+    const BinArrays& a = arrays[g];
+    auto l = log_r.head(a.x.size());
+    l = ((px - a.x).square() + (py - a.y).square() + h2).log() * half_inv_ln10;
+    return joint::FitSums(groups[g].sums, l.sum(), l.square().sum(), (a.rssi * l).sum(), s,
+                          groups[g].priors);
   };
   const auto fit_cell = [&](int i, int j) {
     CellFit cell;
     const double px = spec.X(i), py = spec.Y(j);
-    for (const BinGroup& g : groups) {
-      const FitAtPoint f = fit_group(g, px, py);
+    for (std::size_t k = 0; k < groups.size(); ++k) {
+      const BinGroup& g = groups[k];
+      const FitAtPoint f = fit_group(k, px, py);
       cell.ssr += f.ssr;
       cell.cost += f.cost;
       if (!g.misses.empty()) {
@@ -272,7 +291,7 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
   est.grid_y_m = est.y_m = summary.y_m;
   std::vector<double> c(groups.size()), n(groups.size());
   for (std::size_t g = 0; g < groups.size(); ++g) {
-    const FitAtPoint fit = fit_group(groups[g], est.x_m, est.y_m);
+    const FitAtPoint fit = fit_group(g, est.x_m, est.y_m);
     c[g] = fit.c;
     n[g] = fit.n;
     est.grid_at_bound = est.grid_at_bound || OnBound(fit.c, fit.n, s);
