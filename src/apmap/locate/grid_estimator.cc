@@ -33,12 +33,14 @@ double Density(double value, double vmax, Fusion fusion) {
 struct Piece {
   double value;
   double area_m2;
+  double mass = 0.0;  // Density · area, filled in by CredibleArea
 };
 
 double CredibleArea(std::vector<Piece>& pieces, double vmax, Fusion fusion, double mass) {
   double total = 0.0, total_area = 0.0;
-  for (const Piece& p : pieces) {
-    total += Density(p.value, vmax, fusion) * p.area_m2;
+  for (Piece& p : pieces) {
+    p.mass = Density(p.value, vmax, fusion) * p.area_m2;
+    total += p.mass;
     total_area += p.area_m2;
   }
   if (!(total > 0.0)) return 0.0;
@@ -63,7 +65,7 @@ double CredibleArea(std::vector<Piece>& pieces, double vmax, Fusion fusion, doub
     std::nth_element(lo, mid, hi, greater);
     double half_mass = 0.0, half_area = 0.0;
     for (auto it = lo; it != mid; ++it) {
-      half_mass += Density(it->value, vmax, fusion) * it->area_m2;
+      half_mass += it->mass;
       half_area += it->area_m2;
     }
     if (acc + half_mass < target) {
@@ -76,7 +78,7 @@ double CredibleArea(std::vector<Piece>& pieces, double vmax, Fusion fusion, doub
   }
   std::sort(lo, hi, greater);
   for (auto it = lo; it != hi && acc < target; ++it) {
-    acc += Density(it->value, vmax, fusion) * it->area_m2;
+    acc += it->mass;
     area += it->area_m2;
   }
   return area;
