@@ -6,9 +6,12 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include "apmap/formats/measurement_file.h"
 #include "apmap/formats/sensor_log.h"
 
 // The libFuzzer entry point each target defines (declared for -Wmissing-declarations).
@@ -18,6 +21,18 @@ namespace apmap::fuzz {
 
 inline std::istringstream InputStream(const std::uint8_t* data, std::size_t size) {
   return std::istringstream(std::string(reinterpret_cast<const char*>(data), size));
+}
+
+// The measurement file in the input, or nothing when the reader reports a ParseError (its
+// documented failure).
+inline std::optional<std::vector<Measurement>> ReadMeasurementsOrNothing(const std::uint8_t* data,
+                                                                         std::size_t size) {
+  auto in = InputStream(data, size);
+  try {
+    return formats::ReadMeasurements(in, "fuzz.csv");
+  } catch (const formats::ParseError&) {
+    return std::nullopt;
+  }
 }
 
 [[noreturn]] inline void Violated(const char* what) {

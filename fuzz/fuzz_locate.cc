@@ -37,13 +37,9 @@ void CheckSummary(const apmap::locate::LocateSummary& summary, std::size_t measu
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  auto in = apmap::fuzz::InputStream(data, size);
-  std::vector<apmap::Measurement> measurements;
-  try {
-    measurements = apmap::formats::ReadMeasurements(in, "fuzz.csv");
-  } catch (const apmap::formats::ParseError&) {
-    return 0;
-  }
+  auto read = apmap::fuzz::ReadMeasurementsOrNothing(data, size);
+  if (!read) return 0;
+  std::vector<apmap::Measurement>& measurements = *read;
   if (measurements.size() > kMaxMeasurements) measurements.resize(kMaxMeasurements);
 
   apmap::locate::LocateSettings settings;

@@ -20,13 +20,9 @@ std::string WithoutLineBreaks(std::string text) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  auto in = apmap::fuzz::InputStream(data, size);
-  std::vector<apmap::Measurement> measurements;
-  try {
-    measurements = apmap::formats::ReadMeasurements(in, "fuzz.csv");
-  } catch (const apmap::formats::ParseError&) {
-    return 0;
-  }
+  auto read = apmap::fuzz::ReadMeasurementsOrNothing(data, size);
+  if (!read) return 0;
+  std::vector<apmap::Measurement>& measurements = *read;
   for (const auto& m : measurements) {
     if (!(m.e_m >= 0.0) || !std::isfinite(m.x_m) || m.bssid.size() != 17) {
       apmap::fuzz::Violated("accepted an invalid measurement");
