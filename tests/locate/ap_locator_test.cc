@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include "apmap/locate/ap_evaluation.h"
@@ -287,6 +288,79 @@ TEST(ApLocator, DualBandMergedNeighboursNot) {
   LocateSettings apart;
   apart.merge_bssids.enabled = false;
   EXPECT_EQ(LocateAccessPoints(all, apart).aps[0].flags & kFlagMerged, 0u);
+}
+
+// One place heard from (three readings at one spot): the joint profile is flat, and its
+// maximum once was a grid corner 42 m from every reading. Now: the strongest sample.
+TEST(ApLocator, OneSpotFallsBackToTheStrongestSample) {
+  std::vector<Measurement> one;
+  for (double rssi : {-85.0, -86.0, -84.0}) {
+    Measurement m;
+    m.bssid = "00:00:00:00:00:07";
+    m.x_m = m.y_m = 10.0;
+    m.rssi_dbm = rssi;
+    one.push_back(m);
+  }
+  const ApResult r = LocateOne(one, LocateSettings{});
+  EXPECT_EQ(r.method, "strongest");
+  EXPECT_NE(r.flags & kFlagFallback, 0u);
+  EXPECT_EQ(r.x_m, 10.0);
+  EXPECT_EQ(r.y_m, 10.0);
+  EXPECT_EQ(r.note, "too few distinct positions");
+}
+
+// A 5 GHz radio heard at two places only is left out of its AP's shared fit: it must then be
+// located on its own, not reported merged at a position its readings took no part in.
+TEST(ApLocator, MemberLeftOutOfTheSharedFitIsNotMerged) {
+  auto all = BoxMeasurements(Scene{20.0, 15.0, {-38.0, 2.4}, 3.0}, 0, 40, 0, 30, 300, 81);
+  for (auto& m : all) {
+    m.bssid = "00:11:22:33:44:50";
+    m.freq_mhz = 2437.0;
+  }
+  for (const auto& [x, y, rssi] : {std::tuple{19.0, 15.0, -52.0},
+                                   {19.0, 15.0, -53.0},
+                                   {22.0, 16.0, -55.0},
+                                   {22.0, 16.0, -56.0}}) {
+    Measurement m;
+    m.bssid = "00:11:22:33:44:51";
+    m.freq_mhz = 5180.0;
+    m.x_m = x;
+    m.y_m = y;
+    m.rssi_dbm = rssi;
+    all.push_back(m);
+  }
+  const LocateSummary sum = LocateAccessPoints(all, LocateSettings{});
+  ASSERT_EQ(sum.aps.size(), 2u);
+  EXPECT_EQ(sum.aps[0].flags & kFlagMerged, 0u);
+  EXPECT_EQ(sum.aps[1].flags & kFlagMerged, 0u);
+  EXPECT_EQ(sum.aps[1].method, "strongest");
+  EXPECT_EQ(sum.aps[1].x_m, 19.0);
+  EXPECT_LT(std::hypot(sum.aps[0].x_m - 20.0, sum.aps[0].y_m - 15.0), 1.0);
+}
+
+// Any finite coordinate is binned (the readers accept any finite value): one 10^19 m away
+// lands in the outermost bin instead of an out-of-range float-to-integer conversion (the
+// sanitizer build would report it), with negative information on so the scan coverage bins too.
+TEST(ApLocator, HugeCoordinatesAreBinnedWithoutOverflow) {
+  std::vector<Measurement> all = Ap("00:00:00:00:00:01", 20, 15, 50, 9);
+  for (double x : {2e19, -2e19, 1e300}) {
+    Measurement m;
+    m.bssid = "00:00:00:00:00:02";
+    m.x_m = x;
+    m.y_m = -x;
+    m.rssi_dbm = -60.0;
+    all.push_back(m);
+  }
+  LocateSettings s;
+  s.joint.negative_information = true;
+  const LocateSummary sum = LocateAccessPoints(all, s);
+  ASSERT_EQ(sum.aps.size(), 2u);
+  EXPECT_TRUE(sum.aps[0].has_position);
+  EXPECT_NE(sum.aps[1].flags & kFlagFallback, 0u);
+  EXPECT_EQ(CellKey(2e19, 0.5), 4611686018427387904LL);
+  EXPECT_EQ(CellKey(-1e300, 2.0), -4611686018427387904LL);
+  EXPECT_EQ(CellKey(-0.1, 0.5), -1);
+  EXPECT_EQ(CellKey(1.0, 0.5), 2);
 }
 
 }  // namespace

@@ -50,8 +50,9 @@ TEST(JointEstimator, FewPointsAreIllConditioned) {
   Scene scene{5.0, 5.0};
   auto meas = BoxMeasurements(scene, 0, 10, 0, 10, 3, 23);
   const JointEstimate est = EstimateJoint(meas, JointSettings{});
+  EXPECT_FALSE(est.ok);  // 3 places < min_points: no position (a flat profile's corner)
   EXPECT_TRUE(est.ill_conditioned);
-  EXPECT_FALSE(est.reason.empty());
+  EXPECT_EQ(est.reason, "too few distinct positions");
   EXPECT_FALSE(EstimateJoint(std::span<const Measurement>{}, JointSettings{}).ok);
 }
 
@@ -161,6 +162,21 @@ TEST(JointEstimator, InvalidSettingsThrow) {
   JointSettings s;
   s.n_min = 7.0;
   EXPECT_THROW(s.Validate(), std::invalid_argument);
+}
+
+// A group's own prior standard deviation overrides the settings' (merged units: each BSSID's
+// band has its own site prior, or none).
+TEST(JointEstimator, GroupPriorStdIsItsOwn) {
+  auto meas = BoxMeasurements(Scene{14.0, 9.0, {-42.0, 2.7}, 3.0}, 0, 30, 0, 20, 400, 31);
+  JointSettings s;
+  const JointGroup tight{meas, {}, -20.0, 0.01};
+  const JointEstimate pinned = EstimateJoint(std::span<const JointGroup>(&tight, 1), s);
+  ASSERT_TRUE(pinned.ok) << pinned.reason;
+  EXPECT_NEAR(pinned.c_dbm, -20.0, 0.1);
+  const JointGroup loose{meas, {}, -20.0};  // the settings' 5 dB: the data win
+  const JointEstimate free = EstimateJoint(std::span<const JointGroup>(&loose, 1), s);
+  ASSERT_TRUE(free.ok) << free.reason;
+  EXPECT_LT(free.c_dbm, -35.0);
 }
 
 }  // namespace

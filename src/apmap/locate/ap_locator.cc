@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <exception>
 #include <map>
 #include <mutex>
 #include <stdexcept>
+#include <system_error>
 #include <thread>
 #include <utility>
 
@@ -206,15 +208,23 @@ Job MakeJob(std::string bssid, std::string ssid, std::vector<Measurement> usable
 // (SSR_shared − Σ SSR_alone)/s² is χ² with 2(G − 1) degrees of freedom when the BSSIDs are
 // one AP. Rejected above the 99.9 % quantile (Wilson–Hilferty): a false merge costs more
 // than a missed one, and spatially correlated residuals make the test reject too often, not
-// too rarely.
-bool SharedPositionFits(const JointEstimate& shared, std::span<const JointEstimate> alone) {
+// too rarely. A BSSID with too few bins (< min_points) for a fit of its own counts as fitting
+// its bins exactly (SSR 0, no degrees of freedom), which only makes the test stricter; s² then
+// comes from the others, or from the shared fit when none has a fit of its own.
+bool SharedPositionFits(const JointEstimate& shared, std::span<const JointEstimate> alone,
+                        int min_points) {
   double ssr = 0.0, dof = 0.0;
   for (const JointEstimate& a : alone) {
-    if (!a.ok) return false;
-    ssr += a.ssr_db2;
-    dof += std::max(a.points - a.unknowns, 1);
+    if (a.ok) {
+      ssr += a.ssr_db2;
+      dof += std::max(a.points - a.unknowns, 1);
+    } else if (a.points >= min_points) {
+      return false;  // it failed for another reason (grid too large)
+    }
   }
-  const double s2 = std::max(ssr / dof, 0.25);
+  const double s2 =
+      dof > 0.0 ? std::max(ssr / dof, 0.25)
+                : std::max(shared.ssr_db2 / std::max(shared.points - shared.unknowns, 1), 0.25);
   const double df = 2.0 * static_cast<double>(alone.size() - 1);
   constexpr double kZ999 = 3.090232306167813;
   const double w = 2.0 / (9.0 * df);
@@ -241,17 +251,36 @@ BssidSummary SummaryOf(const Job& job) {
   return b;
 }
 
-// Runs fn(k) for k in [0, count) on `threads` threads (dynamic assignment).
+// Runs fn(k) for k in [0, count) on `threads` threads (dynamic assignment). If the system
+// cannot start a thread the others do its share; the first exception thrown by fn (e.g.
+// bad_alloc) stops the remaining items and is rethrown on the calling thread after every
+// thread has been joined (an exception unwinding past a joinable std::thread would
+// terminate the program).
 void ParallelFor(std::size_t count, unsigned threads, const std::function<void(std::size_t)>& fn) {
   std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
   const auto worker = [&]() {
-    for (std::size_t k = next++; k < count; k = next++) fn(k);
+    try {
+      for (std::size_t k = next++; k < count; k = next++) fn(k);
+    } catch (...) {
+      next = count;
+      std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+    }
   };
   threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(count, 1)));
   std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
+  for (unsigned t = 1; t < threads; ++t) {
+    try {
+      pool.emplace_back(worker);
+    } catch (const std::system_error&) {
+      break;
+    }
+  }
   worker();
   for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace
@@ -399,23 +428,38 @@ LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
         report(unit.size());
         return;
       }
-      const LocateSettings s = settings_of(unit.front());
+      // Each member carries its own prior on C (its band's site prior, or the settings'
+      // own, or none), so the unit's settings hold none.
+      LocateSettings s = settings_of(unit.front());
+      s.joint.c_prior_dbm = kNoValue;
       std::vector<JointGroup> members;
       for (std::size_t k : unit) {
-        members.push_back({jobs[k].own, jobs[k].misses, settings_of(k).joint.c_prior_dbm});
+        const JointSettings& own = settings_of(k).joint;
+        members.push_back({jobs[k].own, jobs[k].misses, own.c_prior_dbm, own.c_prior_std_db});
       }
       const JointEstimate est = EstimateJoint(members, s.joint, s.keep_grids);
-      std::vector<JointEstimate> alone;
-      for (const JointGroup& m : members) {
-        alone.push_back(EstimateJoint(std::span<const JointGroup>(&m, 1), s.joint, false));
+      // Members the shared fit left out (too few bins of their own) are located alone; the
+      // likelihood-ratio test compares the shared fit with the fitted members' own fits.
+      std::vector<std::size_t> fitted;
+      for (std::size_t g = 0; g < unit.size(); ++g) {
+        if (est.ok && std::isfinite(est.group_c_dbm[g])) {
+          fitted.push_back(g);
+        } else {
+          single(unit[g]);
+        }
       }
-      if (!est.ok || est.ill_conditioned || !SharedPositionFits(est, alone)) {
+      std::vector<JointEstimate> alone;
+      for (std::size_t g : fitted) {
+        alone.push_back(EstimateJoint(std::span<const JointGroup>(&members[g], 1), s.joint, false));
+      }
+      if (fitted.size() < 2 || est.ill_conditioned ||
+          !SharedPositionFits(est, alone, s.joint.min_points)) {
         // each BSSID on its own, as if not merged
-        for (std::size_t k : unit) single(k);
+        for (std::size_t g : fitted) single(unit[g]);
         report(unit.size());
         return;
       }
-      for (std::size_t g = 0; g < unit.size(); ++g) {
+      for (std::size_t g : fitted) {
         const Job& job = jobs[unit[g]];
         ApResult r;
         r.n_meas = job.own.size();
@@ -425,8 +469,8 @@ LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
         r.n = est.group_n[g];
         r.flags |= kFlagMerged;
         std::string others;
-        for (std::size_t h : unit) {
-          if (h != unit[g]) others += (others.empty() ? "" : " ") + jobs[h].bssid;
+        for (std::size_t h : fitted) {
+          if (h != g) others += (others.empty() ? "" : " ") + jobs[unit[h]].bssid;
         }
         r.note = "one AP with " + others;
         finish(r, job);

@@ -5,6 +5,14 @@
 
 namespace apmap::locate {
 
+long long CellKey(double v_m, double cell_m) {
+  constexpr double kLimit = 4611686018427387904.0;  // 2^62, exactly representable
+  const double k = std::floor(v_m / cell_m);
+  if (!(k > -kLimit)) return -static_cast<long long>(kLimit);  // also NaN (never passed)
+  if (!(k < kLimit)) return static_cast<long long>(kLimit);
+  return static_cast<long long>(k);
+}
+
 Box BoundingBox(std::span<const Measurement> measurements) {
   Box box;
   if (measurements.empty()) return box;

@@ -40,6 +40,11 @@ Box BoundingBox(std::span<const Measurement> measurements);
 // lattice. Returns an empty spec if the grid would exceed max_cells (caller reports it).
 GridSpec MakeGridSpec(const Box& box, double margin_m, double res_m, std::size_t max_cells);
 
+// floor(v_m / cell_m) as an integer key for binning, saturated to ±2^62: a finite coordinate
+// too large for long long (the readers accept any finite value) lands in the outermost key
+// instead of being undefined behaviour. cell_m > 0.
+long long CellKey(double v_m, double cell_m);
+
 // Values on a GridSpec (thesis G; or a log-likelihood), row-major.
 struct Grid {
   GridSpec spec;

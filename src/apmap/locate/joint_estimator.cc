@@ -25,14 +25,14 @@ constexpr std::size_t kMinGroupBins = 3;             // a group's own (C, n) nee
 
 // Priors n ~ N(n_prior, n_prior_std²), C ~ N(c_prior, c_prior_std²) as penalties in dB²:
 // SSR/s² + (n − n0)²/σn² + (C − c0)²/σc², times s² with s the nominal shadowing.
-Priors PriorsOf(const JointSettings& s, double c_prior_dbm) {
+Priors PriorsOf(const JointSettings& s, double c_prior_dbm, double c_prior_std_db) {
   Priors priors;
   if (std::isfinite(s.n_prior)) {
     priors.w_n = (s.prior_noise_db / s.n_prior_std) * (s.prior_noise_db / s.n_prior_std);
     priors.n0 = s.n_prior;
   }
   if (std::isfinite(c_prior_dbm)) {
-    priors.w_c = (s.prior_noise_db / s.c_prior_std_db) * (s.prior_noise_db / s.c_prior_std_db);
+    priors.w_c = (s.prior_noise_db / c_prior_std_db) * (s.prior_noise_db / c_prior_std_db);
     priors.c0 = c_prior_dbm;
   }
   return priors;
@@ -112,7 +112,8 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
     if (bins.empty() || (input.size() > 1 && bins.size() < kMinGroupBins)) continue;
     const double c_prior =
         std::isfinite(input[g].c_prior_dbm) ? input[g].c_prior_dbm : s.c_prior_dbm;
-    groups.push_back({std::move(bins), {}, PriorsOf(s, c_prior), {}});
+    const double c_std = input[g].c_prior_std_db > 0.0 ? input[g].c_prior_std_db : s.c_prior_std_db;
+    groups.push_back({std::move(bins), {}, PriorsOf(s, c_prior, c_std), {}});
     if (s.negative_information) {
       groups.back().misses.assign(input[g].misses.begin(), input[g].misses.end());
     }
@@ -124,6 +125,13 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
     return est;
   }
   for (const BinGroup& g : groups) est.points += static_cast<int>(g.bins.size());
+  if (est.points < s.min_points) {
+    // With fewer distinct places than that the profile is nearly flat (one or two bins fit
+    // almost any cell exactly) and its maximum is an arbitrary cell, possibly a grid corner
+    // far from every reading: no position at all, the caller falls back.
+    est.reason = "too few distinct positions";
+    return est;
+  }
   bool any_misses = false;
   for (const BinGroup& g : groups) any_misses = any_misses || !g.misses.empty();
   double floor_dbm = s.miss_floor_dbm;
@@ -314,10 +322,6 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
   if (keep_grid) est.grid = std::move(summary.grid);
   if (!est.ok) {
     est.reason = "profile grid failed";
-    return est;
-  }
-  if (est.points < s.min_points) {
-    est.reason = "too few distinct positions";
     return est;
   }
   if (!s.refine) {

@@ -24,9 +24,10 @@
 //    8 dB is about twice the usual indoor shadowing, so ordinary residuals are treated as least
 //    squares (consistent with the grid) and only gross outliers (body blocking, a reflection)
 //    are down-weighted.
-// 4. Conditioning: the refinement is reported ill-conditioned (the caller keeps the grid cell,
-//    or, when that cell's fit itself is on a bound of n or C, falls back further) when
-//    there are fewer than min_points bins, JᵀJ is singular, the position standard deviation
+// 4. Conditioning: with fewer than min_points bins there is no estimate at all (ok = false;
+//    the caller falls back to the strongest sample). The refinement is reported
+//    ill-conditioned (the caller keeps the grid cell, or, when that cell's fit itself is on a
+//    bound of n or C, falls back further) when JᵀJ is singular, the position standard deviation
 //    from (JᵀJ)⁻¹·s² exceeds max_position_std_m, or n or C ends on its bound — the known
 //    failure of unconstrained fits when the AP lies outside the sampled area.
 #pragma once
@@ -85,7 +86,7 @@ struct JointSettings {
 inline constexpr double kNoFit = std::numeric_limits<double>::quiet_NaN();
 
 struct JointEstimate {
-  bool ok = false;  // a position exists (grid or refined)
+  bool ok = false;  // a position exists (grid or refined); not with fewer than min_points bins
   bool ill_conditioned = true;
   bool grid_at_bound = false;                // the best profile-grid cell has n or C on its bound
   std::string reason;                        // why ill-conditioned
@@ -113,7 +114,8 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements,
 struct JointGroup {
   std::span<const Measurement> measurements;
   std::span<const MissPoint> misses = {};  // negative information (step 2b), when enabled
-  double c_prior_dbm = std::numeric_limits<double>::quiet_NaN();  // NaN: settings.c_prior_dbm
+  double c_prior_dbm = std::numeric_limits<double>::quiet_NaN();     // NaN: settings.c_prior_dbm
+  double c_prior_std_db = std::numeric_limits<double>::quiet_NaN();  // NaN: settings' std
 };
 JointEstimate EstimateJoint(std::span<const JointGroup> groups, const JointSettings& settings,
                             bool keep_grid = false);

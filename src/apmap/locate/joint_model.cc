@@ -88,8 +88,7 @@ double MissLogLikelihood(std::span<const MissPoint> misses, double px, double py
 std::vector<Bin> BinMeasurements(std::span<const Measurement> measurements, double bin_m) {
   std::map<std::pair<long long, long long>, Bin> bins;
   for (const Measurement& m : measurements) {
-    const auto key = std::make_pair(static_cast<long long>(std::floor(m.x_m / bin_m)),
-                                    static_cast<long long>(std::floor(m.y_m / bin_m)));
+    const auto key = std::make_pair(CellKey(m.x_m, bin_m), CellKey(m.y_m, bin_m));
     Bin& b = bins[key];
     b.x += m.x_m;
     b.y += m.y_m;

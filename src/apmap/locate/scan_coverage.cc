@@ -15,8 +15,7 @@ ScanCoverage::ScanCoverage(double cell_m) : cell_m_(cell_m) {
 }
 
 ScanCoverage::Key ScanCoverage::KeyOf(const Measurement& m) const {
-  return {m.has_floor ? m.floor : 0, static_cast<long long>(std::floor(m.x_m / cell_m_)),
-          static_cast<long long>(std::floor(m.y_m / cell_m_))};
+  return {m.has_floor ? m.floor : 0, CellKey(m.x_m, cell_m_), CellKey(m.y_m, cell_m_)};
 }
 
 void ScanCoverage::Add(std::span<const Measurement> measurements) {
@@ -36,7 +35,8 @@ std::vector<MissPoint> ScanCoverage::MissesOf(std::span<const Measurement> own, 
   for (const Measurement& m : own) heard.insert(KeyOf(m));
   const Box box = BoundingBox(own);
   const int floor = own.front().has_floor ? own.front().floor : 0;
-  const auto first = cells_.lower_bound({floor, std::numeric_limits<long long>::min(), 0});
+  constexpr long long kLowest = std::numeric_limits<long long>::min();
+  const auto first = cells_.lower_bound({floor, kLowest, kLowest});
   for (auto it = first; it != cells_.end() && std::get<0>(it->first) == floor; ++it) {
     const double x = it->second.sum_x / static_cast<double>(it->second.count);
     const double y = it->second.sum_y / static_cast<double>(it->second.count);
