@@ -98,7 +98,8 @@ TEST(ApLocator, ThreadsDoNotChangeResults) {
   auto big = Ap("00:00:00:00:02:00", 18, 12, 3000, 20);
   all.insert(all.end(), big.begin(), big.end());
   s.grid.min_parallel_evaluations = 0;
-  for (Method method : {Method::kThesis, Method::kLogLikelihood}) {
+  // Joint too: two passes (site prior), merging of the consecutive MACs where the test allows.
+  for (Method method : {Method::kThesis, Method::kLogLikelihood, Method::kJoint}) {
     s.method = method;
     s.threads = 1;
     const LocateSummary serial = LocateAccessPoints(all, s);
@@ -106,11 +107,18 @@ TEST(ApLocator, ThreadsDoNotChangeResults) {
     const LocateSummary shared = LocateAccessPoints(all, s);
     ASSERT_EQ(serial.aps.size(), 7u);
     EXPECT_EQ(serial.aps[6].bssid, "00:00:00:00:02:00");
+    EXPECT_EQ(serial.site_c_prior_dbm, shared.site_c_prior_dbm);
+    EXPECT_LT(std::hypot(serial.aps[6].x_m - 18.0, serial.aps[6].y_m - 12.0), 1.0);
+
+    const auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
     for (std::size_t k = 0; k < serial.aps.size(); ++k) {
       EXPECT_EQ(serial.aps[k].x_m, shared.aps[k].x_m);
       EXPECT_EQ(serial.aps[k].y_m, shared.aps[k].y_m);
-      EXPECT_EQ(serial.aps[k].a_m2, shared.aps[k].a_m2);
-      EXPECT_EQ(serial.aps[k].area95_m2, shared.aps[k].area95_m2);
+      EXPECT_TRUE(same(serial.aps[k].a_m2, shared.aps[k].a_m2)) << k;
+      EXPECT_TRUE(same(serial.aps[k].area95_m2, shared.aps[k].area95_m2)) << k;
+      EXPECT_TRUE(same(serial.aps[k].c_dbm, shared.aps[k].c_dbm)) << k;
+      EXPECT_EQ(serial.aps[k].flags, shared.aps[k].flags);
+      EXPECT_EQ(serial.aps[k].note, shared.aps[k].note);
     }
   }
 }

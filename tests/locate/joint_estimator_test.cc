@@ -179,5 +179,15 @@ TEST(JointEstimator, GroupPriorStdIsItsOwn) {
   EXPECT_LT(free.c_dbm, -35.0);
 }
 
+// A loud AP (C = −30 dBm, n = 3.75) in a corner of a sparsely walked box: only a handful of
+// bins lie within the 20 dB near window, so the min_points strongest are kept for the fit.
+TEST(JointEstimator, NearWindowKeepsAtLeastMinPointsBins) {
+  auto meas = BoxMeasurements(Scene{5.0, 3.0}, 0, 40, 0, 30, 150, 11);
+  const JointEstimate est = EstimateJoint(meas, JointSettings{});
+  ASSERT_TRUE(est.ok) << est.reason;
+  EXPECT_GE(est.points, JointSettings{}.min_points);
+  EXPECT_LT(std::hypot(est.x_m - 5.0, est.y_m - 3.0), 3.0);
+}
+
 }  // namespace
 }  // namespace apmap::locate

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -104,9 +105,17 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
   for (std::size_t g = 0; g < input.size(); ++g) {
     std::vector<Bin>& bins = binned[g];
     if (s.near_window_db > 0.0 && !bins.empty()) {
-      double strongest = -1e300;
-      for (const Bin& b : bins) strongest = std::max(strongest, b.rssi);
-      std::erase_if(bins, [&](const Bin& b) { return b.rssi < strongest - s.near_window_db; });
+      // Within the window of the strongest bin, but never fewer than the min_points strongest
+      // bins: a loud AP heard mostly from afar keeps enough bins for a fit.
+      std::vector<double> rssi;
+      for (const Bin& b : bins) rssi.push_back(b.rssi);
+      const auto keep = std::min(rssi.size(), static_cast<std::size_t>(s.min_points));
+      std::nth_element(rssi.begin(), rssi.begin() + static_cast<std::ptrdiff_t>(keep - 1),
+                       rssi.end(), std::greater<>());
+      const double strongest =
+          *std::max_element(rssi.begin(), rssi.begin() + static_cast<std::ptrdiff_t>(keep));
+      const double floor = std::min(strongest - s.near_window_db, rssi[keep - 1]);
+      std::erase_if(bins, [&](const Bin& b) { return b.rssi < floor; });
     }
     // A second BSSID with too few bins of its own is left out rather than fitted on nothing.
     if (bins.empty() || (input.size() > 1 && bins.size() < kMinGroupBins)) continue;

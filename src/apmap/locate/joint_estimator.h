@@ -14,6 +14,7 @@
 //    3–10× the distance of the strongest bin for n = 2…4; farther readings sit near the
 //    receiver's sensitivity (only the lucky upward fades are reported, biasing them high) and
 //    are dominated by multipath, so they bend the fitted line rather than inform the position.
+//    At least the min_points strongest bins are kept (a loud AP heard mostly from afar).
 // 2. Profile grid (global search, no starting point needed): for every cell p the best (C, n)
 //    is linear least squares in closed form, constrained to n ∈ [n_min, n_max] and
 //    C ∈ [c_min, c_max] (the constrained problem is convex: clamp n, re-solve C, clamp C,
