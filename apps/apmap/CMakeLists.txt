@@ -3,7 +3,8 @@ add_executable(apmap
   cli_common.cc
   cmd_track.cc
   cmd_imu.cc
-  cmd_locate.cc)
+  cmd_locate.cc
+  cmd_eval.cc)
 target_include_directories(apmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(apmap PRIVATE apmap::formats apmap::nav apmap::imu apmap::locate
   CLI11::CLI11 nlohmann_json::nlohmann_json

@@ -16,4 +16,7 @@ void RegisterImuCommands(CLI::App& app, CLI::App& simulate);
 // fit-pathloss, locate, eval-aps, convert, and `simulate survey` (issue 4).
 void RegisterLocateCommands(CLI::App& app, CLI::App& simulate);
 
+// eval: every AP-localisation method on every data set with known positions (issue 8).
+void RegisterEvalCommand(CLI::App& app);
+
 }  // namespace apmap::cli

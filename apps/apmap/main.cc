@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   apmap::cli::RegisterTrackCommands(app);
   apmap::cli::RegisterImuCommands(app, *simulate);
   apmap::cli::RegisterLocateCommands(app, *simulate);
+  apmap::cli::RegisterEvalCommand(app);
 
   try {
     app.parse(argc, argv);

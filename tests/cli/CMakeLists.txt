@@ -170,3 +170,25 @@ if(EXISTS ${APMAP_SHARED_DATA_DIR}/uji-ble/UJI_BLE_DB)
 endif()
 apmap_add_cli_test(convert_missing_dir EXIT 2
   COMMAND convert uji-ble /nonexistent/dir -o x.csv)
+
+# --- eval: every method on every set with known positions (issue 8) ---------------------------
+# A generated pair as the only set (--data an empty folder: every built-in set skipped): one
+# report row per method (the count the command reports on stderr, baselines included) and one
+# pooled row per method.
+apmap_locate_cli_chain(eval_set_report EXIT 0
+  SCRIPT "rm -rf eval_t && mkdir -p eval_t/empty && $APMAP simulate survey -o eval_t/m.csv --truth eval_t/t.csv >/dev/null && $APMAP eval --data eval_t/empty --set a=eval_t/m.csv,eval_t/t.csv --no-sim --threads 2 -o eval_t/out >eval_t/stdout 2>eval_t/stderr && test -s eval_t/out/report.md && grep -q 'skipped uji-ble' eval_t/stderr && grep -q 'eval_t/out/report.md' eval_t/stdout && k=$(sed -n 's/^apmap eval: a: .* \\([0-9][0-9]*\\) methods.*/\\1/p' eval_t/stderr) && test \"$k\" -ge 3 && test $(grep -c '^| a | ' eval_t/out/report.md) -eq \"$k\" && grep -q '^| a | strongest | 6 |' eval_t/out/report.md && grep -q '^| a | centroid10 | 6 |' eval_t/out/report.md && test $(grep -c '^| [a-z0-9]* | [0-9.–]* | [0-9.–]* | ' eval_t/out/report.md) -eq \"$k\"")
+apmap_add_cli_test(eval_json EXIT 0 STDOUT "\"pooled\""
+  COMMAND eval --data ${LOC}/no-such-dir --set s=${LOC}/small_meas.csv,${LOC}/small_truth.csv
+          --no-sim --methods strongest --json -o eval_json)
+apmap_add_cli_test(eval_unknown_method EXIT 2 STDERR "--methods: unknown method 'nosuch'"
+  COMMAND eval --data ${LOC}/no-such-dir --no-sim --methods nosuch -o eval_bad)
+apmap_add_cli_test(eval_malformed_set EXIT 2 STDERR "expected NAME=MEASUREMENTS.csv,TRUTH.csv"
+  COMMAND eval --data ${LOC}/no-such-dir --no-sim --set a=${LOC}/small_meas.csv -o eval_bad)
+apmap_add_cli_test(eval_missing_file EXIT 1 STDERR "no_such_meas\\.csv: cannot open"
+  COMMAND eval --data ${LOC}/no-such-dir --no-sim
+          --set a=${LOC}/no_such_meas.csv,${LOC}/small_truth.csv -o eval_bad)
+apmap_add_cli_test(eval_malformed_file EXIT 1 STDERR "nan_meas\\.csv:2: rssi_dbm"
+  COMMAND eval --data ${LOC}/no-such-dir --no-sim
+          --set a=${LOC}/nan_meas.csv,${LOC}/small_truth.csv -o eval_bad)
+apmap_add_cli_test(eval_no_sets EXIT 1 STDERR "no data set to evaluate"
+  COMMAND eval --data ${LOC}/no-such-dir --no-sim -o eval_bad)

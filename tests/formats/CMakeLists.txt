@@ -26,3 +26,9 @@ apmap_add_test(apmap_formats_ap_tests
     ap_files_test.cc
     ble_datasets_test.cc
   DEPS apmap::formats)
+
+# --- `apmap eval` report (issue 8) -------------------------------------------------------------
+apmap_add_test(apmap_formats_eval_report_tests
+  SOURCES
+    eval_report_test.cc
+  DEPS apmap::formats)

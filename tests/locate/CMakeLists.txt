@@ -10,6 +10,12 @@ apmap_add_test(apmap_locate_tests
     uncertainty_test.cc
   DEPS apmap::locate)
 
+# `apmap eval`'s comparison and pooling (issue 8).
+apmap_add_test(apmap_locate_comparison_tests
+  SOURCES
+    method_comparison_test.cc
+  DEPS apmap::locate)
+
 apmap_add_test(apmap_locate_real_data_tests
   SOURCES
     real_data_test.cc

@@ -30,7 +30,13 @@ apmap_add_library(formats
     ap_heatmap.cc
     ble_datasets.cc
 
+    # --- method comparison report of `apmap eval` (issue 8) --------------------------------
+    eval_report.cc
+
   DEPS apmap::core nlohmann_json::nlohmann_json fmt::fmt GeographicLib::GeographicLib)
 
 # --- IMU characterisation outputs (issue 3): Allan/drift writers use apmap::imu types --------
 target_link_libraries(apmap_formats PUBLIC apmap::imu)
+
+# --- `apmap eval` report (issue 8): eval_report.h writes apmap::locate comparison results ----
+target_link_libraries(apmap_formats PUBLIC apmap::locate)

@@ -13,6 +13,7 @@ apmap_add_library(locate
     ap_locator.cc
     survey_simulator.cc
     ap_evaluation.cc
+    method_comparison.cc
     incremental_grid.cc
   DEPS apmap::radio apmap::core Ceres::ceres Threads::Threads)
 # The kernel's loops vectorise only when sqrt need not set errno (its inputs are ≥ 0) and
