@@ -431,9 +431,12 @@ void RegisterLocateCommands(CLI::App& app, CLI::App& simulate) {
     cmd->add_option("measurements", o->inputs, "measurement file(s)")
         ->required()
         ->check(CLI::ExistingFile);
+    std::vector<std::string> names;
+    for (locate::Method m : locate::AllMethods()) names.emplace_back(locate::MethodName(m));
     cmd->add_option("--method,-m", o->method,
-                    "thesis | loglik | joint | centroid | strongest | bbox (default: joint)")
-        ->check(CLI::IsMember({"thesis", "loglik", "joint", "centroid", "strongest", "bbox"}));
+                    fmt::format("{} (default: {})", fmt::join(names, " | "),
+                                locate::MethodName(locate::kDefaultMethod)))
+        ->check(CLI::IsMember(names));
     cmd->add_option("--C", o->c_dbm, "RSSI at 1 m for thesis/loglik, dBm (default -30)");
     cmd->add_option("--n", o->n, "path-loss exponent for thesis/loglik (default 3.75)");
     cmd->add_option("--res", o->res_m, "grid cell size, m (default 0.5)")

@@ -9,6 +9,9 @@ apmap_add_library(locate
     joint_model.cc
     dual_band.cc
     joint_estimator.cc
+    field_estimator.cc
+    geometric_median.cc
+    field_method.cc
     scan_coverage.cc
     ap_locator.cc
     survey_simulator.cc

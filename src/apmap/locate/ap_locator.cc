@@ -13,14 +13,22 @@
 
 #include "apmap/locate/baselines.h"
 #include "apmap/locate/dual_band.h"
+#include "apmap/locate/field_method.h"
 #include "apmap/locate/scan_coverage.h"
 
 namespace apmap::locate {
 namespace {
 
 constexpr std::pair<Method, std::string_view> kMethodNames[] = {
-    {Method::kThesis, "thesis"},     {Method::kLogLikelihood, "loglik"}, {Method::kJoint, "joint"},
-    {Method::kCentroid, "centroid"}, {Method::kStrongest, "strongest"},  {Method::kBbox, "bbox"}};
+    {Method::kField, "field"},         {Method::kThesis, "thesis"},
+    {Method::kLogLikelihood, "loglik"}, {Method::kJoint, "joint"},
+    {Method::kCentroid, "centroid"},   {Method::kTopCentroid, "centroid10"},
+    {Method::kStrongest, "strongest"}, {Method::kBbox, "bbox"}};
+constexpr Method kAllMethods[] = {Method::kField,    Method::kThesis,      Method::kLogLikelihood,
+                                  Method::kJoint,    Method::kCentroid,    Method::kTopCentroid,
+                                  Method::kStrongest, Method::kBbox};
+
+bool UsesJoint(Method m) { return m == Method::kJoint || m == Method::kField; }
 
 void SetPoint(ApResult& r, const PointEstimate& p, std::string_view method) {
   r.has_position = p.ok;
@@ -71,6 +79,8 @@ std::string_view MethodName(Method method) {
   return "unknown";
 }
 
+std::span<const Method> AllMethods() { return kAllMethods; }
+
 std::optional<Method> MethodFromName(std::string_view name) {
   for (const auto& [m, n] : kMethodNames) {
     if (n == name) return m;
@@ -101,8 +111,10 @@ ApResult LocateOne(std::span<const Measurement> measurements, const LocateSettin
   if (settings.keep_grids) r.used.assign(measurements.begin(), measurements.end());
   const bool grid_method = settings.method == Method::kThesis ||
                            settings.method == Method::kLogLikelihood ||
-                           settings.method == Method::kJoint;
-  if (grid_method && static_cast<int>(measurements.size()) < settings.min_measurements) {
+                           settings.method == Method::kJoint ||
+                           settings.method == Method::kField;
+  if (grid_method && static_cast<int>(measurements.size()) < settings.min_measurements &&
+      settings.method != Method::kField) {  // field falls back on its own (field_method.h)
     Fallback(r, measurements, "too few measurements");
     return r;
   }
@@ -112,6 +124,9 @@ ApResult LocateOne(std::span<const Measurement> measurements, const LocateSettin
       break;
     case Method::kCentroid:
       SetPoint(r, WeightedCentroid(measurements), "centroid");
+      break;
+    case Method::kTopCentroid:
+      SetPoint(r, TopWeightedCentroid(measurements, 10), "centroid10");
       break;
     case Method::kBbox:
       SetPoint(r, BoundingBoxCentre(measurements), "bbox");
@@ -142,6 +157,22 @@ ApResult LocateOne(std::span<const Measurement> measurements, const LocateSettin
                EstimateJoint(std::span<const JointGroup>(&group, 1), settings.joint,
                              settings.keep_grids),
                measurements, settings.keep_grids);
+      break;
+    }
+    case Method::kField: {
+      const FieldMethodResult f =
+          LocateFieldMethod(measurements, settings.field, settings.joint, misses);
+      r.has_position = f.ok;
+      if (!f.ok) break;
+      r.x_m = f.x_m;
+      r.y_m = f.y_m;
+      r.method = f.fallback ? "centroid10" : "field";
+      r.r95_m = f.r95_m;
+      r.area95_m2 = f.area95_m2;
+      r.c_dbm = f.c_dbm;
+      r.n = f.n;
+      r.note = f.note;
+      if (f.fallback) r.flags |= kFlagFallback;
       break;
     }
   }
@@ -343,7 +374,7 @@ LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
   }
   groups.clear();
   LocateSettings base = settings;
-  if (settings.method == Method::kJoint && settings.joint.negative_information) {
+  if (UsesJoint(settings.method) && settings.joint.negative_information) {
     ScanCoverage coverage(settings.miss_cell_m);
     std::vector<Measurement> all;
     for (const Job& job : jobs) {
@@ -360,7 +391,7 @@ LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
   const unsigned threads = settings.threads > 0 ? static_cast<unsigned>(settings.threads)
                                                 : std::max(1u, std::thread::hardware_concurrency());
   // The site prior needs a first pass of every AP without it: progress counts both passes.
-  const bool site_pass = settings.method == Method::kJoint && settings.site_prior;
+  const bool site_pass = UsesJoint(settings.method) && settings.site_prior;
   const std::size_t total = jobs.size() * (site_pass ? 2 : 1);
   std::size_t usable_total = 0;
   for (const Job& job : jobs) usable_total += job.own.size();
@@ -488,6 +519,7 @@ LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
   // grid (the refinement recovers the resolution) and no uncertainty terms.
   LocateSettings first = base;
   first.keep_grids = false;
+  first.method = Method::kJoint;  // the field method's joint part takes the same prior
   first.joint.res_m = 4.0 * settings.joint.res_m;
   first.joint.model_error = false;
   first.joint.jackknife_sectors = 0;

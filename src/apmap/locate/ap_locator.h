@@ -27,24 +27,39 @@
 
 #include "apmap/core/measurement.h"
 #include "apmap/locate/dual_band.h"
+#include "apmap/locate/field_estimator.h"
 #include "apmap/locate/grid_estimator.h"
 #include "apmap/locate/hygiene.h"
 #include "apmap/locate/joint_estimator.h"
 
 namespace apmap::locate {
 
-enum class Method { kThesis, kLogLikelihood, kJoint, kCentroid, kStrongest, kBbox };
+enum class Method {
+  kField,          // "field": RSSI-field peak near the survey, joint beyond it (field_estimator.h)
+  kThesis,         // "thesis"
+  kLogLikelihood,  // "loglik"
+  kJoint,          // "joint"
+  kCentroid,       // "centroid": ichnaea-weighted centroid of every reading
+  kTopCentroid,    // "centroid10": ichnaea-weighted centroid of the 10 strongest readings
+  kStrongest,      // "strongest"
+  kBbox            // "bbox"
+};
 
 // The default for `apmap locate` (see docs/locate.md for why).
-inline constexpr Method kDefaultMethod = Method::kJoint;
+inline constexpr Method kDefaultMethod = Method::kField;
 
 std::string_view MethodName(Method method);
 std::optional<Method> MethodFromName(std::string_view name);
+// Every method, in the order above (for evaluations that run them all).
+std::span<const Method> AllMethods();
+// The baselines a new method has to beat (issue 8): strongest sample and top-10 centroid.
+inline bool IsBaseline(Method m) { return m == Method::kStrongest || m == Method::kTopCentroid; }
 
 struct LocateSettings {
   Method method = kDefaultMethod;
   GridEstimatorSettings grid;  // thesis and loglik (fusion is set from the method)
   JointSettings joint;
+  FieldSettings field;  // field (its joint part uses `joint`)
   HygieneSettings hygiene;
   // Site prior (joint only): a first pass fits every AP alone; the median C of the APs whose
   // fit is well conditioned (per radio band, at least site_prior_min_aps of them) becomes a

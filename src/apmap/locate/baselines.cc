@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "apmap/locate/grid.h"
 
@@ -47,6 +48,17 @@ PointEstimate WeightedCentroid(std::span<const Measurement> measurements) {
   est.x_m = sx / sw;
   est.y_m = sy / sw;
   return est;
+}
+
+PointEstimate TopWeightedCentroid(std::span<const Measurement> measurements, std::size_t count) {
+  std::vector<Measurement> top(measurements.begin(), measurements.end());
+  if (top.size() > count) {
+    std::stable_sort(top.begin(), top.end(), [](const Measurement& a, const Measurement& b) {
+      return a.rssi_dbm > b.rssi_dbm;
+    });
+    top.resize(count);
+  }
+  return WeightedCentroid(top);
 }
 
 PointEstimate BoundingBoxCentre(std::span<const Measurement> measurements) {

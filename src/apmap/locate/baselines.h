@@ -3,6 +3,8 @@
 //   centroid   RSSI-weighted centroid with Mozilla ichnaea's signal weight
 //              w(s) = ((1/(s − 20)²)·10⁴)², s the RSSI in dBm (clamped to ≤ −1 dBm so that
 //              invalid non-negative values cannot blow the weight up);
+//   centroid10 the same weighted centroid of the 10 strongest readings only (ties at the 10th
+//              by file order), the baseline of issue 8;
 //   bbox       the centre of the bounding box of the positions (beaconDB's cheap estimate).
 #pragma once
 
@@ -20,6 +22,7 @@ struct PointEstimate {
 PointEstimate StrongestSample(std::span<const Measurement> measurements);
 double IchnaeaSignalWeight(double rssi_dbm);
 PointEstimate WeightedCentroid(std::span<const Measurement> measurements);
+PointEstimate TopWeightedCentroid(std::span<const Measurement> measurements, std::size_t count);
 PointEstimate BoundingBoxCentre(std::span<const Measurement> measurements);
 
 }  // namespace apmap::locate

@@ -1,0 +1,399 @@
+#include "apmap/locate/field_estimator.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include "apmap/locate/joint_model.h"
+
+namespace apmap::locate {
+namespace {
+
+// Covariance grids (log-spaced): ℓ from a bin to a large room, σ_f from the quantisation step
+// to the dynamic range of one AP, σ_n from quantisation to heavy fast fading.
+constexpr double kLengthsM[] = {0.75, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0};
+constexpr double kSignalDb[] = {1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0};
+constexpr double kNoiseDb[] = {0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0};
+
+// The marginal likelihood needs a proper prior on n (as p moves away the log-distance column
+// becomes collinear with the constant and a flat prior on n would reward that): indoor n lies
+// between 1.6 (corridors) and 4 (through walls), so N(2.5, 1²).
+constexpr double kNPrior = 2.5, kNPriorStd = 1.0;
+
+struct Data {
+  Eigen::MatrixXd pos;  // N × 2
+  Eigen::VectorXd y;    // mean RSSI per bin, dBm
+  double h2 = 1.0;
+  double c_prior = std::numeric_limits<double>::quiet_NaN(), c_prior_std = 5.0;
+  Eigen::MatrixXd place;  // distinct reading places (bins), M × 2
+  double box_area_m2 = 1.0;
+};
+
+// −10·log10 r_i(p) for every bin: the coefficient of n in the model.
+Eigen::VectorXd LogColumn(const Data& d, double px, double py) {
+  const Eigen::Index n = d.pos.rows();
+  Eigen::VectorXd l(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double dx = px - d.pos(i, 0), dy = py - d.pos(i, 1);
+    l(i) = -5.0 * std::log10(dx * dx + dy * dy + d.h2);
+  }
+  return l;
+}
+
+// The GLS fit of (C, n) with the priors, given whitened quantities (w = D^{-1/2}Qᵀ):
+// yy = yᵀK⁻¹y, and the 2 × 2 system A = XᵀK⁻¹X, b = XᵀK⁻¹y.
+struct Fit {
+  double c = 0.0, n = 0.0, ll = -std::numeric_limits<double>::infinity();
+};
+Fit SolveGls(double yy, const Eigen::Matrix2d& a, const Eigen::Vector2d& b, const Data& d,
+             const FieldSettings& s) {
+  Eigen::Matrix2d p = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d m(0.0, kNPrior);
+  p(1, 1) = 1.0 / (kNPriorStd * kNPriorStd);
+  if (std::isfinite(d.c_prior)) {
+    p(0, 0) = 1.0 / (d.c_prior_std * d.c_prior_std);
+    m(0) = d.c_prior;
+  }
+  const Eigen::Matrix2d ap = a + p;
+  const double det = ap.determinant();
+  Fit f;
+  if (!(det > 0.0)) return f;
+  Eigen::Vector2d beta = ap.ldlt().solve(b + p * m);
+  if (beta(1) < s.n_min || beta(1) > s.n_max) {  // convex: clamp n, re-solve C
+    beta(1) = std::clamp(beta(1), s.n_min, s.n_max);
+    beta(0) = (b(0) + p(0, 0) * m(0) - ap(0, 1) * beta(1)) / ap(0, 0);
+  }
+  const Eigen::Vector2d dm = beta - m;
+  const double quad = yy - 2.0 * beta.dot(b) + beta.dot(a * beta) + dm.dot(p * dm);
+  f.c = beta(0);
+  f.n = beta(1);
+  f.ll = -0.5 * quad - 0.5 * std::log(det);
+  return f;
+}
+
+// The chosen covariance, as its whitening matrix.
+struct Whitened {
+  Eigen::MatrixXd w;   // D^{-1/2} Qᵀ, K⁻¹ = wᵀw
+  Eigen::VectorXd yw;  // w·y
+  Eigen::VectorXd ow;  // w·1
+  double half_log_det = 0.0;  // ½ log det K
+  double length_m = 0.0, signal_db = 0.0, noise_db = 0.0;
+};
+
+// Step 2: (ℓ, σ_f, σ_n) by the marginal likelihood at (px, py).
+Whitened FitCovariance(const Data& d, double px, double py, const FieldSettings& s,
+                       bool log_basis = true) {
+  const Eigen::Index n = d.pos.rows();
+  Eigen::MatrixXd d2(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index j = 0; j < n; ++j) d2(i, j) = (d.pos.row(i) - d.pos.row(j)).squaredNorm();
+  }
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(n);
+  const Eigen::VectorXd l = LogColumn(d, px, py);
+  double best = -std::numeric_limits<double>::infinity();
+  Whitened out;
+  Eigen::MatrixXd best_q;
+  Eigen::ArrayXd best_dk;
+  for (double len : kLengthsM) {
+    const Eigen::MatrixXd r = (-d2 / (2.0 * len * len)).array().exp().matrix();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(r);
+    if (eig.info() != Eigen::Success) continue;
+    const Eigen::ArrayXd lambda = eig.eigenvalues().cwiseMax(0.0).array();
+    const Eigen::MatrixXd qt = eig.eigenvectors().transpose();
+    const Eigen::ArrayXd yt = (qt * d.y).array(), ot = (qt * ones).array(), lt = (qt * l).array();
+    for (double sf : kSignalDb) {
+      for (double sn : kNoiseDb) {
+        const Eigen::ArrayXd inv = 1.0 / (lambda * (sf * sf) + sn * sn);
+        Eigen::Matrix2d a;
+        a << (ot * ot * inv).sum(), (ot * lt * inv).sum(), (ot * lt * inv).sum(),
+            (lt * lt * inv).sum();
+        const Eigen::Vector2d b((ot * yt * inv).sum(), (lt * yt * inv).sum());
+        const double yy = (yt * yt * inv).sum();
+        const Fit f = log_basis ? SolveGls(yy, a, b, d, s)
+                                : Fit{b(0) / a(0, 0), 0.0,
+                                      -0.5 * (yy - b(0) * b(0) / a(0, 0)) - 0.5 * std::log(a(0, 0))};
+        const double ll = f.ll + 0.5 * inv.log().sum();
+        if (ll > best) {
+          best = ll;
+          out.length_m = len;
+          out.signal_db = sf;
+          out.noise_db = sn;
+          best_q = eig.eigenvectors();
+          best_dk = lambda * (sf * sf) + sn * sn;
+        }
+      }
+    }
+  }
+  out.w = best_dk.rsqrt().matrix().asDiagonal() * best_q.transpose();
+  out.yw = out.w * d.y;
+  out.ow = out.w * ones;
+  out.half_log_det = 0.5 * best_dk.log().sum();
+  return out;
+}
+
+struct Cell {
+  double x = 0.0, y = 0.0, ll = 0.0, area = 0.0;
+  Fit fit;
+};
+
+// log p(position): a mixture of "near where the readings were taken" (the reading places
+// blurred by a Gaussian of place_prior_m) with weight place_prior_weight, and uniform over the
+// search box (an AP far outside the walked area).
+double LogPlacePrior(const Data& d, const FieldSettings& s, double px, double py) {
+  if (!(s.place_prior_weight > 0.0)) return 0.0;
+  const double inv_2s2 = 1.0 / (2.0 * s.place_prior_m * s.place_prior_m);
+  double g = 0.0;
+  for (Eigen::Index i = 0; i < d.place.rows(); ++i) {
+    const double dx = px - d.place(i, 0), dy = py - d.place(i, 1);
+    g += std::exp(-(dx * dx + dy * dy) * inv_2s2);
+  }
+  g *= inv_2s2 / M_PI / static_cast<double>(d.place.rows());
+  return std::log(s.place_prior_weight * g + (1.0 - s.place_prior_weight) / d.box_area_m2);
+}
+
+// L at many positions: the log-distance columns are whitened as one matrix product.
+void Evaluate(const Data& d, const Whitened& wh, const FieldSettings& s, std::vector<Cell>& cells) {
+  constexpr std::size_t kChunk = 256;
+  const double yy = wh.yw.squaredNorm();
+  const double oo = wh.ow.squaredNorm(), oy = wh.ow.dot(wh.yw);
+  Eigen::MatrixXd cols(d.pos.rows(), static_cast<Eigen::Index>(kChunk));
+  for (std::size_t start = 0; start < cells.size(); start += kChunk) {
+    const std::size_t count = std::min(kChunk, cells.size() - start);
+    for (std::size_t k = 0; k < count; ++k)
+      cols.col(static_cast<Eigen::Index>(k)) = LogColumn(d, cells[start + k].x, cells[start + k].y);
+    const Eigen::MatrixXd lw = wh.w * cols.leftCols(static_cast<Eigen::Index>(count));
+    for (std::size_t k = 0; k < count; ++k) {
+      const auto col = lw.col(static_cast<Eigen::Index>(k));
+      Eigen::Matrix2d a;
+      a << oo, wh.ow.dot(col), wh.ow.dot(col), col.squaredNorm();
+      const Eigen::Vector2d b(oy, col.dot(wh.yw));
+      Cell& c = cells[start + k];
+      c.fit = SolveGls(yy, a, b, d, s);
+      c.ll = c.fit.ll + LogPlacePrior(d, s, c.x, c.y);
+    }
+  }
+}
+
+struct SearchBox {
+  double x0, y0, x1, y1;
+};
+
+// Step 3: coarse grid, then the fine grid over the coarse cells near the best.
+std::vector<Cell> SearchPosition(const Data& d, const Whitened& wh, const SearchBox& box,
+                                 const FieldSettings& s, double coarse_m) {
+  const int nx = std::max(1, static_cast<int>(std::ceil((box.x1 - box.x0) / coarse_m)));
+  const int ny = std::max(1, static_cast<int>(std::ceil((box.y1 - box.y0) / coarse_m)));
+  std::vector<Cell> coarse;
+  coarse.reserve(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      coarse.push_back({box.x0 + (i + 0.5) * coarse_m, box.y0 + (j + 0.5) * coarse_m, 0.0,
+                        coarse_m * coarse_m, {}});
+    }
+  }
+  Evaluate(d, wh, s, coarse);
+  double best = -std::numeric_limits<double>::infinity();
+  for (const Cell& c : coarse) best = std::max(best, c.ll);
+  const int f = std::max(1, static_cast<int>(std::lround(coarse_m / s.res_m)));
+  const double fine_m = coarse_m / f;
+  std::vector<Cell> cells, fine;
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      // A coarse cell is refined when it or a neighbour is within the window of the best.
+      bool near = false;
+      for (int dj = -1; dj <= 1 && !near; ++dj) {
+        for (int di = -1; di <= 1 && !near; ++di) {
+          const int ii = i + di, jj = j + dj;
+          if (ii < 0 || jj < 0 || ii >= nx || jj >= ny) continue;
+          near = coarse[static_cast<std::size_t>(jj * nx + ii)].ll >= best - s.refine_window;
+        }
+      }
+      const Cell& c = coarse[static_cast<std::size_t>(j * nx + i)];
+      if (!near) {
+        cells.push_back(c);
+        continue;
+      }
+      for (int b = 0; b < f; ++b) {
+        for (int a = 0; a < f; ++a) {
+          fine.push_back({c.x - 0.5 * coarse_m + (a + 0.5) * fine_m,
+                          c.y - 0.5 * coarse_m + (b + 0.5) * fine_m, 0.0, fine_m * fine_m, {}});
+        }
+      }
+    }
+  }
+  Evaluate(d, wh, s, fine);
+  cells.insert(cells.end(), fine.begin(), fine.end());
+  return cells;
+}
+
+// Area of the 95 % highest-posterior region of exp(ll) (cells carry their own areas).
+double HighestPosteriorArea(std::vector<Cell> cells, double mass = 0.95) {
+  double best = -std::numeric_limits<double>::infinity();
+  for (const Cell& c : cells) best = std::max(best, c.ll);
+  std::sort(cells.begin(), cells.end(), [](const Cell& a, const Cell& b) { return a.ll > b.ll; });
+  double total = 0.0;
+  for (const Cell& c : cells) total += std::exp(c.ll - best) * c.area;
+  double acc = 0.0, area = 0.0;
+  for (const Cell& c : cells) {
+    acc += std::exp(c.ll - best) * c.area;
+    area += c.area;
+    if (acc >= mass * total) break;
+  }
+  return area;
+}
+
+// Leave-one-out log predictive density of the residuals r under K = (wᵀw)⁻¹
+// (Rasmussen & Williams eq. 5.12, the mean's coefficients held fixed).
+double LooLogDensity(const Whitened& wh, const Eigen::VectorXd& r) {
+  const Eigen::VectorXd kr = wh.w.transpose() * (wh.w * r);
+  const Eigen::VectorXd kdiag = wh.w.colwise().squaredNorm().transpose();
+  double s = 0.0;
+  for (Eigen::Index i = 0; i < r.size(); ++i) {
+    const double var = 1.0 / kdiag(i), e = kr(i) / kdiag(i);
+    s += -0.5 * std::log(2.0 * M_PI * var) - 0.5 * e * e / var;
+  }
+  return s;
+}
+
+struct Peak {
+  double x = 0.0, y = 0.0, value = -std::numeric_limits<double>::infinity();
+};
+
+// The maximum of the constant-mean GP's posterior mean within radius_m of the strongest
+// smoothed bins (the field is known only near the data).
+Peak FieldPeak(const Data& d, const Whitened& wh, double mean, double radius_m, double step_m,
+               std::size_t around) {
+  const Eigen::Index n = d.pos.rows();
+  const Eigen::VectorXd alpha =
+      wh.w.transpose() * (wh.w * (d.y - Eigen::VectorXd::Constant(n, mean)));
+  const double inv_2l2 = 1.0 / (2.0 * wh.length_m * wh.length_m);
+  const double sf2 = wh.signal_db * wh.signal_db;
+  const auto value = [&](double px, double py) {
+    double v = 0.0;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double dx = px - d.pos(j, 0), dy = py - d.pos(j, 1);
+      v += std::exp(-(dx * dx + dy * dy) * inv_2l2) * alpha(j);
+    }
+    return mean + sf2 * v;
+  };
+  std::vector<Peak> at_bins;
+  for (Eigen::Index i = 0; i < n; ++i)
+    at_bins.push_back({d.pos(i, 0), d.pos(i, 1), value(d.pos(i, 0), d.pos(i, 1))});
+  std::stable_sort(at_bins.begin(), at_bins.end(),
+                   [](const Peak& a, const Peak& b) { return a.value > b.value; });
+  Peak best;
+  if (!at_bins.empty()) best = at_bins[0];
+  const int steps = static_cast<int>(std::floor(radius_m / step_m));
+  for (std::size_t k = 0; k < std::min(around, at_bins.size()); ++k) {
+    for (int i = -steps; i <= steps; ++i) {
+      for (int j = -steps; j <= steps; ++j) {
+        const double dx = i * step_m, dy = j * step_m;
+        if (dx * dx + dy * dy > radius_m * radius_m + 1e-12) continue;
+        const double v = value(at_bins[k].x + dx, at_bins[k].y + dy);
+        if (v > best.value) best = {at_bins[k].x + dx, at_bins[k].y + dy, v};
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+void FieldSettings::Validate() const {
+  if (!(bin_m > 0.0) || max_bins < 3 || !(height_offset_m >= 0.0) || !(n_min > 0.0) ||
+      !(n_max > n_min) || !(margin_m >= 0.0) || !(coarse_m > 0.0) || !(res_m > 0.0) ||
+      res_m > coarse_m || !(refine_window > 0.0) || max_coarse_cells < 1 || iterations < 1 ||
+      min_points < 3) {
+    throw std::invalid_argument(
+        "field: bin_m > 0, max_bins >= 3, height_offset_m >= 0, 0 < n_min < n_max, "
+        "margin_m >= 0, 0 < res_m <= coarse_m, refine_window > 0, max_coarse_cells >= 1, "
+        "iterations >= 1, min_points >= 3 required");
+  }
+}
+
+FieldEstimate EstimateField(std::span<const Measurement> measurements,
+                            const FieldSettings& settings, double c_prior_dbm,
+                            double c_prior_std_db) {
+  settings.Validate();
+  FieldEstimate est;
+  // Coarser bins rather than the strongest ones: choosing bins by their own RSSI biases the
+  // slope flat (issue 8), coarser bins only smooth.
+  double bin_m = settings.bin_m;
+  std::vector<joint::Bin> bins = joint::BinMeasurements(measurements, bin_m);
+  while (bins.size() > settings.max_bins) {
+    bin_m *= 1.5;
+    bins = joint::BinMeasurements(measurements, bin_m);
+  }
+  est.bins = static_cast<int>(bins.size());
+  if (static_cast<int>(bins.size()) < settings.min_points) return est;
+  std::stable_sort(bins.begin(), bins.end(),
+                   [](const joint::Bin& a, const joint::Bin& b) { return a.rssi > b.rssi; });
+  Data d;
+  const Eigen::Index n = static_cast<Eigen::Index>(bins.size());
+  d.pos.resize(n, 2);
+  d.y.resize(n);
+  SearchBox box{bins[0].x, bins[0].y, bins[0].x, bins[0].y};
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const joint::Bin& b = bins[static_cast<std::size_t>(i)];
+    d.pos(i, 0) = b.x;
+    d.pos(i, 1) = b.y;
+    d.y(i) = b.rssi;
+    box = {std::min(box.x0, b.x), std::min(box.y0, b.y), std::max(box.x1, b.x),
+           std::max(box.y1, b.y)};
+  }
+  d.h2 = std::max(settings.height_offset_m * settings.height_offset_m, 1e-6);
+  d.c_prior = c_prior_dbm;
+  d.c_prior_std = c_prior_std_db;
+  box = {box.x0 - settings.margin_m, box.y0 - settings.margin_m, box.x1 + settings.margin_m,
+         box.y1 + settings.margin_m};
+  d.place = d.pos;
+  d.box_area_m2 = std::max((box.x1 - box.x0) * (box.y1 - box.y0), 1.0);
+  double coarse_m = settings.coarse_m;
+  while (((box.x1 - box.x0) / coarse_m + 1.0) * ((box.y1 - box.y0) / coarse_m + 1.0) >
+         static_cast<double>(settings.max_coarse_cells)) {
+    coarse_m *= 2.0;
+  }
+  double px = bins[0].x, py = bins[0].y;
+  std::vector<Cell> cells;
+  Whitened wh;
+  for (int it = 0; it < settings.iterations; ++it) {
+    wh = FitCovariance(d, px, py, settings);
+    cells = SearchPosition(d, wh, box, settings, coarse_m);
+    const Cell& best = *std::max_element(
+        cells.begin(), cells.end(), [](const Cell& a, const Cell& b) { return a.ll < b.ll; });
+    px = best.x;
+    py = best.y;
+    est.c_dbm = best.fit.c;
+    est.n = best.fit.n;
+    est.log_likelihood = best.ll - wh.half_log_det;
+  }
+  {
+    const Eigen::VectorXd ones = Eigen::VectorXd::Ones(n);
+    const Eigen::VectorXd r1 = d.y - est.c_dbm * ones - est.n * LogColumn(d, px, py);
+    est.loo_log = LooLogDensity(wh, r1);
+    const Whitened w0 = FitCovariance(d, bins[0].x, bins[0].y, settings, false);
+    const double mean0 = w0.ow.dot(w0.yw) / w0.ow.squaredNorm();
+    est.loo_const = LooLogDensity(w0, d.y - mean0 * ones);
+    const Peak peak = FieldPeak(d, w0, mean0, 1.0, 0.25, 24);
+    est.peak_x_m = peak.x;
+    est.peak_y_m = peak.y;
+    est.peak_length_m = w0.length_m;
+  }
+  est.ok = true;
+  est.x_m = px;
+  est.y_m = py;
+  est.at_edge = px - box.x0 < coarse_m || box.x1 - px < coarse_m || py - box.y0 < coarse_m ||
+                box.y1 - py < coarse_m;
+  est.length_m = wh.length_m;
+  est.signal_db = wh.signal_db;
+  est.noise_db = wh.noise_db;
+  est.area95_m2 = HighestPosteriorArea(std::move(cells));
+  est.r95_m = std::sqrt(est.area95_m2 / M_PI);
+  return est;
+}
+
+}  // namespace apmap::locate

@@ -1,0 +1,77 @@
+// One AP's position from the log-distance model plus a Gaussian-process model discrepancy: the
+// default estimator of `apmap locate` (issue 8).
+//
+// Why: indoor RSSI departs from the log-distance law in a spatially structured way (a shelf,
+// a wall, the antenna pattern under a ceiling AP). Fitted with independent residuals, that
+// structure is "explained" by moving the AP — off the surveyed path, outward, with a higher C —
+// and the fit's likelihood then claims a precision it does not have (issue 8: the fit's
+// likelihood at its estimate beat the truth's by a median of 18 log units; 34 % coverage of
+// the 95 % regions). Treating the misfit as a correlated random field lets it stay a misfit.
+//
+// Model, per bin_m square i at m_i with mean RSSI y_i (Rasmussen & Williams 2006, §2.7: a GP
+// with explicit basis functions; Gudmundson 1991: spatially correlated shadowing):
+//   y_i = C − 10·n·log10 r_i(p) + f(m_i) + ε_i,   r_i(p) = √(|p − m_i|² + h²),
+//   f ~ GP(0, σ_f² exp(−|m − m'|²/(2ℓ²))),   ε_i ~ N(0, σ_n²).
+// For a fixed covariance K the log-likelihood of p with (C, n) profiled out by generalised
+// least squares is
+//   L(p) = −½ (y − X β̂)ᵀ K⁻¹ (y − X β̂) − ½ log det(Xᵀ K⁻¹ X),   X = [1, −10 log10 r(p)],
+// the restricted (REML) form, which does not reward positions whose basis happens to soak up
+// more variance. n is kept in [n_min, n_max] (clamp, re-solve C: the problem is convex).
+// 1. Bins: the max_bins strongest 0.5 m bins (their neighbourhood carries the position).
+// 2. Covariance: (ℓ, σ_f, σ_n) maximise the REML likelihood on a log-spaced grid at the
+//    current position (one eigendecomposition of the correlation matrix per ℓ makes every
+//    (σ_f, σ_n) pair O(N)), starting at the strongest bin.
+// 3. Position: L(p) on a coarse grid (coarse_m over the bins' box + margin_m), then on a fine
+//    grid (res_m) over the coarse cells within refine_window log-units of the best; then step 2
+//    again at the new best and step 3 once more (one fixed-point iteration).
+// 4. Uncertainty: the 95 % highest-posterior region of exp(L) under a flat prior (area95_m2,
+//    r95_m = √(area/π)), at least the fine cell. Because the residual correlation is modelled,
+//    this region already carries the model discrepancy; docs/locate.md reports its coverage.
+#pragma once
+
+#include <limits>
+#include <span>
+
+#include "apmap/core/measurement.h"
+
+namespace apmap::locate {
+
+struct FieldSettings {
+  double bin_m = 0.5;             // position bins, m, > 0
+  std::size_t max_bins = 200;     // strongest bins kept, ≥ 3
+  double height_offset_m = 1.0;   // h, m, ≥ 0 (as the joint method)
+  double n_min = 1.5, n_max = 6.0;
+  double margin_m = 30.0;         // search box = bins' box + margin, m, ≥ 0
+  double coarse_m = 2.0;          // coarse grid, m, > 0
+  double res_m = 0.5;             // fine grid, m, > 0, ≤ coarse_m
+  double refine_window = 12.0;    // log-units below the best coarse cell that are refined
+  std::size_t max_coarse_cells = 40'000;  // coarse_m grows beyond (speed on huge extents)
+  int iterations = 2;             // rounds of steps 2–3, ≥ 1
+  double place_prior_m = 1.5;       // prior: near the reading places (σ, m) …
+  double place_prior_weight = 0.75;  // … with this weight, else uniform over the box
+  int min_points = 4;             // bins needed (4 unknowns with C, n profiled: x, y and two)
+
+  void Validate() const;  // throws std::invalid_argument
+};
+
+struct FieldEstimate {
+  bool ok = false;  // false with fewer than min_points bins
+  bool at_edge = false;  // the best cell is on the search box's border
+  double x_m = 0.0, y_m = 0.0;
+  double c_dbm = 0.0, n = 0.0;  // GLS (C, n) at the estimate
+  double length_m = 0.0, signal_db = 0.0, noise_db = 0.0;  // ℓ, σ_f, σ_n
+  double area95_m2 = 0.0, r95_m = 0.0;
+  double log_likelihood = 0.0;  // L at the estimate
+  int bins = 0;
+  double peak_x_m = 0.0, peak_y_m = 0.0, peak_length_m = 0.0;
+  double loo_log = 0.0, loo_const = 0.0;
+};
+
+// c_prior_dbm: an optional prior C ~ N(c_prior_dbm, c_prior_std_db²) (the site prior of
+// ap_locator.h; NaN: none).
+FieldEstimate EstimateField(std::span<const Measurement> measurements,
+                            const FieldSettings& settings = {},
+                            double c_prior_dbm = std::numeric_limits<double>::quiet_NaN(),
+                            double c_prior_std_db = 5.0);
+
+}  // namespace apmap::locate

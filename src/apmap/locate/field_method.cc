@@ -1,0 +1,76 @@
+#include "apmap/locate/field_method.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "apmap/locate/baselines.h"
+#include "apmap/locate/geometric_median.h"
+
+namespace apmap::locate {
+namespace {
+
+FieldMethodResult CentroidFallback(std::span<const Measurement> measurements, std::string why) {
+  FieldMethodResult r;
+  const PointEstimate c = TopWeightedCentroid(measurements, 10);
+  if (!c.ok) return r;
+  std::vector<const Measurement*> top;
+  for (const Measurement& m : measurements) top.push_back(&m);
+  std::stable_sort(top.begin(), top.end(),
+                   [](const Measurement* a, const Measurement* b) { return a->rssi_dbm > b->rssi_dbm; });
+  if (top.size() > 10) top.resize(10);
+  std::vector<Point2> places;
+  for (const Measurement* m : top) places.push_back({m->x_m, m->y_m});
+  const double spread = MaxDistance(places, {c.x_m, c.y_m});
+  r.ok = true;
+  r.fallback = true;
+  r.x_m = c.x_m;
+  r.y_m = c.y_m;
+  r.r95_m = std::hypot(kVoteSpreadTo95 * spread, kHeightBlur95M);
+  r.area95_m2 = M_PI * r.r95_m * r.r95_m;
+  r.c_dbm = r.n = std::numeric_limits<double>::quiet_NaN();
+  r.note = std::move(why) + ": centroid of the 10 strongest readings";
+  return r;
+}
+
+}  // namespace
+
+FieldMethodResult LocateFieldMethod(std::span<const Measurement> measurements,
+                                    const FieldSettings& field, const JointSettings& joint,
+                                    std::span<const MissPoint> misses) {
+  if (measurements.empty()) return {};
+  const FieldEstimate f =
+      EstimateField(measurements, field, joint.c_prior_dbm, joint.c_prior_std_db);
+  if (!f.ok) return CentroidFallback(measurements, "too few distinct positions");
+  std::vector<Point2> votes{{f.x_m, f.y_m}};
+  std::string note = "votes: field";
+  const JointGroup group{measurements, misses, joint.c_prior_dbm, joint.c_prior_std_db};
+  const JointEstimate j = EstimateJoint(std::span<const JointGroup>(&group, 1), joint);
+  if (j.ok && !j.ill_conditioned) {
+    votes.push_back({j.x_m, j.y_m});
+    note += ", joint";
+  } else {
+    const PointEstimate c = TopWeightedCentroid(measurements, 10);
+    votes.push_back({c.x_m, c.y_m});
+    note += ", centroid10 (joint: " + (j.reason.empty() ? std::string("no fit") : j.reason) + ")";
+  }
+  const PointEstimate s = StrongestSample(measurements);
+  votes.push_back({s.x_m, s.y_m});
+  note += ", strongest";
+  const Point2 g = GeometricMedian(votes);
+  FieldMethodResult r;
+  r.ok = true;
+  r.x_m = g.x_m;
+  r.y_m = g.y_m;
+  const double spread = MaxDistance(votes, g);
+  r.r95_m = std::sqrt(f.r95_m * f.r95_m + kVoteSpreadTo95 * kVoteSpreadTo95 * spread * spread +
+                      kHeightBlur95M * kHeightBlur95M);
+  r.area95_m2 = M_PI * r.r95_m * r.r95_m;
+  r.c_dbm = f.c_dbm;
+  r.n = f.n;
+  r.note = std::move(note);
+  return r;
+}
+
+}  // namespace apmap::locate

@@ -1,0 +1,56 @@
+// The default method of `apmap locate` ("field", issue 8): three votes for one AP's position
+// and their geometric median, with a 95 % radius that carries the model discrepancy.
+//
+// Votes, each failing in its own regime:
+//   1. the log-distance fit with a Gaussian-process discrepancy and a prior that APs are
+//      mostly near the reading places (field_estimator.h): near and far APs;
+//   2. the joint fit with independent residuals (joint_estimator.h), when its refinement is
+//      well conditioned — else the ichnaea-weighted centroid of the 10 strongest readings
+//      (a rejected fit never votes with its grid cell: issue 8 measured those 3× worse);
+//   3. the strongest reading (model-free: the near regime, three quarters of real APs).
+// The estimate is their geometric median (geometric_median.h): where two votes agree it
+// follows them (two model fits that put a far AP outside the walked area keep it there), and
+// no single vote can drag it away.
+//
+// 95 % radius: r95² = r_fit² + (k·s)² + r_h², combined as independent errors:
+//   r_fit  the 95 % highest-posterior radius of vote 1 (statistical error with correlated
+//          shadowing);
+//   s      the largest distance of a vote from the estimate. For three independent 2-D
+//          Gaussian votes of per-axis σ its mean is 1.73σ (Monte Carlo), so k = 2.45/1.73 =
+//          1.42 turns it into a 95 % radius (2.45σ): the votes' disagreement is the
+//          measured model discrepancy;
+//   r_h    2.0 m = 2.45 × 0.8 m: the AP–phone height difference is unknown (ceilings 2.5–3 m,
+//          shelves, phones at 1–1.5 m) around the assumed h = 1 m; the peak of the field is
+//          blurred horizontally by about that much.
+// Fewer than min_points bins: the centroid of the 10 strongest (flag fallback), with
+// r95² = (k·spread of those readings about it)² + r_h².
+#pragma once
+
+#include <span>
+#include <string>
+
+#include "apmap/core/measurement.h"
+#include "apmap/locate/field_estimator.h"
+#include "apmap/locate/joint_estimator.h"
+#include "apmap/locate/joint_model.h"
+
+namespace apmap::locate {
+
+struct FieldMethodResult {
+  bool ok = false;         // false only without measurements
+  bool fallback = false;   // the centroid of the 10 strongest, no fit
+  double x_m = 0.0, y_m = 0.0;
+  double r95_m = 0.0, area95_m2 = 0.0;
+  double c_dbm = 0.0, n = 0.0;  // of vote 1 (NaN on fallback)
+  std::string note;             // why a fallback, or which votes were used
+};
+
+inline constexpr double kVoteSpreadTo95 = 1.42;  // k above
+inline constexpr double kHeightBlur95M = 2.0;    // r_h above
+
+// joint: settings of vote 2 (its c_prior_dbm/std also set vote 1's prior on C).
+FieldMethodResult LocateFieldMethod(std::span<const Measurement> measurements,
+                                    const FieldSettings& field, const JointSettings& joint,
+                                    std::span<const MissPoint> misses = {});
+
+}  // namespace apmap::locate
