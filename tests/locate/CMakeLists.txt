@@ -16,6 +16,12 @@ apmap_add_test(apmap_locate_comparison_tests
     method_comparison_test.cc
   DEPS apmap::locate)
 
+# The default method (issue 8), with a real excerpt (tests/data/locate/uji_geo_excerpt).
+apmap_add_test(apmap_locate_field_tests
+  SOURCES
+    field_method_test.cc
+  DEPS apmap::locate apmap::formats)
+
 apmap_add_test(apmap_locate_real_data_tests
   SOURCES
     real_data_test.cc

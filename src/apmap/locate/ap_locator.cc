@@ -91,6 +91,7 @@ std::optional<Method> MethodFromName(std::string_view name) {
 void LocateSettings::Validate() const {
   grid.Validate();
   joint.Validate();
+  field.Validate();
   merge_bssids.Validate();
   if (min_measurements < 1 || threads < 0) {
     throw std::invalid_argument("min_measurements >= 1 and threads >= 0 required");

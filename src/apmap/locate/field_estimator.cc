@@ -85,8 +85,7 @@ struct Whitened {
 };
 
 // Step 2: (ℓ, σ_f, σ_n) by the marginal likelihood at (px, py).
-Whitened FitCovariance(const Data& d, double px, double py, const FieldSettings& s,
-                       bool log_basis = true) {
+Whitened FitCovariance(const Data& d, double px, double py, const FieldSettings& s) {
   const Eigen::Index n = d.pos.rows();
   Eigen::MatrixXd d2(n, n);
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -112,10 +111,7 @@ Whitened FitCovariance(const Data& d, double px, double py, const FieldSettings&
         a << (ot * ot * inv).sum(), (ot * lt * inv).sum(), (ot * lt * inv).sum(),
             (lt * lt * inv).sum();
         const Eigen::Vector2d b((ot * yt * inv).sum(), (lt * yt * inv).sum());
-        const double yy = (yt * yt * inv).sum();
-        const Fit f = log_basis ? SolveGls(yy, a, b, d, s)
-                                : Fit{b(0) / a(0, 0), 0.0,
-                                      -0.5 * (yy - b(0) * b(0) / a(0, 0)) - 0.5 * std::log(a(0, 0))};
+        const Fit f = SolveGls((yt * yt * inv).sum(), a, b, d, s);
         const double ll = f.ll + 0.5 * inv.log().sum();
         if (ll > best) {
           best = ll;
@@ -182,52 +178,48 @@ struct SearchBox {
   double x0, y0, x1, y1;
 };
 
-// Step 3: coarse grid, then the fine grid over the coarse cells near the best.
+// Step 3: a coarse grid, then zoom: the best keep_cells cells are split 4 × 4 and evaluated,
+// level by level, until the cells are no larger than res_m. Returns the leaves (every cell
+// not split, with its own area): they tile the box, so the posterior mass and the 95 % region
+// come from them directly.
 std::vector<Cell> SearchPosition(const Data& d, const Whitened& wh, const SearchBox& box,
                                  const FieldSettings& s, double coarse_m) {
   const int nx = std::max(1, static_cast<int>(std::ceil((box.x1 - box.x0) / coarse_m)));
   const int ny = std::max(1, static_cast<int>(std::ceil((box.y1 - box.y0) / coarse_m)));
-  std::vector<Cell> coarse;
-  coarse.reserve(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
+  std::vector<Cell> level;
+  level.reserve(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
   for (int j = 0; j < ny; ++j) {
     for (int i = 0; i < nx; ++i) {
-      coarse.push_back({box.x0 + (i + 0.5) * coarse_m, box.y0 + (j + 0.5) * coarse_m, 0.0,
-                        coarse_m * coarse_m, {}});
+      level.push_back({box.x0 + (i + 0.5) * coarse_m, box.y0 + (j + 0.5) * coarse_m, 0.0,
+                       coarse_m * coarse_m, {}});
     }
   }
-  Evaluate(d, wh, s, coarse);
-  double best = -std::numeric_limits<double>::infinity();
-  for (const Cell& c : coarse) best = std::max(best, c.ll);
-  const int f = std::max(1, static_cast<int>(std::lround(coarse_m / s.res_m)));
-  const double fine_m = coarse_m / f;
-  std::vector<Cell> cells, fine;
-  for (int j = 0; j < ny; ++j) {
-    for (int i = 0; i < nx; ++i) {
-      // A coarse cell is refined when it or a neighbour is within the window of the best.
-      bool near = false;
-      for (int dj = -1; dj <= 1 && !near; ++dj) {
-        for (int di = -1; di <= 1 && !near; ++di) {
-          const int ii = i + di, jj = j + dj;
-          if (ii < 0 || jj < 0 || ii >= nx || jj >= ny) continue;
-          near = coarse[static_cast<std::size_t>(jj * nx + ii)].ll >= best - s.refine_window;
-        }
-      }
-      const Cell& c = coarse[static_cast<std::size_t>(j * nx + i)];
-      if (!near) {
-        cells.push_back(c);
-        continue;
-      }
-      for (int b = 0; b < f; ++b) {
-        for (int a = 0; a < f; ++a) {
-          fine.push_back({c.x - 0.5 * coarse_m + (a + 0.5) * fine_m,
-                          c.y - 0.5 * coarse_m + (b + 0.5) * fine_m, 0.0, fine_m * fine_m, {}});
+  Evaluate(d, wh, s, level);
+  std::vector<Cell> leaves;
+  double size_m = coarse_m;
+  while (size_m > s.res_m * (1.0 + 1e-9)) {
+    const std::size_t keep = std::min(s.keep_cells, level.size());
+    std::partial_sort(level.begin(), level.begin() + static_cast<std::ptrdiff_t>(keep),
+                      level.end(), [](const Cell& a, const Cell& b) { return a.ll > b.ll; });
+    leaves.insert(leaves.end(), level.begin() + static_cast<std::ptrdiff_t>(keep), level.end());
+    const double child_m = size_m / 4.0;
+    std::vector<Cell> next;
+    next.reserve(keep * 16);
+    for (std::size_t k = 0; k < keep; ++k) {
+      const Cell& c = level[k];
+      for (int b = 0; b < 4; ++b) {
+        for (int a = 0; a < 4; ++a) {
+          next.push_back({c.x - 0.5 * size_m + (a + 0.5) * child_m,
+                          c.y - 0.5 * size_m + (b + 0.5) * child_m, 0.0, child_m * child_m, {}});
         }
       }
     }
+    Evaluate(d, wh, s, next);
+    level = std::move(next);
+    size_m = child_m;
   }
-  Evaluate(d, wh, s, fine);
-  cells.insert(cells.end(), fine.begin(), fine.end());
-  return cells;
+  leaves.insert(leaves.end(), level.begin(), level.end());
+  return leaves;
 }
 
 // Area of the 95 % highest-posterior region of exp(ll) (cells carry their own areas).
@@ -246,72 +238,19 @@ double HighestPosteriorArea(std::vector<Cell> cells, double mass = 0.95) {
   return area;
 }
 
-// Leave-one-out log predictive density of the residuals r under K = (wᵀw)⁻¹
-// (Rasmussen & Williams eq. 5.12, the mean's coefficients held fixed).
-double LooLogDensity(const Whitened& wh, const Eigen::VectorXd& r) {
-  const Eigen::VectorXd kr = wh.w.transpose() * (wh.w * r);
-  const Eigen::VectorXd kdiag = wh.w.colwise().squaredNorm().transpose();
-  double s = 0.0;
-  for (Eigen::Index i = 0; i < r.size(); ++i) {
-    const double var = 1.0 / kdiag(i), e = kr(i) / kdiag(i);
-    s += -0.5 * std::log(2.0 * M_PI * var) - 0.5 * e * e / var;
-  }
-  return s;
-}
-
-struct Peak {
-  double x = 0.0, y = 0.0, value = -std::numeric_limits<double>::infinity();
-};
-
-// The maximum of the constant-mean GP's posterior mean within radius_m of the strongest
-// smoothed bins (the field is known only near the data).
-Peak FieldPeak(const Data& d, const Whitened& wh, double mean, double radius_m, double step_m,
-               std::size_t around) {
-  const Eigen::Index n = d.pos.rows();
-  const Eigen::VectorXd alpha =
-      wh.w.transpose() * (wh.w * (d.y - Eigen::VectorXd::Constant(n, mean)));
-  const double inv_2l2 = 1.0 / (2.0 * wh.length_m * wh.length_m);
-  const double sf2 = wh.signal_db * wh.signal_db;
-  const auto value = [&](double px, double py) {
-    double v = 0.0;
-    for (Eigen::Index j = 0; j < n; ++j) {
-      const double dx = px - d.pos(j, 0), dy = py - d.pos(j, 1);
-      v += std::exp(-(dx * dx + dy * dy) * inv_2l2) * alpha(j);
-    }
-    return mean + sf2 * v;
-  };
-  std::vector<Peak> at_bins;
-  for (Eigen::Index i = 0; i < n; ++i)
-    at_bins.push_back({d.pos(i, 0), d.pos(i, 1), value(d.pos(i, 0), d.pos(i, 1))});
-  std::stable_sort(at_bins.begin(), at_bins.end(),
-                   [](const Peak& a, const Peak& b) { return a.value > b.value; });
-  Peak best;
-  if (!at_bins.empty()) best = at_bins[0];
-  const int steps = static_cast<int>(std::floor(radius_m / step_m));
-  for (std::size_t k = 0; k < std::min(around, at_bins.size()); ++k) {
-    for (int i = -steps; i <= steps; ++i) {
-      for (int j = -steps; j <= steps; ++j) {
-        const double dx = i * step_m, dy = j * step_m;
-        if (dx * dx + dy * dy > radius_m * radius_m + 1e-12) continue;
-        const double v = value(at_bins[k].x + dx, at_bins[k].y + dy);
-        if (v > best.value) best = {at_bins[k].x + dx, at_bins[k].y + dy, v};
-      }
-    }
-  }
-  return best;
-}
-
 }  // namespace
 
 void FieldSettings::Validate() const {
   if (!(bin_m > 0.0) || max_bins < 3 || !(height_offset_m >= 0.0) || !(n_min > 0.0) ||
       !(n_max > n_min) || !(margin_m >= 0.0) || !(coarse_m > 0.0) || !(res_m > 0.0) ||
-      res_m > coarse_m || !(refine_window > 0.0) || max_coarse_cells < 1 || iterations < 1 ||
-      min_points < 3) {
+      res_m > coarse_m || keep_cells < 1 || max_coarse_cells < 1 || iterations < 1 ||
+      min_points < 3 || !(place_prior_m > 0.0) ||
+      !(place_prior_weight >= 0.0 && place_prior_weight < 1.0)) {
     throw std::invalid_argument(
         "field: bin_m > 0, max_bins >= 3, height_offset_m >= 0, 0 < n_min < n_max, "
-        "margin_m >= 0, 0 < res_m <= coarse_m, refine_window > 0, max_coarse_cells >= 1, "
-        "iterations >= 1, min_points >= 3 required");
+        "margin_m >= 0, 0 < res_m <= coarse_m, keep_cells >= 1, max_coarse_cells >= 1, "
+        "iterations >= 1, min_points >= 3, place_prior_m > 0, 0 <= place_prior_weight < 1 "
+        "required");
   }
 }
 
@@ -355,7 +294,7 @@ FieldEstimate EstimateField(std::span<const Measurement> measurements,
   double coarse_m = settings.coarse_m;
   while (((box.x1 - box.x0) / coarse_m + 1.0) * ((box.y1 - box.y0) / coarse_m + 1.0) >
          static_cast<double>(settings.max_coarse_cells)) {
-    coarse_m *= 2.0;
+    coarse_m *= 1.25;
   }
   double px = bins[0].x, py = bins[0].y;
   std::vector<Cell> cells;
@@ -370,18 +309,6 @@ FieldEstimate EstimateField(std::span<const Measurement> measurements,
     est.c_dbm = best.fit.c;
     est.n = best.fit.n;
     est.log_likelihood = best.ll - wh.half_log_det;
-  }
-  {
-    const Eigen::VectorXd ones = Eigen::VectorXd::Ones(n);
-    const Eigen::VectorXd r1 = d.y - est.c_dbm * ones - est.n * LogColumn(d, px, py);
-    est.loo_log = LooLogDensity(wh, r1);
-    const Whitened w0 = FitCovariance(d, bins[0].x, bins[0].y, settings, false);
-    const double mean0 = w0.ow.dot(w0.yw) / w0.ow.squaredNorm();
-    est.loo_const = LooLogDensity(w0, d.y - mean0 * ones);
-    const Peak peak = FieldPeak(d, w0, mean0, 1.0, 0.25, 24);
-    est.peak_x_m = peak.x;
-    est.peak_y_m = peak.y;
-    est.peak_length_m = w0.length_m;
   }
   est.ok = true;
   est.x_m = px;

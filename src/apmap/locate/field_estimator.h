@@ -17,14 +17,23 @@
 //   L(p) = −½ (y − X β̂)ᵀ K⁻¹ (y − X β̂) − ½ log det(Xᵀ K⁻¹ X),   X = [1, −10 log10 r(p)],
 // the restricted (REML) form, which does not reward positions whose basis happens to soak up
 // more variance. n is kept in [n_min, n_max] (clamp, re-solve C: the problem is convex).
-// 1. Bins: the max_bins strongest 0.5 m bins (their neighbourhood carries the position).
+// 1. Bins: bin_m squares (mean position and RSSI), the bin growing by 1.5× until at most
+//    max_bins remain (cost O(N³)); coarser bins rather than the strongest ones, because
+//    choosing bins by their own RSSI biases the slope flat (issue 8).
 // 2. Covariance: (ℓ, σ_f, σ_n) maximise the REML likelihood on a log-spaced grid at the
 //    current position (one eigendecomposition of the correlation matrix per ℓ makes every
 //    (σ_f, σ_n) pair O(N)), starting at the strongest bin.
-// 3. Position: L(p) on a coarse grid (coarse_m over the bins' box + margin_m), then on a fine
-//    grid (res_m) over the coarse cells within refine_window log-units of the best; then step 2
-//    again at the new best and step 3 once more (one fixed-point iteration).
-// 4. Uncertainty: the 95 % highest-posterior region of exp(L) under a flat prior (area95_m2,
+// 2b. Prior on the position: a mixture, weight place_prior_weight, of "near the reading
+//    places" (the bins blurred by a Gaussian of place_prior_m) and uniform over the search box.
+//    Issue 8's diagnosis of 185 real transmitters found about three quarters within 2 m of a
+//    reading place (surveys are walked where the APs are); σ = 1.5 m puts 63 % of that
+//    component within 2 m of its place. The uniform quarter keeps APs outside the walked area
+//    reachable (the thesis office test's AP5/AP6).
+// 3. Position: L(p) + log prior on a coarse grid (coarse_m, at most max_coarse_cells, over the
+//    bins' box + margin_m), then zooming: the keep_cells best cells are split 4 × 4, level by
+//    level, down to res_m; then step 2 again at the new best and step 3 once more (one
+//    fixed-point iteration).
+// 4. Uncertainty: the 95 % highest-posterior region of the posterior (area95_m2,
 //    r95_m = √(area/π)), at least the fine cell. Because the residual correlation is modelled,
 //    this region already carries the model discrepancy; docs/locate.md reports its coverage.
 #pragma once
@@ -38,14 +47,14 @@ namespace apmap::locate {
 
 struct FieldSettings {
   double bin_m = 0.5;             // position bins, m, > 0
-  std::size_t max_bins = 200;     // strongest bins kept, ≥ 3
+  std::size_t max_bins = 200;     // bins at most (bin_m grows beyond), ≥ 3
   double height_offset_m = 1.0;   // h, m, ≥ 0 (as the joint method)
   double n_min = 1.5, n_max = 6.0;
   double margin_m = 30.0;         // search box = bins' box + margin, m, ≥ 0
   double coarse_m = 2.0;          // coarse grid, m, > 0
   double res_m = 0.5;             // fine grid, m, > 0, ≤ coarse_m
-  double refine_window = 12.0;    // log-units below the best coarse cell that are refined
-  std::size_t max_coarse_cells = 40'000;  // coarse_m grows beyond (speed on huge extents)
+  std::size_t keep_cells = 16;    // cells split 4 × 4 per zoom level
+  std::size_t max_coarse_cells = 900;  // coarse_m grows beyond (speed: ~2 000 cells per search)
   int iterations = 2;             // rounds of steps 2–3, ≥ 1
   double place_prior_m = 1.5;       // prior: near the reading places (σ, m) …
   double place_prior_weight = 0.75;  // … with this weight, else uniform over the box
@@ -63,8 +72,6 @@ struct FieldEstimate {
   double area95_m2 = 0.0, r95_m = 0.0;
   double log_likelihood = 0.0;  // L at the estimate
   int bins = 0;
-  double peak_x_m = 0.0, peak_y_m = 0.0, peak_length_m = 0.0;
-  double loo_log = 0.0, loo_const = 0.0;
 };
 
 // c_prior_dbm: an optional prior C ~ N(c_prior_dbm, c_prior_std_db²) (the site prior of

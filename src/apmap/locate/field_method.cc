@@ -46,7 +46,13 @@ FieldMethodResult LocateFieldMethod(std::span<const Measurement> measurements,
   std::vector<Point2> votes{{f.x_m, f.y_m}};
   std::string note = "votes: field";
   const JointGroup group{measurements, misses, joint.c_prior_dbm, joint.c_prior_std_db};
-  const JointEstimate j = EstimateJoint(std::span<const JointGroup>(&group, 1), joint);
+  // Only its position votes: no uncertainty terms, and (as the site prior's first pass) a 4×
+  // coarser profile grid, the Ceres refinement recovering the resolution.
+  JointSettings vote = joint;
+  vote.model_error = false;
+  vote.jackknife_sectors = 0;
+  vote.res_m = 4.0 * joint.res_m;
+  const JointEstimate j = EstimateJoint(std::span<const JointGroup>(&group, 1), vote);
   if (j.ok && !j.ill_conditioned) {
     votes.push_back({j.x_m, j.y_m});
     note += ", joint";

@@ -1,0 +1,247 @@
+// The default method ("field", issue 8): its pieces (geometric median, GP-discrepancy fit),
+// its fallbacks, its calibration on simulated scenes with model discrepancy, and a real excerpt.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "apmap/formats/ap_files.h"
+#include "apmap/formats/measurement_file.h"
+#include "apmap/locate/ap_locator.h"
+#include "apmap/locate/baselines.h"
+#include "apmap/locate/field_method.h"
+#include "apmap/locate/geometric_median.h"
+#include "test_data.h"
+
+namespace apmap::locate {
+namespace {
+
+TEST(GeometricMedian, KnownAnswers) {
+  // Collinear: the middle point.
+  const std::vector<Point2> line{{0, 0}, {1, 0}, {5, 0}};
+  Point2 g = GeometricMedian(line);
+  EXPECT_NEAR(g.x_m, 1.0, 1e-6);
+  EXPECT_NEAR(g.y_m, 0.0, 1e-6);
+  // Equilateral triangle: the centre (all angles < 120°).
+  const double h = std::sqrt(3.0) / 2.0;
+  const std::vector<Point2> tri{{0, 0}, {1, 0}, {0.5, h}};
+  g = GeometricMedian(tri);
+  EXPECT_NEAR(g.x_m, 0.5, 1e-6);
+  EXPECT_NEAR(g.y_m, h / 3.0, 1e-6);
+  // An angle ≥ 120° at a vertex: that vertex (Fermat point).
+  const std::vector<Point2> obtuse{{0, 0}, {10, 0.5}, {-10, 0.5}};
+  g = GeometricMedian(obtuse);
+  EXPECT_NEAR(g.x_m, 0.0, 1e-6);
+  EXPECT_NEAR(g.y_m, 0.5 * 0 + 0.0, 1e-3);
+  // One vote far off does not move the median of the two that agree.
+  const std::vector<Point2> outlier{{2, 2}, {2, 2}, {100, -50}};
+  g = GeometricMedian(outlier);
+  EXPECT_NEAR(g.x_m, 2.0, 1e-9);
+  EXPECT_NEAR(g.y_m, 2.0, 1e-9);
+  EXPECT_NEAR(MaxDistance(outlier, g), std::hypot(98.0, 52.0), 1e-9);
+  EXPECT_EQ(GeometricMedian({}).x_m, 0.0);
+}
+
+// A survey of places on a 1 m lattice of corridors; RSSI from the log-distance law with an AP
+// height h_true (the estimators assume 1 m), a smooth random discrepancy field (sum of bumps:
+// walls, shelves) and white fast fading, quantised to 1 dB.
+struct DiscrepancyScene {
+  double ap_x = 0.0, ap_y = 0.0, c = -40.0, n = 2.5, h_true = 2.0;
+  double bump_db = 4.0, bump_m = 2.0, fading_db = 2.0;
+};
+std::vector<Measurement> Survey(const DiscrepancyScene& s, unsigned seed, double x1 = 30.0,
+                                double y1 = 20.0) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> ux(-5.0, x1 + 5.0), uy(-5.0, y1 + 5.0);
+  struct Bump {
+    double x, y, a;
+  };
+  std::vector<Bump> bumps;
+  for (int k = 0; k < 40; ++k) bumps.push_back({ux(rng), uy(rng), s.bump_db * normal(rng)});
+  std::vector<Measurement> out;
+  for (double x = 0.0; x <= x1; x += 1.0) {
+    for (double y = 0.0; y <= y1; y += 1.0) {
+      const bool corridor = std::fmod(x, 10.0) == 0.0 || std::fmod(y, 10.0) == 0.0;
+      if (!corridor) continue;
+      double field = 0.0;
+      for (const Bump& b : bumps) {
+        field += b.a * std::exp(-((x - b.x) * (x - b.x) + (y - b.y) * (y - b.y)) /
+                                (2.0 * s.bump_m * s.bump_m));
+      }
+      const double r2 = (x - s.ap_x) * (x - s.ap_x) + (y - s.ap_y) * (y - s.ap_y) +
+                        s.h_true * s.h_true;
+      for (int scan = 0; scan < 2; ++scan) {
+        Measurement m;
+        m.bssid = "02:00:00:00:00:01";
+        m.x_m = x;
+        m.y_m = y;
+        m.rssi_dbm =
+            std::round(s.c - 5.0 * s.n * std::log10(r2) + field + s.fading_db * normal(rng));
+        if (m.rssi_dbm > -95.0) out.push_back(m);
+      }
+    }
+  }
+  return out;
+}
+
+TEST(FieldEstimator, FindsAnApOnTheWalkedCorridor) {
+  DiscrepancyScene s;
+  s.ap_x = 13.0;
+  s.ap_y = 10.5;
+  const std::vector<Measurement> m = Survey(s, 7);
+  const FieldEstimate f = EstimateField(m);
+  ASSERT_TRUE(f.ok);
+  EXPECT_LT(std::hypot(f.x_m - s.ap_x, f.y_m - s.ap_y), 2.0);
+  EXPECT_GT(f.n, 1.5);
+  EXPECT_LT(f.n, 4.0);
+}
+
+TEST(FieldMethod, KeepsAnApOutsideTheWalkedArea) {
+  // The far regime: the AP 8 m beyond the survey's east end; the strongest reading is at the
+  // end of the walk, 8 m off. Both model votes must carry the estimate out.
+  DiscrepancyScene s;
+  s.ap_x = 38.0;
+  s.ap_y = 10.0;
+  s.bump_db = 2.0;
+  const std::vector<Measurement> m = Survey(s, 11);
+  const PointEstimate strongest = StrongestSample(m);
+  const double strongest_err = std::hypot(strongest.x_m - s.ap_x, strongest.y_m - s.ap_y);
+  const FieldMethodResult r = LocateFieldMethod(m, FieldSettings{}, JointSettings{});
+  ASSERT_TRUE(r.ok);
+  EXPECT_FALSE(r.fallback);
+  const double err = std::hypot(r.x_m - s.ap_x, r.y_m - s.ap_y);
+  EXPECT_GT(strongest_err, 7.0);
+  EXPECT_LT(err, 0.6 * strongest_err);
+  EXPECT_LE(err, r.r95_m);
+}
+
+TEST(FieldMethod, CalibratedOnScenesWithModelDiscrepancy) {
+  // 30 scenes: APs within 2 m of a corridor (the common real case), the wrong h, correlated
+  // discrepancy and fading. The 95 % radius must hold the truth about 95 % of the time
+  // without being useless.
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<double> along(2.0, 28.0), off(-2.0, 2.0), c(-50.0, -35.0),
+      n(2.0, 3.2);
+  int inside = 0;
+  std::vector<double> errors, radii;
+  constexpr int kScenes = 30;
+  for (int k = 0; k < kScenes; ++k) {
+    DiscrepancyScene s;
+    s.ap_x = along(rng);
+    s.ap_y = 10.0 + off(rng);
+    s.c = c(rng);
+    s.n = n(rng);
+    const FieldMethodResult r = LocateFieldMethod(Survey(s, 100u + static_cast<unsigned>(k)),
+                                                  FieldSettings{}, JointSettings{});
+    ASSERT_TRUE(r.ok);
+    const double err = std::hypot(r.x_m - s.ap_x, r.y_m - s.ap_y);
+    errors.push_back(err);
+    radii.push_back(r.r95_m);
+    inside += err <= r.r95_m ? 1 : 0;
+  }
+  std::sort(errors.begin(), errors.end());
+  std::sort(radii.begin(), radii.end());
+  EXPECT_GE(inside, 27);                              // ≥ 90 %
+  EXPECT_LT(errors[kScenes / 2], 2.0);                // median error
+  EXPECT_LT(radii[kScenes / 2], 4.0 * errors[kScenes / 2] + 1.0);  // not useless
+}
+
+TEST(FieldMethod, TooFewPlacesFallsBackToTheTopTenCentroidAndSaysSo) {
+  std::vector<Measurement> m;
+  for (int k = 0; k < 6; ++k) {
+    Measurement a;
+    a.bssid = "02:00:00:00:00:01";
+    a.x_m = k % 2 == 0 ? 0.0 : 4.0;  // two places only
+    a.y_m = 0.0;
+    a.rssi_dbm = k % 2 == 0 ? -50.0 : -60.0;
+    m.push_back(a);
+  }
+  const FieldMethodResult r = LocateFieldMethod(m, FieldSettings{}, JointSettings{});
+  ASSERT_TRUE(r.ok);
+  EXPECT_TRUE(r.fallback);
+  const PointEstimate c = TopWeightedCentroid(m, 10);
+  EXPECT_DOUBLE_EQ(r.x_m, c.x_m);
+  EXPECT_GE(r.r95_m, kHeightBlur95M);
+  EXPECT_NE(r.note.find("too few distinct positions"), std::string::npos);
+  // Through the locator: the row says centroid10 and carries the fallback flag.
+  LocateSettings s;
+  const LocateSummary sum = LocateAccessPoints(m, s);
+  ASSERT_EQ(sum.aps.size(), 1u);
+  EXPECT_EQ(sum.aps[0].method, "centroid10");
+  EXPECT_NE(sum.aps[0].flags & kFlagFallback, 0u);
+  EXPECT_TRUE(std::isfinite(sum.aps[0].r95_m));
+}
+
+TEST(FieldMethod, RejectedJointFitVotesWithTheCentroidNotItsGridCell) {
+  // A straight walk: the joint fit's position across the line is unresolved (mirror).
+  std::vector<Measurement> m;
+  for (int k = 0; k <= 40; ++k) {
+    Measurement a;
+    a.bssid = "02:00:00:00:00:01";
+    a.x_m = 0.5 * k;
+    a.y_m = 0.0;
+    a.rssi_dbm = std::round(-40.0 - 25.0 * std::log10(std::hypot(a.x_m - 10.0, 6.0)));
+    m.push_back(a);
+  }
+  const FieldMethodResult r = LocateFieldMethod(m, FieldSettings{}, JointSettings{});
+  ASSERT_TRUE(r.ok);
+  EXPECT_FALSE(r.fallback);
+  if (r.note.find("centroid10") != std::string::npos) {
+    EXPECT_NE(r.note.find("joint:"), std::string::npos);  // and says why
+  }
+  // Whatever voted, the estimate stays near the walk's loud part, never a far grid cell.
+  EXPECT_LT(std::abs(r.x_m - 10.0), 3.0);
+  EXPECT_LT(std::abs(r.y_m), 7.0);
+}
+
+TEST(FieldMethod, NeverMergesBssids) {
+  // Two BSSIDs of one aligned block, same SSID, 2.4 and 5 GHz, 30 m apart in truth: joint's
+  // merge rule would consider them; the default locates each alone.
+  std::vector<Measurement> m;
+  for (int k = 0; k <= 60; ++k) {
+    for (int ap = 0; ap < 2; ++ap) {
+      Measurement a;
+      a.bssid = ap == 0 ? "00:11:22:33:44:50" : "00:11:22:33:44:51";
+      a.ssid = "office";
+      a.freq_mhz = ap == 0 ? 5180.0 : 2412.0;
+      a.x_m = 0.5 * k;
+      a.y_m = 0.0;
+      const double apx = ap == 0 ? 5.0 : 25.0;
+      a.rssi_dbm = std::round(-40.0 - 25.0 * std::log10(std::hypot(a.x_m - apx, 1.0)));
+      m.push_back(a);
+    }
+  }
+  const LocateSummary sum = LocateAccessPoints(m, LocateSettings{});
+  ASSERT_EQ(sum.aps.size(), 2u);
+  for (const ApResult& r : sum.aps) EXPECT_EQ(r.flags & kFlagMerged, 0u);
+  EXPECT_NEAR(sum.aps[0].x_m, 5.0, 1.5);
+  EXPECT_NEAR(sum.aps[1].x_m, 25.0, 1.5);
+}
+
+TEST(FieldMethod, RealUjiGeotecExcerpt) {
+  // Three beacons of the UJI BLE Geotec zone (CC BY 4.0, tests/data/locate/uji_geo_excerpt).
+  const auto meas =
+      formats::ReadMeasurements(apmap::testing::FixturePath("locate/uji_geo_excerpt/meas.csv"));
+  const auto truth =
+      formats::ReadApTruth(apmap::testing::FixturePath("locate/uji_geo_excerpt/truth.csv"));
+  ASSERT_EQ(truth.size(), 3u);
+  const LocateSummary sum = LocateAccessPoints(meas, LocateSettings{});
+  ASSERT_EQ(sum.aps.size(), 3u);
+  double worst = 0.0;
+  for (const formats::ApTruth& t : truth) {
+    const auto it = std::find_if(sum.aps.begin(), sum.aps.end(),
+                                 [&](const ApResult& r) { return r.bssid == t.bssid; });
+    ASSERT_NE(it, sum.aps.end());
+    EXPECT_EQ(it->method, "field");
+    const double err = std::hypot(it->x_m - t.x_m, it->y_m - t.y_m);
+    EXPECT_LE(err, it->r95_m) << t.bssid;
+    worst = std::max(worst, err);
+  }
+  EXPECT_LT(worst, WORST_EXCERPT_ERROR_M);
+}
+
+}  // namespace
+}  // namespace apmap::locate
