@@ -121,7 +121,7 @@ function(apmap_locate_cli_chain name)
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
 apmap_add_cli_test(locate_default EXIT 0
-  STDOUT "4 APs located with --method joint.*"
+  STDOUT "4 APs located with --method field.*"
   COMMAND locate ${LOC}/small_meas.csv -o locate_default_aps.csv)
 apmap_locate_cli_chain(locate_csv_header EXIT 0
   STDOUT "^bssid,ssid,floor,x_m,y_m,method,a_m2,area95_m2,r95_m,n_meas,flags$"
@@ -158,7 +158,7 @@ apmap_add_cli_test(fit_pathloss EXIT 0
   STDOUT "pooled +-3[0-9]\\.[0-9] +2\\.[6-9][0-9]|pooled +-3[0-9]\\.[0-9] +3\\.[0-4][0-9]"
   COMMAND fit-pathloss ${LOC}/small_meas.csv --truth ${LOC}/small_truth.csv)
 apmap_add_cli_test(simulate_survey EXIT 0
-  STDOUT "Table 10.1 reproduction, --method joint"
+  STDOUT "Table 10.1 reproduction, --method field"
   COMMAND simulate survey -o survey_meas.csv --truth survey_truth.csv)
 apmap_add_cli_test(simulate_survey_json EXIT 0
   STDOUT "\"walks\": 18"

@@ -16,6 +16,14 @@
 namespace apmap::locate {
 namespace {
 
+// The joint method's own behaviour (merging, negative information, its fallbacks); the
+// default method is tested in field_method_test.cc.
+LocateSettings JointMethod() {
+  LocateSettings s;
+  s.method = Method::kJoint;
+  return s;
+}
+
 using testing::BoxMeasurements;
 using testing::Scene;
 
@@ -244,7 +252,7 @@ TEST(ApLocator, NegativeInformationResolvesTheMirrorImage) {
   double sum_without = 0.0, sum_with = 0.0;
   int right_side = 0;
   for (bool negative : {false, true}) {
-    LocateSettings s;
+    LocateSettings s = JointMethod();
     s.joint.negative_information = negative;
     const LocateSummary sum = LocateAccessPoints(all, s);
     ASSERT_EQ(sum.aps.size(), truths.size() + 3);
@@ -279,7 +287,7 @@ TEST(ApLocator, DualBandMergedNeighboursNot) {
   const auto n1 = ap("00:11:22:33:55:40", 8, 8, {-40.0, 2.5}, 2412.0, 73);
   const auto n2 = ap("00:11:22:33:55:41", 21, 14, {-40.0, 2.5}, 2412.0, 74);
   for (const auto* v : {&five, &n1, &n2}) all.insert(all.end(), v->begin(), v->end());
-  const LocateSummary sum = LocateAccessPoints(all, LocateSettings{});
+  const LocateSummary sum = LocateAccessPoints(all, JointMethod());
   ASSERT_EQ(sum.aps.size(), 4u);
   const ApResult &a = sum.aps[0], &b = sum.aps[1], &c = sum.aps[2], &d = sum.aps[3];
   EXPECT_NE(a.flags & kFlagMerged, 0u);
@@ -293,7 +301,7 @@ TEST(ApLocator, DualBandMergedNeighboursNot) {
   EXPECT_EQ(d.flags & kFlagMerged, 0u);
   EXPECT_LT(std::hypot(c.x_m - 8.0, c.y_m - 8.0), 2.0);
   EXPECT_LT(std::hypot(d.x_m - 21.0, d.y_m - 14.0), 2.0);
-  LocateSettings apart;
+  LocateSettings apart = JointMethod();
   apart.merge_bssids.enabled = false;
   EXPECT_EQ(LocateAccessPoints(all, apart).aps[0].flags & kFlagMerged, 0u);
 }
@@ -309,7 +317,7 @@ TEST(ApLocator, OneSpotFallsBackToTheStrongestSample) {
     m.rssi_dbm = rssi;
     one.push_back(m);
   }
-  const ApResult r = LocateOne(one, LocateSettings{});
+  const ApResult r = LocateOne(one, JointMethod());
   EXPECT_EQ(r.method, "strongest");
   EXPECT_NE(r.flags & kFlagFallback, 0u);
   EXPECT_EQ(r.x_m, 10.0);
@@ -337,7 +345,7 @@ TEST(ApLocator, MemberLeftOutOfTheSharedFitIsNotMerged) {
     m.rssi_dbm = rssi;
     all.push_back(m);
   }
-  const LocateSummary sum = LocateAccessPoints(all, LocateSettings{});
+  const LocateSummary sum = LocateAccessPoints(all, JointMethod());
   ASSERT_EQ(sum.aps.size(), 2u);
   EXPECT_EQ(sum.aps[0].flags & kFlagMerged, 0u);
   EXPECT_EQ(sum.aps[1].flags & kFlagMerged, 0u);

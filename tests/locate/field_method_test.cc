@@ -240,7 +240,7 @@ TEST(FieldMethod, RealUjiGeotecExcerpt) {
     EXPECT_LE(err, it->r95_m) << t.bssid;
     worst = std::max(worst, err);
   }
-  EXPECT_LT(worst, WORST_EXCERPT_ERROR_M);
+  EXPECT_LT(worst, 1.3);  // achieved 1.11 m (strongest reading: 1.44 m)
 }
 
 }  // namespace

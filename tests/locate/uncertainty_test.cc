@@ -139,7 +139,9 @@ TEST(Uncertainty, DefaultJointR95CoversTruthWithoutBeingUseless) {
       m.rssi_dbm = std::round(model.RssiAtDistance(r) + shadow(rng));
       meas.push_back(m);
     }
-    const ApResult est = LocateOne(meas, LocateSettings{});
+    LocateSettings joint;
+    joint.method = Method::kJoint;
+    const ApResult est = LocateOne(meas, joint);
     ASSERT_TRUE(est.has_position);
     if (!std::isfinite(est.r95_m)) continue;  // fell back to the strongest sample
     ++with_region;
