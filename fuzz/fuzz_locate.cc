@@ -47,7 +47,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   settings.grid.max_cells = 200'000;
   settings.joint.max_cells = 2'500;
   settings.max_misses = 20;
-  for (const auto method : {apmap::locate::Method::kJoint, apmap::locate::Method::kThesis}) {
+  settings.field.max_coarse_cells = 400;
+  for (const auto method : {apmap::locate::Method::kField, apmap::locate::Method::kJoint,
+                            apmap::locate::Method::kThesis}) {
     settings.method = method;
     settings.joint.negative_information = method == apmap::locate::Method::kJoint;
     CheckSummary(apmap::locate::LocateAccessPoints(measurements, settings), measurements.size());
