@@ -124,6 +124,7 @@ Whitened FitCovariance(const Data& d, double px, double py, const FieldSettings&
       }
     }
   }
+  if (best_q.rows() != n) return out;  // every eigendecomposition failed: w stays empty
   out.w = best_dk.rsqrt().matrix().asDiagonal() * best_q.transpose();
   out.yw = out.w * d.y;
   out.ow = out.w * ones;
@@ -301,6 +302,7 @@ FieldEstimate EstimateField(std::span<const Measurement> measurements,
   Whitened wh;
   for (int it = 0; it < settings.iterations; ++it) {
     wh = FitCovariance(d, px, py, settings);
+    if (wh.w.rows() != n) return est;  // no eigendecomposition succeeded
     cells = SearchPosition(d, wh, box, settings, coarse_m);
     const Cell& best = *std::max_element(
         cells.begin(), cells.end(), [](const Cell& a, const Cell& b) { return a.ll < b.ll; });
