@@ -1,5 +1,7 @@
 // The default method ("field", issue 8): its pieces (geometric median, GP-discrepancy fit),
 // its fallbacks, its calibration on simulated scenes with model discrepancy, and a real excerpt.
+#include "apmap/locate/field_method.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,7 +13,6 @@
 #include "apmap/formats/measurement_file.h"
 #include "apmap/locate/ap_locator.h"
 #include "apmap/locate/baselines.h"
-#include "apmap/locate/field_method.h"
 #include "apmap/locate/geometric_median.h"
 #include "test_data.h"
 
@@ -34,7 +35,7 @@ TEST(GeometricMedian, KnownAnswers) {
   const std::vector<Point2> obtuse{{0, 0}, {10, 0.5}, {-10, 0.5}};
   g = GeometricMedian(obtuse);
   EXPECT_NEAR(g.x_m, 0.0, 1e-6);
-  EXPECT_NEAR(g.y_m, 0.5 * 0 + 0.0, 1e-3);
+  EXPECT_NEAR(g.y_m, 0.0, 1e-6);
   // One vote far off does not move the median of the two that agree.
   const std::vector<Point2> outlier{{2, 2}, {2, 2}, {100, -50}};
   g = GeometricMedian(outlier);
@@ -71,8 +72,8 @@ std::vector<Measurement> Survey(const DiscrepancyScene& s, unsigned seed, double
         field += b.a * std::exp(-((x - b.x) * (x - b.x) + (y - b.y) * (y - b.y)) /
                                 (2.0 * s.bump_m * s.bump_m));
       }
-      const double r2 = (x - s.ap_x) * (x - s.ap_x) + (y - s.ap_y) * (y - s.ap_y) +
-                        s.h_true * s.h_true;
+      const double r2 =
+          (x - s.ap_x) * (x - s.ap_x) + (y - s.ap_y) * (y - s.ap_y) + s.h_true * s.h_true;
       for (int scan = 0; scan < 2; ++scan) {
         Measurement m;
         m.bssid = "02:00:00:00:00:01";
@@ -144,8 +145,8 @@ TEST(FieldMethod, CalibratedOnScenesWithModelDiscrepancy) {
   }
   std::sort(errors.begin(), errors.end());
   std::sort(radii.begin(), radii.end());
-  EXPECT_GE(inside, 27);                              // ≥ 90 %
-  EXPECT_LT(errors[kScenes / 2], 2.0);                // median error
+  EXPECT_GE(inside, 27);                                           // ≥ 90 %
+  EXPECT_LT(errors[kScenes / 2], 2.0);                             // median error
   EXPECT_LT(radii[kScenes / 2], 4.0 * errors[kScenes / 2] + 1.0);  // not useless
 }
 

@@ -20,12 +20,12 @@ namespace apmap::locate {
 namespace {
 
 constexpr std::pair<Method, std::string_view> kMethodNames[] = {
-    {Method::kField, "field"},         {Method::kThesis, "thesis"},
+    {Method::kField, "field"},          {Method::kThesis, "thesis"},
     {Method::kLogLikelihood, "loglik"}, {Method::kJoint, "joint"},
-    {Method::kCentroid, "centroid"},   {Method::kTopCentroid, "centroid10"},
-    {Method::kStrongest, "strongest"}, {Method::kBbox, "bbox"}};
-constexpr Method kAllMethods[] = {Method::kField,    Method::kThesis,      Method::kLogLikelihood,
-                                  Method::kJoint,    Method::kCentroid,    Method::kTopCentroid,
+    {Method::kCentroid, "centroid"},    {Method::kTopCentroid, "centroid10"},
+    {Method::kStrongest, "strongest"},  {Method::kBbox, "bbox"}};
+constexpr Method kAllMethods[] = {Method::kField,     Method::kThesis,   Method::kLogLikelihood,
+                                  Method::kJoint,     Method::kCentroid, Method::kTopCentroid,
                                   Method::kStrongest, Method::kBbox};
 
 bool UsesJoint(Method m) { return m == Method::kJoint || m == Method::kField; }
@@ -112,8 +112,7 @@ ApResult LocateOne(std::span<const Measurement> measurements, const LocateSettin
   if (settings.keep_grids) r.used.assign(measurements.begin(), measurements.end());
   const bool grid_method = settings.method == Method::kThesis ||
                            settings.method == Method::kLogLikelihood ||
-                           settings.method == Method::kJoint ||
-                           settings.method == Method::kField;
+                           settings.method == Method::kJoint || settings.method == Method::kField;
   if (grid_method && static_cast<int>(measurements.size()) < settings.min_measurements &&
       settings.method != Method::kField) {  // field falls back on its own (field_method.h)
     Fallback(r, measurements, "too few measurements");

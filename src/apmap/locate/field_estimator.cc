@@ -77,9 +77,9 @@ Fit SolveGls(double yy, const Eigen::Matrix2d& a, const Eigen::Vector2d& b, cons
 
 // The chosen covariance, as its whitening matrix.
 struct Whitened {
-  Eigen::MatrixXd w;   // D^{-1/2} Qᵀ, K⁻¹ = wᵀw
-  Eigen::VectorXd yw;  // w·y
-  Eigen::VectorXd ow;  // w·1
+  Eigen::MatrixXd w;          // D^{-1/2} Qᵀ, K⁻¹ = wᵀw
+  Eigen::VectorXd yw;         // w·y
+  Eigen::VectorXd ow;         // w·1
   double half_log_det = 0.0;  // ½ log det K
   double length_m = 0.0, signal_db = 0.0, noise_db = 0.0;
 };
@@ -191,8 +191,11 @@ std::vector<Cell> SearchPosition(const Data& d, const Whitened& wh, const Search
   level.reserve(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
   for (int j = 0; j < ny; ++j) {
     for (int i = 0; i < nx; ++i) {
-      level.push_back({box.x0 + (i + 0.5) * coarse_m, box.y0 + (j + 0.5) * coarse_m, 0.0,
-                       coarse_m * coarse_m, {}});
+      level.push_back({box.x0 + (i + 0.5) * coarse_m,
+                       box.y0 + (j + 0.5) * coarse_m,
+                       0.0,
+                       coarse_m * coarse_m,
+                       {}});
     }
   }
   Evaluate(d, wh, s, level);
@@ -200,8 +203,8 @@ std::vector<Cell> SearchPosition(const Data& d, const Whitened& wh, const Search
   double size_m = coarse_m;
   while (size_m > s.res_m * (1.0 + 1e-9)) {
     const std::size_t keep = std::min(s.keep_cells, level.size());
-    std::partial_sort(level.begin(), level.begin() + static_cast<std::ptrdiff_t>(keep),
-                      level.end(), [](const Cell& a, const Cell& b) { return a.ll > b.ll; });
+    std::partial_sort(level.begin(), level.begin() + static_cast<std::ptrdiff_t>(keep), level.end(),
+                      [](const Cell& a, const Cell& b) { return a.ll > b.ll; });
     leaves.insert(leaves.end(), level.begin() + static_cast<std::ptrdiff_t>(keep), level.end());
     const double child_m = size_m / 4.0;
     std::vector<Cell> next;
@@ -211,7 +214,10 @@ std::vector<Cell> SearchPosition(const Data& d, const Whitened& wh, const Search
       for (int b = 0; b < 4; ++b) {
         for (int a = 0; a < 4; ++a) {
           next.push_back({c.x - 0.5 * size_m + (a + 0.5) * child_m,
-                          c.y - 0.5 * size_m + (b + 0.5) * child_m, 0.0, child_m * child_m, {}});
+                          c.y - 0.5 * size_m + (b + 0.5) * child_m,
+                          0.0,
+                          child_m * child_m,
+                          {}});
         }
       }
     }
@@ -304,8 +310,8 @@ FieldEstimate EstimateField(std::span<const Measurement> measurements,
     wh = FitCovariance(d, px, py, settings);
     if (wh.w.rows() != n) return est;  // no eigendecomposition succeeded
     cells = SearchPosition(d, wh, box, settings, coarse_m);
-    const Cell& best = *std::max_element(
-        cells.begin(), cells.end(), [](const Cell& a, const Cell& b) { return a.ll < b.ll; });
+    const Cell& best = *std::max_element(cells.begin(), cells.end(),
+                                         [](const Cell& a, const Cell& b) { return a.ll < b.ll; });
     px = best.x;
     py = best.y;
     est.c_dbm = best.fit.c;

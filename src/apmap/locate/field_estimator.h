@@ -46,28 +46,28 @@
 namespace apmap::locate {
 
 struct FieldSettings {
-  double bin_m = 0.5;             // position bins, m, > 0
-  std::size_t max_bins = 200;     // bins at most (bin_m grows beyond), ≥ 3
-  double height_offset_m = 1.0;   // h, m, ≥ 0 (as the joint method)
+  double bin_m = 0.5;            // position bins, m, > 0
+  std::size_t max_bins = 200;    // bins at most (bin_m grows beyond), ≥ 3
+  double height_offset_m = 1.0;  // h, m, ≥ 0 (as the joint method)
   double n_min = 1.5, n_max = 6.0;
-  double margin_m = 30.0;         // search box = bins' box + margin, m, ≥ 0
-  double coarse_m = 2.0;          // coarse grid, m, > 0
-  double res_m = 0.5;             // fine grid, m, > 0, ≤ coarse_m
-  std::size_t keep_cells = 16;    // cells split 4 × 4 per zoom level
+  double margin_m = 30.0;              // search box = bins' box + margin, m, ≥ 0
+  double coarse_m = 2.0;               // coarse grid, m, > 0
+  double res_m = 0.5;                  // fine grid, m, > 0, ≤ coarse_m
+  std::size_t keep_cells = 16;         // cells split 4 × 4 per zoom level
   std::size_t max_coarse_cells = 900;  // coarse_m grows beyond (speed: ~2 000 cells per search)
-  int iterations = 2;             // rounds of steps 2–3, ≥ 1
-  double place_prior_m = 1.5;       // prior: near the reading places (σ, m) …
-  double place_prior_weight = 0.75;  // … with this weight, else uniform over the box
-  int min_points = 4;             // bins needed (4 unknowns with C, n profiled: x, y and two)
+  int iterations = 2;                  // rounds of steps 2–3, ≥ 1
+  double place_prior_m = 1.5;          // prior: near the reading places (σ, m) …
+  double place_prior_weight = 0.75;    // … with this weight, else uniform over the box
+  int min_points = 4;                  // bins needed (4 unknowns with C, n profiled: x, y and two)
 
   void Validate() const;  // throws std::invalid_argument
 };
 
 struct FieldEstimate {
-  bool ok = false;  // false with fewer than min_points bins
+  bool ok = false;       // false with fewer than min_points bins
   bool at_edge = false;  // the best cell is on the search box's border
   double x_m = 0.0, y_m = 0.0;
-  double c_dbm = 0.0, n = 0.0;  // GLS (C, n) at the estimate
+  double c_dbm = 0.0, n = 0.0;                             // GLS (C, n) at the estimate
   double length_m = 0.0, signal_db = 0.0, noise_db = 0.0;  // ℓ, σ_f, σ_n
   double area95_m2 = 0.0, r95_m = 0.0;
   double log_likelihood = 0.0;  // L at the estimate

@@ -17,8 +17,9 @@ FieldMethodResult CentroidFallback(std::span<const Measurement> measurements, st
   if (!c.ok) return r;
   std::vector<const Measurement*> top;
   for (const Measurement& m : measurements) top.push_back(&m);
-  std::stable_sort(top.begin(), top.end(),
-                   [](const Measurement* a, const Measurement* b) { return a->rssi_dbm > b->rssi_dbm; });
+  std::stable_sort(top.begin(), top.end(), [](const Measurement* a, const Measurement* b) {
+    return a->rssi_dbm > b->rssi_dbm;
+  });
   if (top.size() > 10) top.resize(10);
   std::vector<Point2> places;
   for (const Measurement* m : top) places.push_back({m->x_m, m->y_m});

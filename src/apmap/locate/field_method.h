@@ -37,8 +37,8 @@
 namespace apmap::locate {
 
 struct FieldMethodResult {
-  bool ok = false;         // false only without measurements
-  bool fallback = false;   // the centroid of the 10 strongest, no fit
+  bool ok = false;        // false only without measurements
+  bool fallback = false;  // the centroid of the 10 strongest, no fit
   double x_m = 0.0, y_m = 0.0;
   double r95_m = 0.0, area95_m2 = 0.0;
   double c_dbm = 0.0, n = 0.0;  // of vote 1 (NaN on fallback)

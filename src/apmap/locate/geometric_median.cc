@@ -46,7 +46,8 @@ Point2 GeometricMedian(std::span<const Point2> points) {
 
 double MaxDistance(std::span<const Point2> points, Point2 centre) {
   double m = 0.0;
-  for (const Point2& p : points) m = std::max(m, std::hypot(p.x_m - centre.x_m, p.y_m - centre.y_m));
+  for (const Point2& p : points)
+    m = std::max(m, std::hypot(p.x_m - centre.x_m, p.y_m - centre.y_m));
   return m;
 }
 
