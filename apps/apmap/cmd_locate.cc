@@ -132,6 +132,12 @@ void RunLocate(const LocateOptions& o) {
   s.grid.margin_m = s.joint.margin_m = o.margin_m;
   s.threads = o.threads;
   s.keep_grids = !o.heatmaps.empty();
+  if (s.keep_grids && s.method != locate::Method::kThesis &&
+      s.method != locate::Method::kLogLikelihood && s.method != locate::Method::kJoint) {
+    throw CommandError("--heatmaps: --method " + o.method +
+                           " has no probability grid; use thesis, loglik or joint",
+                       2);
+  }
   s.joint.negative_information = o.negative_info;
   s.site_prior = !o.no_site_prior;
   try {
@@ -443,7 +449,8 @@ void RegisterLocateCommands(CLI::App& app, CLI::App& simulate) {
         ->check(CLI::PositiveNumber);
     cmd->add_option("--margin", o->margin_m, "grid margin around the measurements, m (default 30)")
         ->check(CLI::NonNegativeNumber);
-    cmd->add_option("--heatmaps", o->heatmaps, "write one PNG heatmap per AP into this folder");
+    cmd->add_option("--heatmaps", o->heatmaps,
+                    "write one PNG heatmap per AP into this folder (thesis, loglik, joint)");
     cmd->add_option("--truth", o->truth, "truth file, drawn on the heatmaps")
         ->check(CLI::ExistingFile);
     cmd->add_option("-o,--output", o->output, "aps.csv to write");

@@ -144,6 +144,9 @@ apmap_add_cli_test(locate_empty_file_is_error EXIT 1
 apmap_add_cli_test(locate_no_rows_is_error EXIT 1
   STDERR "no measurements"
   COMMAND locate ${LOC}/header_only.csv)
+apmap_add_cli_test(locate_heatmaps_need_a_grid EXIT 2
+  STDERR "--heatmaps: --method field has no probability grid"
+  COMMAND locate ${LOC}/small_meas.csv --heatmaps heat_field)
 apmap_add_cli_test(locate_bad_method EXIT 2
   COMMAND locate ${LOC}/small_meas.csv --method magic)
 apmap_locate_cli_chain(locate_heatmaps EXIT 0

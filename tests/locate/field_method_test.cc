@@ -177,25 +177,25 @@ TEST(FieldMethod, TooFewPlacesFallsBackToTheTopTenCentroidAndSaysSo) {
 }
 
 TEST(FieldMethod, RejectedJointFitVotesWithTheCentroidNotItsGridCell) {
-  // A straight walk: the joint fit's position across the line is unresolved (mirror).
+  // Five places: enough for the field fit (4), too few for the joint fit (6), whose vote then
+  // goes to the top-10 centroid, and the note says why.
   std::vector<Measurement> m;
-  for (int k = 0; k <= 40; ++k) {
-    Measurement a;
-    a.bssid = "02:00:00:00:00:01";
-    a.x_m = 0.5 * k;
-    a.y_m = 0.0;
-    a.rssi_dbm = std::round(-40.0 - 25.0 * std::log10(std::hypot(a.x_m - 10.0, 6.0)));
-    m.push_back(a);
+  for (int k = 0; k < 5; ++k) {
+    for (int scan = 0; scan < 3; ++scan) {
+      Measurement a;
+      a.bssid = "02:00:00:00:00:01";
+      a.x_m = 2.0 * k;
+      a.y_m = 0.0;
+      a.rssi_dbm = std::round(-40.0 - 25.0 * std::log10(std::hypot(a.x_m - 4.0, 1.5))) - scan;
+      m.push_back(a);
+    }
   }
   const FieldMethodResult r = LocateFieldMethod(m, FieldSettings{}, JointSettings{});
   ASSERT_TRUE(r.ok);
   EXPECT_FALSE(r.fallback);
-  if (r.note.find("centroid10") != std::string::npos) {
-    EXPECT_NE(r.note.find("joint:"), std::string::npos);  // and says why
-  }
-  // Whatever voted, the estimate stays near the walk's loud part, never a far grid cell.
-  EXPECT_LT(std::abs(r.x_m - 10.0), 3.0);
-  EXPECT_LT(std::abs(r.y_m), 7.0);
+  EXPECT_NE(r.note.find("centroid10 (joint: "), std::string::npos) << r.note;
+  // The median of field, centroid and strongest: at the walk's loud middle, never far off.
+  EXPECT_LT(std::hypot(r.x_m - 4.0, r.y_m), 2.0);
 }
 
 TEST(FieldMethod, NeverMergesBssids) {

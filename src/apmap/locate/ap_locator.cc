@@ -110,11 +110,11 @@ ApResult LocateOne(std::span<const Measurement> measurements, const LocateSettin
     return r;
   }
   if (settings.keep_grids) r.used.assign(measurements.begin(), measurements.end());
+  // (field falls back on its own: field_method.h)
   const bool grid_method = settings.method == Method::kThesis ||
                            settings.method == Method::kLogLikelihood ||
-                           settings.method == Method::kJoint || settings.method == Method::kField;
-  if (grid_method && static_cast<int>(measurements.size()) < settings.min_measurements &&
-      settings.method != Method::kField) {  // field falls back on its own (field_method.h)
+                           settings.method == Method::kJoint;
+  if (grid_method && static_cast<int>(measurements.size()) < settings.min_measurements) {
     Fallback(r, measurements, "too few measurements");
     return r;
   }

@@ -50,7 +50,8 @@ PointEstimate WeightedCentroid(std::span<const Measurement> measurements) {
   return est;
 }
 
-PointEstimate TopWeightedCentroid(std::span<const Measurement> measurements, std::size_t count) {
+std::vector<Measurement> StrongestReadings(std::span<const Measurement> measurements,
+                                           std::size_t count) {
   std::vector<Measurement> top(measurements.begin(), measurements.end());
   if (top.size() > count) {
     std::stable_sort(top.begin(), top.end(), [](const Measurement& a, const Measurement& b) {
@@ -58,7 +59,11 @@ PointEstimate TopWeightedCentroid(std::span<const Measurement> measurements, std
     });
     top.resize(count);
   }
-  return WeightedCentroid(top);
+  return top;
+}
+
+PointEstimate TopWeightedCentroid(std::span<const Measurement> measurements, std::size_t count) {
+  return WeightedCentroid(StrongestReadings(measurements, count));
 }
 
 PointEstimate BoundingBoxCentre(std::span<const Measurement> measurements) {

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <span>
+#include <vector>
 
 #include "apmap/core/measurement.h"
 
@@ -23,6 +24,9 @@ PointEstimate StrongestSample(std::span<const Measurement> measurements);
 double IchnaeaSignalWeight(double rssi_dbm);
 PointEstimate WeightedCentroid(std::span<const Measurement> measurements);
 PointEstimate TopWeightedCentroid(std::span<const Measurement> measurements, std::size_t count);
+// The count strongest readings (ties by input order), the input of TopWeightedCentroid.
+std::vector<Measurement> StrongestReadings(std::span<const Measurement> measurements,
+                                           std::size_t count);
 PointEstimate BoundingBoxCentre(std::span<const Measurement> measurements);
 
 }  // namespace apmap::locate

@@ -321,8 +321,6 @@ FieldEstimate EstimateField(std::span<const Measurement> measurements,
   est.ok = true;
   est.x_m = px;
   est.y_m = py;
-  est.at_edge = px - box.x0 < coarse_m || box.x1 - px < coarse_m || py - box.y0 < coarse_m ||
-                box.y1 - py < coarse_m;
   est.length_m = wh.length_m;
   est.signal_db = wh.signal_db;
   est.noise_db = wh.noise_db;

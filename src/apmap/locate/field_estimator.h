@@ -64,8 +64,7 @@ struct FieldSettings {
 };
 
 struct FieldEstimate {
-  bool ok = false;       // false with fewer than min_points bins
-  bool at_edge = false;  // the best cell is on the search box's border
+  bool ok = false;  // false with fewer than min_points bins
   double x_m = 0.0, y_m = 0.0;
   double c_dbm = 0.0, n = 0.0;                             // GLS (C, n) at the estimate
   double length_m = 0.0, signal_db = 0.0, noise_db = 0.0;  // ℓ, σ_f, σ_n

@@ -1,6 +1,5 @@
 #include "apmap/locate/field_method.h"
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -15,14 +14,8 @@ FieldMethodResult CentroidFallback(std::span<const Measurement> measurements, st
   FieldMethodResult r;
   const PointEstimate c = TopWeightedCentroid(measurements, 10);
   if (!c.ok) return r;
-  std::vector<const Measurement*> top;
-  for (const Measurement& m : measurements) top.push_back(&m);
-  std::stable_sort(top.begin(), top.end(), [](const Measurement* a, const Measurement* b) {
-    return a->rssi_dbm > b->rssi_dbm;
-  });
-  if (top.size() > 10) top.resize(10);
   std::vector<Point2> places;
-  for (const Measurement* m : top) places.push_back({m->x_m, m->y_m});
+  for (const Measurement& m : StrongestReadings(measurements, 10)) places.push_back({m.x_m, m.y_m});
   const double spread = MaxDistance(places, {c.x_m, c.y_m});
   r.ok = true;
   r.fallback = true;
