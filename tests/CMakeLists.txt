@@ -32,6 +32,6 @@ function(apmap_add_cli_test name)
 endfunction()
 
 # Test folders mirror src/apmap/<layer>, plus the CLI tests.
-foreach(dir IN ITEMS core nav imu radio locate formats capi cli)
+foreach(dir IN ITEMS core nav imu radio locate position formats capi cli)
   add_subdirectory(${dir})
 endforeach()

@@ -124,7 +124,7 @@ apmap_add_cli_test(locate_default EXIT 0
   STDOUT "4 APs located with --method field.*"
   COMMAND locate ${LOC}/small_meas.csv -o locate_default_aps.csv)
 apmap_locate_cli_chain(locate_csv_header EXIT 0
-  STDOUT "^bssid,ssid,floor,x_m,y_m,method,a_m2,area95_m2,r95_m,n_meas,flags$"
+  STDOUT "^bssid,ssid,floor,x_m,y_m,method,a_m2,area95_m2,r95_m,n_meas,flags,c_dbm,n$"
   SCRIPT "$APMAP locate ${LOC}/small_meas.csv --method thesis -o locate_hdr.csv >/dev/null && head -1 locate_hdr.csv")
 apmap_add_cli_test(locate_flags_bad_rssi_single_nomap EXIT 0
   STDOUT "1 unusable.*1 _nomap AP\\(s\\) skipped"

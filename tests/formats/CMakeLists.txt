@@ -24,6 +24,7 @@ apmap_add_test(apmap_formats_log_tests
 apmap_add_test(apmap_formats_ap_tests
   SOURCES
     ap_files_test.cc
+    ap_map_file_test.cc
     ble_datasets_test.cc
   DEPS apmap::formats)
 

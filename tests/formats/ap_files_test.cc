@@ -66,6 +66,8 @@ TEST(ApEstimateFile, ExactHeaderAndRoundTrip) {
   a.area95_m2 = 30.5;
   a.r95_m = 3.116;
   a.n_meas = 812;
+  a.c_dbm = -38.5;
+  a.n = 2.9;
   ApRecord b;
   b.bssid = "02:00:00:00:00:09";
   b.has_floor = true;
@@ -74,14 +76,17 @@ TEST(ApEstimateFile, ExactHeaderAndRoundTrip) {
   std::ostringstream out;
   WriteApEstimates(out, {a, b});
   EXPECT_EQ(out.str(),
-            "bssid,ssid,floor,x_m,y_m,method,a_m2,area95_m2,r95_m,n_meas,flags\n"
-            "00:1a:1e:00:10:01,\"office, 2nd\",,103.5,72,joint,12.25,30.5,3.116,812,\n"
-            "02:00:00:00:00:09,,-1,,,,,,,0,no_estimate|local_mac\n");
+            "bssid,ssid,floor,x_m,y_m,method,a_m2,area95_m2,r95_m,n_meas,flags,c_dbm,n\n"
+            "00:1a:1e:00:10:01,\"office, 2nd\",,103.5,72,joint,12.25,30.5,3.116,812,,-38.5,2.9\n"
+            "02:00:00:00:00:09,,-1,,,,,,,0,no_estimate|local_mac,,\n");
   std::istringstream in(out.str());
   const auto back = ReadApEstimates(in, "aps.csv");
   ASSERT_EQ(back.size(), 2u);
   EXPECT_EQ(back[0].ssid, "office, 2nd");
   EXPECT_DOUBLE_EQ(back[0].r95_m, 3.116);
+  EXPECT_DOUBLE_EQ(back[0].c_dbm, -38.5);
+  EXPECT_DOUBLE_EQ(back[0].n, 2.9);
+  EXPECT_TRUE(std::isnan(back[1].n));
   EXPECT_TRUE(back[0].has_position());
   EXPECT_FALSE(back[1].has_position());
   EXPECT_EQ(back[1].floor, -1);

@@ -33,6 +33,10 @@ apmap_add_library(formats
     # --- method comparison report of `apmap eval` (issue 8) --------------------------------
     eval_report.cc
 
+    # --- AP map and scans for positioning (issue 10) ----------------------------------------
+    ap_map_file.cc
+    scan_file.cc
+
   DEPS apmap::core nlohmann_json::nlohmann_json fmt::fmt GeographicLib::GeographicLib)
 
 # --- IMU characterisation outputs (issue 3): Allan/drift writers use apmap::imu types --------
@@ -40,3 +44,6 @@ target_link_libraries(apmap_formats PUBLIC apmap::imu)
 
 # --- `apmap eval` report (issue 8): eval_report.h writes apmap::locate comparison results ----
 target_link_libraries(apmap_formats PUBLIC apmap::locate)
+
+# --- positioning inputs (issue 10): the AP map and scans are apmap::position types -----------
+target_link_libraries(apmap_formats PUBLIC apmap::position)

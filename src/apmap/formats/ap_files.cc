@@ -139,7 +139,8 @@ std::vector<ApRecord> ReadApEstimates(std::istream& in, const std::string& name)
   const auto opt = [&](std::string_view n) { return header.Find(n).value_or(kAbsent); };
   const std::size_t c_ssid = opt("ssid"), c_floor = opt("floor"), c_method = opt("method"),
                     c_a = opt("a_m2"), c_a95 = opt("area95_m2"), c_r95 = opt("r95_m"),
-                    c_n = opt("n_meas"), c_flags = opt("flags");
+                    c_n = opt("n_meas"), c_flags = opt("flags"), c_c = opt("c_dbm"),
+                    c_pl_n = opt("n");
   std::vector<ApRecord> out;
   std::set<std::string> seen;
   while (NextRow(reader, fields, scratch, header.size())) {
@@ -161,6 +162,8 @@ std::vector<ApRecord> ReadApEstimates(std::istream& in, const std::string& name)
       r.n_meas = static_cast<std::size_t>(n);
     }
     if (c_flags != kAbsent) r.flags = Trim(fields[c_flags]);
+    if (c_c != kAbsent) r.c_dbm = OptionalNumber(reader, fields[c_c], "c_dbm");
+    if (c_pl_n != kAbsent) r.n = OptionalNumber(reader, fields[c_pl_n], "n");
     out.push_back(std::move(r));
   }
   return out;
@@ -194,6 +197,10 @@ void WriteApEstimates(std::ostream& out, const std::vector<ApRecord>& records) {
     AppendNumber(buffer, r.r95_m);
     fmt::format_to(std::back_inserter(buffer), ",{},", r.n_meas);
     AppendCsvField(r.flags, buffer);
+    buffer += ',';
+    AppendNumber(buffer, r.c_dbm);
+    buffer += ',';
+    AppendNumber(buffer, r.n);
     buffer += '\n';
   }
   out << buffer;

@@ -5,10 +5,13 @@
 //   bssid,x_m,y_m,floor
 //   00:1a:1e:00:10:01,104,72.5,
 // Estimates (aps.csv), exactly this header; empty fields for unknown values (no position,
-// no A for a baseline):
-//   bssid,ssid,floor,x_m,y_m,method,a_m2,area95_m2,r95_m,n_meas,flags
-//   00:1a:1e:00:10:01,office,,103.5,72,joint,12.25,30.5,3.116,812,
-// flags: '|'-separated names from apmap/locate/hygiene.h ("few_scans|local_mac").
+// no A for a baseline, no fitted path loss):
+//   bssid,ssid,floor,x_m,y_m,method,a_m2,area95_m2,r95_m,n_meas,flags,c_dbm,n
+//   00:1a:1e:00:10:01,office,,103.5,72,joint,12.25,30.5,3.116,812,,-38.5,2.9
+// flags: '|'-separated names from apmap/locate/hygiene.h ("few_scans|local_mac"); c_dbm, n:
+// the fitted log-distance parameters (dBm, exponent) the AP map of `apmap position` uses.
+// Reading matches columns by name and needs only bssid, x_m, y_m (files written before
+// c_dbm and n existed read with them unknown).
 // Errors: ParseError "file:line: column: reason" for a missing column, a malformed BSSID or
 // number (NaN and infinity included), a duplicate BSSID, or an empty file.
 #pragma once
@@ -26,7 +29,7 @@ namespace apmap::formats {
 
 inline constexpr std::string_view kApTruthHeader = "bssid,x_m,y_m,floor";
 inline constexpr std::string_view kApEstimateHeader =
-    "bssid,ssid,floor,x_m,y_m,method,a_m2,area95_m2,r95_m,n_meas,flags";
+    "bssid,ssid,floor,x_m,y_m,method,a_m2,area95_m2,r95_m,n_meas,flags,c_dbm,n";
 
 struct ApTruth {
   std::string bssid;  // normalised lower-case ':' form
@@ -46,9 +49,9 @@ struct ApRecord {
   double a_m2 = kNone, area95_m2 = kNone, r95_m = kNone;
   std::size_t n_meas = 0;
   std::string flags;
-  // Not in the CSV (its header is fixed); in --json and GeoJSON properties.
-  double c_dbm = kNone, n = kNone;  // fitted path loss (joint)
-  std::string note;                 // why a fallback, which BSSIDs were merged
+  double c_dbm = kNone, n = kNone;  // fitted path loss (joint, field)
+  // Not in the CSV; in --json and GeoJSON properties.
+  std::string note;  // why a fallback, which BSSIDs were merged
 
   bool has_position() const { return std::isfinite(x_m) && std::isfinite(y_m); }
 };

@@ -1,0 +1,88 @@
+// Single-scan WiFi position fix against the AP map (issue 10, part 1; the use of the map the
+// thesis motivates in §1 and §11.2).
+//
+// For every candidate floor (the floors of the heard map APs; one "unknown" floor when the map
+// has none) the posterior of the phone position p is
+//   π(p | scan, f) ∝ Π_sites L_site(p) · Π_unheard sites P(miss | p)       (scan_likelihood.h)
+// with a uniform prior over the floor. It is searched like the AP fitter's field search
+// (locate/field_estimator.cc): a coarse grid over the heard APs' box plus a margin (at most
+// max_coarse_cells cells), then the keep_cells best cells are split 4 × 4, level by level,
+// until cells are ≤ res_m. The leaves tile the box, so with their areas they carry the
+// posterior mass. The floor is the one with the largest evidence
+//   Z_f = ∫ L(p) dp / A_f     (A_f: area of floor f's AP extent plus the margin: the prior),
+// and the fix is the posterior mean on that floor (the minimum-mean-square-error estimate).
+//
+// The 95 % radius: r_post is the 95 % quantile of the posterior distance from the fix (what a
+// coverage check "truth within r95 of the fix" asks; never smaller than √(HPD area / π), the
+// radius of the 95 % highest-posterior region); then a model-discrepancy term is added in
+// quadrature, r95² = r_post² + (2.448 σ_d)². The likelihood treats sites as independent, but a
+// scan's residuals are not (the body blocks a whole sector, the map's APs share their
+// estimation errors), so the posterior is too narrow by an amount the data cannot show;
+// σ_d = 3 m is the size of that structure: about the correlation length of indoor shadowing
+// (Gudmundson 1991: 1–5 m indoors) and the typical r95 of the map's well-sampled APs.
+//
+// Cost: (heard + unheard sites) × cells log/erfc evaluations; ~1 ms per scan on the MS ILC
+// walks (bench/position_benchmark.cc, docs/performance.md).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "apmap/core/samples.h"
+#include "apmap/position/ap_map.h"
+#include "apmap/position/scan_likelihood.h"
+
+namespace apmap::position {
+
+// A scan: the readings of one completed WiFi scan (core/samples.h). age_s of a reading widens
+// its ring by the distance walked since (LikelihoodSettings::walker_speed_mps).
+using Scan = WifiScan;
+
+struct ScanSettings {
+  LikelihoodSettings likelihood;
+  bool negative_information = true;
+  std::size_t max_unheard_sites = 64;  // the loudest unheard sites used, ≥ 0 (cost bound)
+  double margin_m = 25.0;       // search box = heard APs' box + margin, m, > 0 (a reading at
+                                // −90 dBm from a C = −40, n = 3.5 AP is ~27 m away)
+  double coarse_m = 2.0;        // coarse cells, m, > 0 (grown until ≤ max_coarse_cells)
+  double res_m = 0.5;           // finest cells, m, in (0, coarse_m]
+  std::size_t max_coarse_cells = 900;  // ≥ 1
+  std::size_t keep_cells = 16;         // cells split per level, ≥ 1
+  double discrepancy_sigma_m = 3.0;    // σ_d, m, ≥ 0 (see above)
+  double ambiguous_floor_probability = 0.9;  // below: flag kFloorAmbiguous
+};
+
+enum FixFlags : std::uint32_t {
+  kFixNoMapAps = 1u << 0,        // no reading's BSSID is in the map: no fix (ok = false)
+  kFixSingleAp = 1u << 1,        // one site heard: the posterior is a ring, the fix its mean
+  kFixFloorAmbiguous = 1u << 2,  // the chosen floor's probability < ambiguous_floor_probability
+  kFixUnknownFloor = 1u << 3,    // the map has no floor numbers
+};
+
+struct Fix {
+  bool ok = false;
+  double x_m = 0.0, y_m = 0.0;  // local frame, m (posterior mean)
+  int floor = 0;
+  bool has_floor = false;
+  double r95_m = 0.0;           // calibrated 95 % radius about (x, y), m
+  double area95_m2 = 0.0;       // area of the 95 % highest-posterior region, m²
+  double floor_probability = 0.0;  // posterior probability of the chosen floor
+  std::size_t used = 0;         // readings matched to map APs (on any floor)
+  std::size_t sites = 0;        // distinct map sites among them
+  std::size_t unheard = 0;      // unheard sites used as negative information
+  std::uint32_t flags = 0;      // FixFlags
+};
+
+// Throws std::invalid_argument naming the rule when a setting is outside its range.
+void Validate(const ScanSettings& settings);
+
+// Never fails for valid settings: a scan without map APs gives ok = false and kFixNoMapAps.
+// Throws std::invalid_argument only for invalid settings (checked on every call: cheap).
+Fix LocateScan(const ApMap& map, const Scan& scan, const ScanSettings& settings = {});
+
+// The flag names ("single_ap|floor_ambiguous"), '|'-separated, for files and --json.
+std::string FixFlagNames(std::uint32_t flags);
+
+}  // namespace apmap::position

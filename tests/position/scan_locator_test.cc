@@ -1,0 +1,212 @@
+// LocateScan on simulated scenes with known answers (seeded): accuracy and calibrated radius,
+// an AP that moved, an AP that was removed, negative information, two floors, invariance.
+#include "apmap/position/scan_locator.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "position/scene.h"
+
+namespace apmap::position {
+namespace {
+
+using testing::GridAps;
+using testing::MapOf;
+using testing::Simulate;
+using testing::TrueAp;
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? std::nan("") : v[v.size() / 2];
+}
+
+struct Score {
+  double median_m = 0.0, p90_m = 0.0, coverage = 0.0;
+};
+
+// Phones uniform in [x0, x1] × [y0, y1]; errors of LocateScan against the truth.
+Score Simulated(const ApMap& map, const std::vector<TrueAp>& world, double x0, double x1, double y0,
+          double y1, int count, unsigned seed, const ScanSettings& settings = {}) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> ux(x0, x1), uy(y0, y1);
+  std::vector<double> errors;
+  int inside = 0;
+  for (int k = 0; k < count; ++k) {
+    const double x = ux(rng), y = uy(rng);
+    const Fix fix = LocateScan(map, Simulate(world, x, y, 0, 6.0, rng), settings);
+    EXPECT_TRUE(fix.ok);
+    const double e = std::hypot(fix.x_m - x, fix.y_m - y);
+    errors.push_back(e);
+    inside += e <= fix.r95_m ? 1 : 0;
+  }
+  std::sort(errors.begin(), errors.end());
+  const double p90 = errors[static_cast<std::size_t>(0.9 * (count - 1))];
+  return {Median(errors), p90, static_cast<double>(inside) / count};
+}
+
+// A 120 × 75 m floor with an AP every 15 m, map positions off by σ = 1 m per axis (r95 2.45 m),
+// 6 dB shadowing as the likelihood assumes: metre-level fixes and an honest radius.
+TEST(LocateScan, AccurateAndCalibratedOnAGridOfAps) {
+  const std::vector<TrueAp> world = GridAps(8, 5, 15.0);
+  std::vector<MapAp> rows = MapOf(world, 2.448, false);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> off(0.0, 1.0);
+  for (MapAp& a : rows) a.x_m += off(rng), a.y_m += off(rng);
+  const ApMap map(rows);
+  const Score s = Simulated(map, world, 5.0, 115.0, 5.0, 70.0, 300, 11);
+  EXPECT_LT(s.median_m, 4.0);
+  EXPECT_GT(s.coverage, 0.90);
+  EXPECT_LE(s.coverage, 1.0);
+}
+
+// One AP's map position is 40 m from where it is (replaced, moved to another room), APs every
+// 25 m (a phone hears ~6). Phones within 10 m of its true place: the mixture keeps the fix
+// (median 6.9 m, p90 15 m against 5.6 / 11 m with a correct map); a pure Gaussian likelihood is
+// dragged towards the map's place (8.5 / 19 m).
+TEST(LocateScan, AnApThatMovedIsOutvoted) {
+  const std::vector<TrueAp> world = GridAps(8, 5, 25.0);
+  std::vector<MapAp> rows = MapOf(world, 2.448, false);
+  rows[19].x_m += 40.0;  // the AP at (87.5, 62.5) is in the map at (127.5, 62.5)
+  const ApMap map(rows);
+  ScanSettings gaussian;
+  gaussian.likelihood.outlier_fraction = 1e-12;
+  const Score robust = Simulated(map, world, 77.5, 97.5, 52.5, 72.5, 200, 3);
+  const Score plain = Simulated(map, world, 77.5, 97.5, 52.5, 72.5, 200, 3, gaussian);
+  EXPECT_LT(robust.median_m, 0.9 * plain.median_m);
+  EXPECT_LT(robust.p90_m, 0.85 * plain.p90_m);
+  EXPECT_GT(robust.coverage, 0.9);
+}
+
+// An AP of the map was switched off: never heard. Its silence is negative information that
+// pushes fixes away from it; the miss probability q bounds that push (phones within 7.5 m of
+// it: median 3.7 m; 8.9 m with q → 0).
+TEST(LocateScan, AMissingApCostsLittle) {
+  std::vector<TrueAp> world = GridAps(8, 5, 15.0);
+  const ApMap map(MapOf(world, 2.448, false));
+  world[19].c_dbm = -300.0;  // off: never above the threshold
+  ScanSettings strict;
+  strict.likelihood.miss_probability = 1e-9;
+  const Score robust = Simulated(map, world, 45.0, 60.0, 30.0, 45.0, 100, 5);
+  const Score certain = Simulated(map, world, 45.0, 60.0, 30.0, 45.0, 100, 5, strict);
+  EXPECT_LT(robust.median_m, 4.5);
+  EXPECT_LT(robust.median_m, 0.8 * certain.median_m);
+}
+
+// Two APs on a line hear the phone at (10, 10) exactly as its mirror image (10, −10). Three weak
+// APs (C = −55 dBm: audible to ~15 m) at y = −15 m are not heard: they would be at the mirror
+// image (≈ 5 m away, −76 dBm), not at (10, 10) (≈ 25 m, −97 dBm). Each silence is worth a
+// factor ≈ 0.9 / q = 4.5 (q = 0.2 bounds it), three of them ≈ 90.
+TEST(LocateScan, NegativeInformationResolvesTheMirrorImage) {
+  std::vector<TrueAp> world = {{0.0, 0.0}, {20.0, 0.0}, {0.0, -15.0}, {10.0, -15.0},
+                               {20.0, -15.0}};
+  world[2].c_dbm = world[3].c_dbm = world[4].c_dbm = -55.0;
+  const ApMap map(MapOf(world, 1.0, false));
+  Scan scan;
+  for (int k = 0; k < 2; ++k) {
+    const double d = std::sqrt(10.0 * 10.0 + 10.0 * 10.0 + 1.0);
+    scan.observations.push_back({testing::Bssid(k), "", -35.0 - 30.0 * std::log10(d), 0.0, 0.0});
+  }
+  ScanSettings without;
+  without.negative_information = false;
+  const Fix blind = LocateScan(map, scan, without);
+  const Fix fix = LocateScan(map, scan);
+  ASSERT_TRUE(fix.ok);
+  EXPECT_LT(std::abs(blind.y_m), 3.0);  // the mean of two equal modes
+  EXPECT_NEAR(fix.x_m, 10.0, 2.0);
+  EXPECT_NEAR(fix.y_m, 10.0, 3.0);
+  EXPECT_EQ(fix.unheard, 3u);
+  EXPECT_LT(fix.r95_m, blind.r95_m);
+}
+
+// The same AP layout on floors 1 and 2 (shifted by 7 m); a phone on either floor hears both,
+// the other floor 15 dB weaker: the floor is chosen right and confidently.
+TEST(LocateScan, ChoosesTheFloorWithTheMostEvidence) {
+  std::vector<TrueAp> world = GridAps(6, 4, 15.0, 1);
+  for (TrueAp a : GridAps(6, 4, 15.0, 2)) {
+    a.x_m += 7.0;
+    world.push_back(a);
+  }
+  const ApMap map(MapOf(world, 2.448, true));
+  ASSERT_EQ(map.floors(), (std::vector<int>{1, 2}));
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> ux(5.0, 85.0), uy(5.0, 55.0);
+  int right = 0;
+  std::vector<double> errors;
+  for (int k = 0; k < 100; ++k) {
+    const int floor = 1 + k % 2;
+    const double x = ux(rng), y = uy(rng);
+    const Fix fix = LocateScan(map, Simulate(world, x, y, floor, 6.0, rng));
+    ASSERT_TRUE(fix.ok);
+    EXPECT_TRUE(fix.has_floor);
+    right += fix.floor == floor ? 1 : 0;
+    if (fix.floor == floor) errors.push_back(std::hypot(fix.x_m - x, fix.y_m - y));
+  }
+  EXPECT_GE(right, 98);
+  EXPECT_LT(Median(errors), 4.0);
+}
+
+// Moving the whole scene moves the fix by the same amount (the search grid is anchored to the
+// heard APs' box, so the cells move with it).
+TEST(LocateScan, InvariantToTranslatingTheScene) {
+  std::vector<TrueAp> world = GridAps(4, 3, 15.0);
+  std::mt19937 rng(23);
+  const Scan scan = Simulate(world, 21.0, 17.0, 0, 6.0, rng);
+  const Fix a = LocateScan(ApMap(MapOf(world, 3.0, false)), scan);
+  for (TrueAp& ap : world) ap.x_m += 1024.0, ap.y_m -= 512.0;
+  const Fix b = LocateScan(ApMap(MapOf(world, 3.0, false)), scan);
+  ASSERT_TRUE(a.ok && b.ok);
+  EXPECT_NEAR(b.x_m - a.x_m, 1024.0, 1e-6);
+  EXPECT_NEAR(b.y_m - a.y_m, -512.0, 1e-6);
+  EXPECT_NEAR(b.r95_m, a.r95_m, 1e-6);
+}
+
+TEST(LocateScan, NoMapApsGivesNoFix) {
+  const ApMap map(MapOf(GridAps(2, 2, 10.0), 3.0, false));
+  Scan scan;
+  scan.observations.push_back({"0a:00:00:00:00:01", "", -50.0, 0.0, 0.0});
+  const Fix fix = LocateScan(map, scan);
+  EXPECT_FALSE(fix.ok);
+  EXPECT_EQ(fix.flags, kFixNoMapAps);
+  EXPECT_EQ(FixFlagNames(fix.flags), "no_map_aps");
+  EXPECT_EQ(FixFlagNames(kFixSingleAp | kFixUnknownFloor), "single_ap|unknown_floor");
+}
+
+// Readings of several BSSIDs of one physical AP count once: three radios at one place give the
+// same fix as one of them.
+TEST(LocateScan, BssidsOfOneSiteCountOnce) {
+  std::vector<TrueAp> world = GridAps(3, 3, 15.0);
+  std::vector<MapAp> rows = MapOf(world, 2.0, false);
+  std::mt19937 rng(29);
+  Scan scan = Simulate(world, 12.0, 20.0, 0, 6.0, rng);
+  const Fix one = LocateScan(ApMap(rows), scan);
+  for (int copy = 0; copy < 2; ++copy) {
+    MapAp twin = rows[0];
+    twin.bssid = testing::Bssid(100 + copy);
+    rows.push_back(twin);
+    for (const WifiObservation& o : std::vector<WifiObservation>(scan.observations)) {
+      if (o.bssid == testing::Bssid(0)) scan.observations.push_back({twin.bssid, "", o.rssi_dbm});
+    }
+  }
+  const Fix three = LocateScan(ApMap(rows), scan);
+  EXPECT_NEAR(three.x_m, one.x_m, 1e-9);
+  EXPECT_NEAR(three.y_m, one.y_m, 1e-9);
+  EXPECT_EQ(three.sites, one.sites);
+  EXPECT_EQ(three.used, one.used + 2);
+}
+
+TEST(LocateScan, RejectsInvalidSettings) {
+  const ApMap map(MapOf(GridAps(2, 2, 10.0), 3.0, false));
+  ScanSettings s;
+  s.res_m = 5.0;  // coarser than coarse_m
+  EXPECT_THROW(LocateScan(map, Scan{}, s), std::invalid_argument);
+  s = {};
+  s.likelihood.outlier_fraction = 1.0;
+  EXPECT_THROW(LocateScan(map, Scan{}, s), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace apmap::position
