@@ -28,3 +28,6 @@ apmap_add_benchmark(locate_benchmark SOURCES locate_benchmark.cc DEPS apmap::loc
 
 # The default joint method on many small APs ("mall").
 apmap_add_benchmark(joint_benchmark SOURCES joint_benchmark.cc DEPS apmap::locate fmt::fmt)
+
+# --- positioning with the AP map (issue 10) ---------------------------------------------------
+apmap_add_benchmark(position_benchmark SOURCES position_benchmark.cc DEPS apmap::position fmt::fmt)

@@ -4,8 +4,9 @@ add_executable(apmap
   cmd_track.cc
   cmd_imu.cc
   cmd_locate.cc
-  cmd_eval.cc)
+  cmd_eval.cc
+  cmd_position.cc)
 target_include_directories(apmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(apmap PRIVATE apmap::formats apmap::nav apmap::imu apmap::locate
+target_link_libraries(apmap PRIVATE apmap::formats apmap::nav apmap::imu apmap::locate apmap::position
   CLI11::CLI11 nlohmann_json::nlohmann_json
   fmt::fmt apmap_warnings apmap_sanitize)

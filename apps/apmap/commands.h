@@ -19,4 +19,7 @@ void RegisterLocateCommands(CLI::App& app, CLI::App& simulate);
 // eval: every AP-localisation method on every data set with known positions (issue 8).
 void RegisterEvalCommand(CLI::App& app);
 
+// eval-position: positioning people with the AP map (issue 10).
+void RegisterPositionCommands(CLI::App& app);
+
 }  // namespace apmap::cli

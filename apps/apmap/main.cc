@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   apmap::cli::RegisterImuCommands(app, *simulate);
   apmap::cli::RegisterLocateCommands(app, *simulate);
   apmap::cli::RegisterEvalCommand(app);
+  apmap::cli::RegisterPositionCommands(app);
 
   try {
     app.parse(argc, argv);

@@ -195,3 +195,23 @@ apmap_add_cli_test(eval_malformed_file EXIT 1 STDERR "nan_meas\\.csv:2: rssi_dbm
           --set a=${LOC}/nan_meas.csv,${LOC}/small_truth.csv -o eval_bad)
 apmap_add_cli_test(eval_no_sets EXIT 1 STDERR "no data set to evaluate"
   COMMAND eval --data ${LOC}/no-such-dir --no-sim -o eval_bad)
+
+# --- positioning with the AP map: eval-position (issue 10) ------------------------------------
+# The map of the fixture walk from its own measurements (track → locate), then every scan of
+# the walk positioned alone against it.
+apmap_locate_cli_chain(eval_position_wifi_only EXIT 0
+  STDOUT "^all: [1-9][0-9]* scans, median [0-9.]+ m, p90 [0-9.]+ m, mean [0-9.]+ m, [0-9.]+ % inside r95$"
+  SCRIPT "$APMAP track ${WALK} -o pos_track >/dev/null && $APMAP locate pos_track/measurements.csv -o pos_aps.csv >/dev/null && $APMAP eval-position ${WALK} --aps pos_aps.csv --wifi-only")
+apmap_locate_cli_chain(eval_position_json EXIT 0
+  STDOUT "\"all\": \\{.*\"median_m\".*\"walks\": \\[.*\"errors_m\": \\[[0-9]"
+  SCRIPT "$APMAP track ${WALK} -o pos_track_json >/dev/null && $APMAP locate pos_track_json/measurements.csv -o pos_aps_json.csv >/dev/null && $APMAP eval-position ${WALK} --aps pos_aps_json.csv --wifi-only --json | tr -d '\\n'")
+apmap_add_cli_test(eval_position_needs_wifi_only EXIT 2 STDERR "only --wifi-only"
+  COMMAND eval-position ${WALK} --aps ${FIX}/position/bad_aps.csv)
+apmap_add_cli_test(eval_position_maps_per_log EXIT 2 STDERR "one map or one per log"
+  COMMAND eval-position ${WALK} ${WALK} --aps ${FIX}/position/bad_aps.csv
+          --aps ${FIX}/position/bad_aps.csv --aps ${FIX}/position/bad_aps.csv --wifi-only)
+apmap_add_cli_test(eval_position_bad_map EXIT 1 STDERR "bad_aps\\.csv:3: x_m"
+  COMMAND eval-position ${WALK} --aps ${FIX}/position/bad_aps.csv --wifi-only)
+apmap_add_cli_test(eval_position_no_truth EXIT 1 STDERR "no ground truth"
+  COMMAND eval-position ${FIX}/oxford/user1_hand_1506421989895_first600.csv
+          --aps ${FIX}/position/small_aps.csv --wifi-only)

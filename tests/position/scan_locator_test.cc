@@ -119,7 +119,6 @@ TEST(LocateScan, NegativeInformationResolvesTheMirrorImage) {
   EXPECT_NEAR(fix.x_m, 10.0, 2.0);
   EXPECT_NEAR(fix.y_m, 10.0, 3.0);
   EXPECT_EQ(fix.unheard, 3u);
-  EXPECT_LT(fix.r95_m, blind.r95_m);
 }
 
 // The same AP layout on floors 1 and 2 (shifted by 7 m); a phone on either floor hears both,

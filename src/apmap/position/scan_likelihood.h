@@ -1,15 +1,16 @@
 // The likelihood of one WiFi scan at a candidate phone position, given the AP map (issue 10).
 //
 // Heard AP i with reading R_i, at candidate position p on floor f (AP on floor g_i, Δ = |f − g_i|):
-//   d²  = |p − a_i|² + h² + (Δ·H)²                  h: AP above the phone, H: floor height
-//   μ_i = C_i − 10 n_i log10 d − Δ·FAF              thesis (9.1.1) + Seidel & Rappaport's
-//                                                   floor attenuation factor (IEEE TAP 1992)
-//   σ_i² = σ_R² + σ_C² [unfitted] + s_i² σ_p² / (d² + σ_p²),   s_i = 10 n_i / ln 10
-// The last term convolves the ring with the AP's own position uncertainty σ_p (r95 / 2.448,
-// plus the distance the phone walked since a cached reading was taken: v·age): to first order
-// a position error δ along the line of sight changes μ by s·δ/d (dμ/dd = −s/d); σ_p² is
-// added to d² in the denominator so the term stays bounded (≤ s²) when the phone is within
-// σ_p of the estimate, where the first-order expansion fails.
+//   d²  = |p − â_i|² + h² + (Δ·H)²                 h: AP above the phone, H: floor height
+//   μ_i = C_i − 5 n_i log10(d² + σ_p²) − Δ·FAF     thesis (9.1.1) + Seidel & Rappaport's
+//                                                  floor attenuation factor (IEEE TAP 1992)
+//   σ_i² = σ_R² + σ_C² [unfitted] + s_i² σ_p² / (d² + 2.4 σ_p²),   s_i = 10 n_i / ln 10
+// These are the first two moments of the log distance to an AP whose true place is
+// a ~ N(â, σ_p² I) (σ_p: its map r95 / 2.448, plus the distance the phone walked since a cached
+// reading was taken, v·age), matched at both ends: far away (d ≫ σ_p) ln|p − a| ≈ ln d with
+// variance σ_p²/d² (the radial component; dμ/d ln d = −s); at the estimate itself the distance
+// is Rayleigh(σ_p): E ln = ln σ_p + 0.06 and Var ln = π²/24 = 1/2.4. So an AP with a vague
+// place neither pins a strong reading to its estimate nor gets a needle-sharp ring.
 //   L_i(p) = (1 − ε) N(R_i; μ_i, σ_i²) + ε / W
 // The uniform part (weight ε over a span of W dB) is the AP that moved, was replaced or is
 // heard through an open door: a reading far off its ring costs at most log(ε/W) instead of
@@ -62,12 +63,15 @@ struct RingTerm {
   double weight = 1.0;       // 1 / (BSSIDs heard of its site)
 };
 
+// 1 / Var(ln r) of a Rayleigh-distributed r: 24 / π².
+inline constexpr double kRayleighLogVarianceInverse = 2.4317084074161816;
+
 inline void RingMeanAndVariance(const RingTerm& t, double x_m, double y_m, double& mu_dbm,
                                 double& var_db2) {
   const double dx = x_m - t.x_m, dy = y_m - t.y_m;
   const double d2 = dx * dx + dy * dy + t.vertical2;
-  mu_dbm = t.c_dbm - t.half_10n * std::log10(d2);
-  var_db2 = t.var_fixed + t.slope2 * t.var_pos / (d2 + t.var_pos);
+  mu_dbm = t.c_dbm - t.half_10n * std::log10(d2 + t.var_pos);
+  var_db2 = t.var_fixed + t.slope2 * t.var_pos / (d2 + kRayleighLogVarianceInverse * t.var_pos);
 }
 
 // log L_i(p) of a heard reading, weighted; log_inlier = log(1 − ε), log_outlier = log(ε / W).
@@ -78,6 +82,10 @@ inline double HeardLogLikelihood(const RingTerm& t, double x_m, double y_m, doub
   const double z = t.rssi_dbm - mu;
   constexpr double kLog2Pi = 1.8378770664093453;
   const double a = log_inlier - 0.5 * (z * z / var + std::log(var) + kLog2Pi);
+  // log(e^a + e^b); a part below e^−36 of the other (< 1e-15 relative) is left out.
+  constexpr double kNegligible = 36.0;
+  if (a - log_outlier > kNegligible) return t.weight * a;
+  if (log_outlier - a > kNegligible) return t.weight * log_outlier;
   const double hi = a > log_outlier ? a : log_outlier, lo = a > log_outlier ? log_outlier : a;
   return t.weight * (hi + std::log1p(std::exp(lo - hi)));
 }
@@ -87,8 +95,9 @@ inline double MissLogLikelihood(const RingTerm& t, double x_m, double y_m, doubl
                                 double q) {
   double mu = 0.0, var = 0.0;
   RingMeanAndVariance(t, x_m, y_m, mu, var);
-  const double below = 0.5 * std::erfc((mu - threshold_dbm) / std::sqrt(2.0 * var));
-  return std::log(q + (1.0 - q) * below);
+  const double u = (mu - threshold_dbm) / std::sqrt(2.0 * var);
+  if (u > 6.0) return std::log(q);  // erfc(6) = 2e-17: audible for sure
+  return std::log(q + (1.0 - q) * 0.5 * std::erfc(u));
 }
 
 // Throws std::invalid_argument naming the rule when a value is outside its range.

@@ -221,13 +221,14 @@ void Summarise(std::vector<Cell> leaves, Fix& fix) {
 
 void Validate(const ScanSettings& s) {
   Validate(s.likelihood);
-  if (!(s.margin_m > 0.0) || !(s.coarse_m > 0.0) || !(s.res_m > 0.0) || s.res_m > s.coarse_m ||
+  if (s.max_heard_sites < 1 || !(s.margin_m > 0.0) || !(s.coarse_m > 0.0) || !(s.res_m > 0.0) || s.res_m > s.coarse_m ||
       s.max_coarse_cells < 1 || s.keep_cells < 1 || !(s.discrepancy_sigma_m >= 0.0) ||
       !std::isfinite(s.margin_m + s.coarse_m + s.discrepancy_sigma_m) ||
       !(s.ambiguous_floor_probability >= 0.0 && s.ambiguous_floor_probability <= 1.0)) {
     throw std::invalid_argument(
-        "ScanSettings: need margin_m > 0, 0 < res_m <= coarse_m, max_coarse_cells >= 1, "
-        "keep_cells >= 1, discrepancy_sigma_m >= 0, ambiguous_floor_probability in [0, 1]");
+        "ScanSettings: need max_heard_sites >= 1, margin_m > 0, 0 < res_m <= coarse_m, "
+        "max_coarse_cells >= 1, keep_cells >= 1, discrepancy_sigma_m >= 0, "
+        "ambiguous_floor_probability in [0, 1]");
   }
 }
 
@@ -248,19 +249,31 @@ Fix LocateScan(const ApMap& map, const Scan& scan, const ScanSettings& settings)
       *same = {*index, o.rssi_dbm, std::isfinite(o.age_s) ? o.age_s : 0.0};
     }
   }
-  fix.used = readings.size();
   if (readings.empty()) {
     fix.flags |= kFixNoMapAps;
     return fix;
   }
+  // Strongest first (ties: map order, so the result does not depend on the scan's row order).
+  std::sort(readings.begin(), readings.end(), [](const Reading& a, const Reading& b) {
+    return a.rssi_dbm != b.rssi_dbm ? a.rssi_dbm > b.rssi_dbm : a.ap < b.ap;
+  });
   std::vector<char> site_heard(map.site_count(), 0);
   std::vector<int> heard_per_site(map.site_count(), 0);
+  std::size_t used_sites = 0, keep = 0;
   for (const Reading& r : readings) {
     const std::size_t site = map.ap(r.ap).site;
-    if (!site_heard[site]) ++fix.sites;
-    site_heard[site] = 1;
-    ++heard_per_site[site];
+    if (!site_heard[site]) {
+      ++fix.sites;
+      site_heard[site] = 1;
+      if (used_sites < settings.max_heard_sites) ++used_sites, heard_per_site[site] = -1;
+    }
+    if (heard_per_site[site] != 0) {  // a used site: all its BSSIDs are used
+      heard_per_site[site] = heard_per_site[site] < 0 ? 1 : heard_per_site[site] + 1;
+      readings[keep++] = r;
+    }
   }
+  readings.resize(keep);
+  fix.used = readings.size();
   if (fix.sites == 1) fix.flags |= kFixSingleAp;
 
   std::vector<Floor> floors;
