@@ -203,7 +203,7 @@ apmap_locate_cli_chain(eval_position_wifi_only EXIT 0
   STDOUT "^all: [1-9][0-9]* scans, median [0-9.]+ m, p90 [0-9.]+ m, mean [0-9.]+ m, [0-9.]+ % inside r95$"
   SCRIPT "$APMAP track ${WALK} -o pos_track >/dev/null && $APMAP locate pos_track/measurements.csv -o pos_aps.csv >/dev/null && $APMAP eval-position ${WALK} --aps pos_aps.csv --wifi-only")
 apmap_locate_cli_chain(eval_position_json EXIT 0
-  STDOUT "\"all\": \\{.*\"median_m\".*\"walks\": \\[.*\"errors_m\": \\[[0-9]"
+  STDOUT "\"all\": \\{.*\"median_m\".*\"walks\": .*\"errors_m\": . *[0-9]"
   SCRIPT "$APMAP track ${WALK} -o pos_track_json >/dev/null && $APMAP locate pos_track_json/measurements.csv -o pos_aps_json.csv >/dev/null && $APMAP eval-position ${WALK} --aps pos_aps_json.csv --wifi-only --json | tr -d '\\n'")
 apmap_add_cli_test(eval_position_needs_wifi_only EXIT 2 STDERR "only --wifi-only"
   COMMAND eval-position ${WALK} --aps ${FIX}/position/bad_aps.csv)

@@ -64,9 +64,8 @@ TEST(LocateScan, AccurateAndCalibratedOnAGridOfAps) {
 }
 
 // One AP's map position is 40 m from where it is (replaced, moved to another room), APs every
-// 25 m (a phone hears ~6). Phones within 10 m of its true place: the mixture keeps the fix
-// (median 6.9 m, p90 15 m against 5.6 / 11 m with a correct map); a pure Gaussian likelihood is
-// dragged towards the map's place (8.5 / 19 m).
+// 25 m (a phone hears ~6). Phones within 10 m of its true place: the mixture keeps the fix; a
+// pure Gaussian likelihood is dragged towards the map's place (its median and p90 are larger).
 TEST(LocateScan, AnApThatMovedIsOutvoted) {
   const std::vector<TrueAp> world = GridAps(8, 5, 25.0);
   std::vector<MapAp> rows = MapOf(world, 2.448, false);
@@ -82,8 +81,8 @@ TEST(LocateScan, AnApThatMovedIsOutvoted) {
 }
 
 // An AP of the map was switched off: never heard. Its silence is negative information that
-// pushes fixes away from it; the miss probability q bounds that push (phones within 7.5 m of
-// it: median 3.7 m; 8.9 m with q → 0).
+// pushes fixes away from it; the miss probability q bounds that push (with q → 0 the fixes
+// near it are pushed away).
 TEST(LocateScan, AMissingApCostsLittle) {
   std::vector<TrueAp> world = GridAps(8, 5, 15.0);
   const ApMap map(MapOf(world, 2.448, false));
