@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -33,15 +34,12 @@ struct Data {
   double box_area_m2 = 1.0;
 };
 
-// −10·log10 r_i(p) for every bin: the coefficient of n in the model.
+// −10·log10 r_i(p) for every bin: the coefficient of n in the model (Eigen's vectorised log:
+// this is the inner loop of the position search).
 Eigen::VectorXd LogColumn(const Data& d, double px, double py) {
-  const Eigen::Index n = d.pos.rows();
-  Eigen::VectorXd l(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double dx = px - d.pos(i, 0), dy = py - d.pos(i, 1);
-    l(i) = -5.0 * std::log10(dx * dx + dy * dy + d.h2);
-  }
-  return l;
+  const Eigen::ArrayXd r2 =
+      (px - d.pos.col(0).array()).square() + (py - d.pos.col(1).array()).square() + d.h2;
+  return (-5.0 / std::log(10.0)) * r2.log().matrix();
 }
 
 // The GLS fit of (C, n) with the priors, given whitened quantities (w = D^{-1/2}Qᵀ):
@@ -84,48 +82,80 @@ struct Whitened {
   double length_m = 0.0, signal_db = 0.0, noise_db = 0.0;
 };
 
-// Step 2: (ℓ, σ_f, σ_n) by the marginal likelihood at (px, py).
-Whitened FitCovariance(const Data& d, double px, double py, const FieldSettings& s) {
+// Σ log v for positive v of moderate range (here 0.25 … 10⁵): the log of products of 16, a
+// sixteenth of the logarithms (the marginal likelihood needs it 72 times per position).
+double SumLog(const Eigen::ArrayXd& v) {
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < v.size(); i += 16) {
+    double prod = 1.0;
+    for (Eigen::Index k = i; k < std::min<Eigen::Index>(i + 16, v.size()); ++k) prod *= v(k);
+    sum += std::log(prod);
+  }
+  return sum;
+}
+
+// The correlation matrices R_ℓ = exp(−d²/2ℓ²) of the bins, one per grid length, as their
+// eigendecompositions R = Q Λ Qᵀ: they do not depend on the AP position, so they are computed
+// once per transmitter and every (σ_f, σ_n, p) reuses them (K = σ_f² R + σ_n² I = Q(σ_f²Λ+σ_n²)Qᵀ).
+struct Correlation {
+  double length_m = 0.0;
+  Eigen::ArrayXd lambda;  // eigenvalues, clipped at 0
+  Eigen::MatrixXd q;      // eigenvectors (columns)
+};
+
+std::vector<Correlation> DecomposeCorrelations(const Data& d) {
   const Eigen::Index n = d.pos.rows();
   Eigen::MatrixXd d2(n, n);
   for (Eigen::Index i = 0; i < n; ++i) {
     for (Eigen::Index j = 0; j < n; ++j) d2(i, j) = (d.pos.row(i) - d.pos.row(j)).squaredNorm();
   }
-  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(n);
-  const Eigen::VectorXd l = LogColumn(d, px, py);
-  double best = -std::numeric_limits<double>::infinity();
-  Whitened out;
-  Eigen::MatrixXd best_q;
-  Eigen::ArrayXd best_dk;
+  std::vector<Correlation> out;
   for (double len : kLengthsM) {
     const Eigen::MatrixXd r = (-d2 / (2.0 * len * len)).array().exp().matrix();
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(r);
     if (eig.info() != Eigen::Success) continue;
-    const Eigen::ArrayXd lambda = eig.eigenvalues().cwiseMax(0.0).array();
-    const Eigen::MatrixXd qt = eig.eigenvectors().transpose();
-    const Eigen::ArrayXd yt = (qt * d.y).array(), ot = (qt * ones).array(), lt = (qt * l).array();
+    out.push_back({len, eig.eigenvalues().cwiseMax(0.0).array(), eig.eigenvectors()});
+  }
+  return out;
+}
+
+// Step 2: (ℓ, σ_f, σ_n) by the marginal likelihood at (px, py).
+Whitened FitCovariance(const Data& d, std::span<const Correlation> correlations, double px,
+                       double py, const FieldSettings& s) {
+  const Eigen::Index n = d.pos.rows();
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(n);
+  const Eigen::VectorXd l = LogColumn(d, px, py);
+  double best = -std::numeric_limits<double>::infinity();
+  Whitened out;
+  const Correlation* best_r = nullptr;
+  Eigen::ArrayXd best_dk;
+  for (const Correlation& r : correlations) {
+    const Eigen::ArrayXd yt = (r.q.transpose() * d.y).array();
+    const Eigen::ArrayXd ot = (r.q.transpose() * ones).array();
+    const Eigen::ArrayXd lt = (r.q.transpose() * l).array();
     for (double sf : kSignalDb) {
       for (double sn : kNoiseDb) {
-        const Eigen::ArrayXd inv = 1.0 / (lambda * (sf * sf) + sn * sn);
+        const Eigen::ArrayXd dk = r.lambda * (sf * sf) + sn * sn;
+        const Eigen::ArrayXd inv = dk.inverse();
         Eigen::Matrix2d a;
         a << (ot * ot * inv).sum(), (ot * lt * inv).sum(), (ot * lt * inv).sum(),
             (lt * lt * inv).sum();
         const Eigen::Vector2d b((ot * yt * inv).sum(), (lt * yt * inv).sum());
         const Fit f = SolveGls((yt * yt * inv).sum(), a, b, d, s);
-        const double ll = f.ll + 0.5 * inv.log().sum();
+        const double ll = f.ll - 0.5 * SumLog(dk);
         if (ll > best) {
           best = ll;
-          out.length_m = len;
+          out.length_m = r.length_m;
           out.signal_db = sf;
           out.noise_db = sn;
-          best_q = eig.eigenvectors();
-          best_dk = lambda * (sf * sf) + sn * sn;
+          best_r = &r;
+          best_dk = dk;
         }
       }
     }
   }
-  if (best_q.rows() != n) return out;  // every eigendecomposition failed: w stays empty
-  out.w = best_dk.rsqrt().matrix().asDiagonal() * best_q.transpose();
+  if (best_r == nullptr) return out;  // every eigendecomposition failed: w stays empty
+  out.w = best_dk.rsqrt().matrix().asDiagonal() * best_r->q.transpose();
   out.yw = out.w * d.y;
   out.ow = out.w * ones;
   out.half_log_det = 0.5 * best_dk.log().sum();
@@ -146,7 +176,8 @@ double LogPlacePrior(const Data& d, const FieldSettings& s, double px, double py
   double g = 0.0;
   for (Eigen::Index i = 0; i < d.place.rows(); ++i) {
     const double dx = px - d.place(i, 0), dy = py - d.place(i, 1);
-    g += std::exp(-(dx * dx + dy * dy) * inv_2s2);
+    const double u = (dx * dx + dy * dy) * inv_2s2;
+    if (u < 40.0) g += std::exp(-u);  // e^-40 ≈ 4e-18: below the uniform part's share
   }
   g *= inv_2s2 / M_PI / static_cast<double>(d.place.rows());
   return std::log(s.place_prior_weight * g + (1.0 - s.place_prior_weight) / d.box_area_m2);
@@ -306,8 +337,9 @@ FieldEstimate EstimateField(std::span<const Measurement> measurements,
   double px = bins[0].x, py = bins[0].y;
   std::vector<Cell> cells;
   Whitened wh;
+  const std::vector<Correlation> correlations = DecomposeCorrelations(d);
   for (int it = 0; it < settings.iterations; ++it) {
-    wh = FitCovariance(d, px, py, settings);
+    wh = FitCovariance(d, correlations, px, py, settings);
     if (wh.w.rows() != n) return est;  // no eigendecomposition succeeded
     cells = SearchPosition(d, wh, box, settings, coarse_m);
     const Cell& best = *std::max_element(cells.begin(), cells.end(),
