@@ -4,6 +4,7 @@
 
 #include "apmap/core/units.h"
 #include "apmap/nav/replay.h"
+#include "apmap/nav/sensor_limits.h"
 #include "synthetic_walk.h"
 
 namespace apmap::nav {
@@ -72,6 +73,58 @@ TEST(Navigator, NewPointsMatchCallbackAndState) {
   // Walking north (heading 0) with the default 0.7 m steps.
   EXPECT_NEAR(nav.position_m().y(), 0.7 * from_poll, 1e-6);
   EXPECT_NEAR(nav.position_m().x(), 0.0, 0.05);
+}
+
+// Issue 9: one accelerometer and one gyroscope sample of 1e160 (finite, so a finiteness check
+// lets them through) turned the heading into NaN and froze the path; they are now dropped
+// and counted, and the walk is exactly the clean one.
+TEST(Navigator, ImpossibleSamplesAreDroppedAndTheWalkIsUnchanged) {
+  testing::SyntheticWalkSettings ws;
+  ws.segments = {{30, 0.0}, {10, 90.0}};
+  const testing::SyntheticWalk walk = GenerateWalk(ws);
+  const ReplayResult clean = ReplayNavigator({}, walk.accel, walk.gyro, {});
+  std::vector<Vec3Sample> accel = walk.accel, gyro = walk.gyro;
+  // Between two real samples, so the real streams are untouched.
+  const auto corrupt = [](std::vector<Vec3Sample>& v, std::size_t i, double value) {
+    v.insert(v.begin() + static_cast<std::ptrdiff_t>(i) + 1,
+             {0.5 * (v[i].t_s + v[i + 1].t_s), Eigen::Vector3d(value, 0.0, 0.0)});
+  };
+  corrupt(accel, 500, 1e160);
+  corrupt(gyro, 700, 1e160);
+  corrupt(gyro, 900, -kMaxGyroRadps * 1.01);
+  const ReplayResult r = ReplayNavigator({}, accel, gyro, {});
+  EXPECT_EQ(r.status.dropped_samples, clean.status.dropped_samples + 3);
+  ASSERT_EQ(r.trajectory.size(), clean.trajectory.size());
+  ASSERT_GE(r.status.steps, 38);
+  for (std::size_t k = 0; k < r.trajectory.size(); ++k) {
+    ASSERT_TRUE(std::isfinite(r.trajectory[k].x_m) && std::isfinite(r.trajectory[k].y_m));
+    EXPECT_NEAR(r.trajectory[k].x_m, clean.trajectory[k].x_m, 1e-9);
+    EXPECT_NEAR(r.trajectory[k].y_m, clean.trajectory[k].y_m, 1e-9);
+  }
+}
+
+// Issue 9: a 10-year clock jump gave e = 4 793 km at exit 0. Samples and scans past the jump
+// are dropped and counted as time jumps; the error stays what the walk before it gives.
+TEST(Navigator, ClockJumpIsDroppedNotDeadReckonedAcross) {
+  testing::SyntheticWalkSettings ws;
+  ws.segments = {{30, 0.0}};
+  const testing::SyntheticWalk walk = GenerateWalk(ws);
+  const double t_end = walk.accel.back().t_s;
+  WifiScan before{t_end, {{"aa:bb:cc:00:00:01", "x", -60.0, 2437.0, 0.0}}};
+  const ReplayResult clean = ReplayNavigator({}, walk.accel, walk.gyro, {}, {before});
+  std::vector<Vec3Sample> accel = walk.accel;
+  const double jump_s = 10.0 * 365.25 * 86400.0;
+  for (int k = 1; k <= 50; ++k) {
+    accel.push_back({t_end + jump_s + 0.02 * k, walk.accel.back().value});
+  }
+  WifiScan after = before;
+  after.t_s = t_end + jump_s + 0.5;
+  const ReplayResult r = ReplayNavigator({}, accel, walk.gyro, {}, {before, after});
+  EXPECT_EQ(r.status.time_jumps, 51);  // 50 samples and the scan
+  ASSERT_EQ(r.measurements.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.measurements[0].e_m, clean.measurements[0].e_m);
+  EXPECT_LT(r.measurements[0].e_m, 10.0);
+  EXPECT_EQ(r.status.steps, clean.status.steps);
 }
 
 TEST(StartPose, FromFirstTwoTruthPoints) {

@@ -25,7 +25,7 @@ void Navigator::Reset() {
 }
 
 int Navigator::PushAccelerometer(double t_s, const Eigen::Vector3d& accel_body_mps2) {
-  tracker_.PushAccelerometer(t_s, accel_body_mps2);
+  if (!tracker_.PushAccelerometer(t_s, accel_body_mps2)) return 0;  // never reaches the filter
   const int n = detector_.Update(t_s, accel_body_mps2);
   int reported = 0;
   for (int k = 0; k < n; ++k) {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "apmap/core/units.h"
+#include "apmap/nav/sensor_limits.h"
 
 namespace apmap::nav {
 
@@ -72,6 +73,7 @@ void PedestrianTracker::Reset() {
   t_start_s_ = t_latest_s_ = 0.0;
   still_end_seen_s_ = 0.0;
   dropped_ = 0;
+  time_jumps_ = 0;
   history_next_ = 0;
   history_size_ = 0;
   unwrapped_heading_rad_ = settings_.start_heading_rad;
@@ -112,6 +114,17 @@ double PedestrianTracker::StepHeadingRad(double t_step_s) const {
   return n > 0 ? WrapAngleRad(sum / static_cast<double>(n)) : latest;
 }
 
+bool PedestrianTracker::IsTimeJump(double t_s) const {
+  return started_ && t_s > t_latest_s_ + kMaxTimeJumpS;
+}
+
+bool PedestrianTracker::Admit(double t_s, const Eigen::Vector3d& value, double limit) {
+  if (std::isfinite(t_s) && WithinRange(value, limit) && !IsTimeJump(t_s)) return true;
+  ++dropped_;
+  if (IsTimeJump(t_s)) ++time_jumps_;
+  return false;
+}
+
 void PedestrianTracker::NoteTime(double t_s) {
   if (!started_) {
     started_ = true;
@@ -133,24 +146,19 @@ void PedestrianTracker::AfterBiasSample() {
   }
 }
 
-void PedestrianTracker::PushAccelerometer(double t_s, const Eigen::Vector3d& accel_body_mps2) {
-  if (!std::isfinite(t_s) || !accel_body_mps2.allFinite()) {
-    ++dropped_;
-    return;
-  }
+bool PedestrianTracker::PushAccelerometer(double t_s, const Eigen::Vector3d& accel_body_mps2) {
+  if (!Admit(t_s, accel_body_mps2, kMaxAccelMps2)) return false;
   NoteTime(t_s);
   if (bias_.searching()) {
     bias_.AddAccelerometer(t_s, accel_body_mps2);
     AfterBiasSample();
   }
   orientation_.UpdateAccelerometer(t_s, accel_body_mps2);
+  return true;
 }
 
-void PedestrianTracker::PushGyroscope(double t_s, const Eigen::Vector3d& omega_body_radps) {
-  if (!std::isfinite(t_s) || !omega_body_radps.allFinite()) {
-    ++dropped_;
-    return;
-  }
+bool PedestrianTracker::PushGyroscope(double t_s, const Eigen::Vector3d& omega_body_radps) {
+  if (!Admit(t_s, omega_body_radps, kMaxGyroRadps)) return false;
   NoteTime(t_s);
   if (bias_.searching()) {
     bias_.AddGyroscope(t_s, omega_body_radps);
@@ -158,15 +166,14 @@ void PedestrianTracker::PushGyroscope(double t_s, const Eigen::Vector3d& omega_b
   }
   orientation_.UpdateGyroscope(t_s, omega_body_radps);
   if (settings_.step_heading == StepHeading::kStepMean) RecordHeading(t_s);
+  return true;
 }
 
-void PedestrianTracker::PushMagnetometer(double t_s, const Eigen::Vector3d& mag_body_ut) {
-  if (!std::isfinite(t_s) || !mag_body_ut.allFinite()) {
-    ++dropped_;
-    return;
-  }
+bool PedestrianTracker::PushMagnetometer(double t_s, const Eigen::Vector3d& mag_body_ut) {
+  if (!Admit(t_s, mag_body_ut, kMaxMagUt)) return false;
   NoteTime(t_s);
   orientation_.UpdateMagnetometer(t_s, mag_body_ut);
+  return true;
 }
 
 const TrajectoryPoint& PedestrianTracker::PushStep(const StepEvent& step) {
@@ -213,6 +220,11 @@ bool PedestrianTracker::PositionAt(double t_s, Eigen::Vector2d& position_m, doub
 
 int PedestrianTracker::PushWifiScan(const WifiScan& scan, std::vector<Measurement>* out) {
   const double t_s = std::isfinite(scan.t_s) ? scan.t_s : t_latest_s_;
+  if (IsTimeJump(t_s)) {  // e(t) and the position would be extrapolated across the jump
+    ++dropped_;
+    ++time_jumps_;
+    return 0;
+  }
   NoteTime(t_s);
   const Eigen::Vector2d p_now = dead_reckoning_.position_m();
   const double e_now = ErrorM(t_s);
@@ -269,6 +281,7 @@ TrackerStatus PedestrianTracker::status() const {
   s.attitude_source = orientation_.attitude_source();
   s.steps = dead_reckoning_.steps();
   s.dropped_samples = dropped_ + orientation_.dropped_samples();
+  s.time_jumps = time_jumps_;
   s.gyro_gaps = orientation_.gyro_gaps();
   s.path_length_m = dead_reckoning_.path_length_m();
   s.stale_observations = stale_observations_;

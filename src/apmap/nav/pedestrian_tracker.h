@@ -88,7 +88,10 @@ struct TrackerStatus {
   double still_duration_s = 0.0;
   AttitudeSource attitude_source = AttitudeSource::kNone;
   std::int64_t steps = 0;
-  std::int64_t dropped_samples = 0;  // non-finite or out-of-order, all streams
+  // Non-finite, out of range (sensor_limits.h) or out-of-order samples, all streams; of
+  // them, time_jumps: samples or scans more than kMaxTimeJumpS after the latest time.
+  std::int64_t dropped_samples = 0;
+  std::int64_t time_jumps = 0;
   std::int64_t gyro_gaps = 0;
   double path_length_m = 0.0;
   std::int64_t stale_observations = 0;     // WiFi observations older than the limit, dropped
@@ -99,9 +102,11 @@ class PedestrianTracker {
  public:
   explicit PedestrianTracker(const TrackerSettings& settings = {});
 
-  void PushAccelerometer(double t_s, const Eigen::Vector3d& accel_body_mps2);
-  void PushGyroscope(double t_s, const Eigen::Vector3d& omega_body_radps);
-  void PushMagnetometer(double t_s, const Eigen::Vector3d& mag_body_ut);
+  // Each returns false when the sample is dropped: non-finite, outside the physical range of
+  // its sensor, or a clock jump (sensor_limits.h); it is then counted and has no effect.
+  bool PushAccelerometer(double t_s, const Eigen::Vector3d& accel_body_mps2);
+  bool PushGyroscope(double t_s, const Eigen::Vector3d& omega_body_radps);
+  bool PushMagnetometer(double t_s, const Eigen::Vector3d& mag_body_ut);
   // A step event (from a StepDetector or a test). Returns the trajectory point it made.
   const TrajectoryPoint& PushStep(const StepEvent& step);
   // Appends one Measurement per accepted observation to *out (nullptr: only counts) and
@@ -131,6 +136,9 @@ class PedestrianTracker {
 
  private:
   void NoteTime(double t_s);
+  // False (and counted) for a non-finite time, a value outside ±limit, or a clock jump.
+  bool Admit(double t_s, const Eigen::Vector3d& value, double limit);
+  bool IsTimeJump(double t_s) const;
   void RecordHeading(double t_s);
   double StepHeadingRad(double t_step_s) const;
   void AfterBiasSample();
@@ -147,6 +155,7 @@ class PedestrianTracker {
   double t_latest_s_ = 0.0;
   double still_end_seen_s_ = 0.0;
   std::int64_t dropped_ = 0;
+  std::int64_t time_jumps_ = 0;
   // Heading history for kStepMean: unwrapped heading after every gyroscope sample, a ring of
   // kHistory entries (5 s at 400 Hz), allocated once.
   static constexpr std::size_t kHistory = 2048;
