@@ -49,6 +49,22 @@ TEST(StrapdownTest, FollowsWalkScenarioWithPerfectSensors) {
   EXPECT_EQ(log.step_times_s.size(), 36u);                      // 1.8 steps/s × 20 s
 }
 
+// Issue 9: `simulate imu --rotation-dps 1e308` wrote 100 NaN accelerometer rows (and inf gyro
+// rows) with exit 0, rows every reader then drops. Beyond a phone's range is now refused.
+TEST(SimulatorTest, RefusesSamplesNoPhoneCanMeasure) {
+  SamplingModel sampling;
+  sampling.rate_hz = 100.0;
+  const auto fast =
+      MakeConstantRotationScenario(1.0, Quaternion::Identity(), Vector3(0.0, 0.0, DegToRad(1e308)));
+  EXPECT_THROW(SimulateImuLog(*fast, ImuErrorModel{}, sampling, 1), std::invalid_argument);
+  // 2000 °/s (a phone gyroscope's usual full scale) is fine.
+  const auto spin = MakeConstantRotationScenario(1.0, Quaternion::Identity(),
+                                                 Vector3(0.0, 0.0, DegToRad(2000.0)));
+  const SimulatedImuLog log = SimulateImuLog(*spin, ImuErrorModel{}, sampling, 1);
+  ASSERT_FALSE(log.gyro.empty());
+  EXPECT_NEAR(log.gyro.back().value.z(), DegToRad(2000.0), 1e-9);
+}
+
 // Over 1000 seeded runs, the sample variance of a Gaussian quantity has relative standard
 // error √(2/999) = 4.5 %; pooling the 3 independent axes makes it 2.6 %, so the 5 %
 // tolerance is ~1.9 standard errors (the seeds are fixed, so the test is deterministic).

@@ -4,7 +4,7 @@
 
 #include "apmap/core/units.h"
 #include "apmap/nav/replay.h"
-#include "apmap/nav/sensor_limits.h"
+#include "apmap/core/sensor_limits.h"
 #include "synthetic_walk.h"
 
 namespace apmap::nav {

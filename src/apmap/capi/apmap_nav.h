@@ -13,7 +13,7 @@
  * APMAP_ERROR_NULL_ARGUMENT. Each sensor stream must be in time order on its own; an older
  * sample is dropped (not an error) and counted in apmap_nav_state.dropped_samples, as is a
  * physically impossible one (non-finite, beyond ±32 g, ±80 rad/s or ±10 000 µT per axis) and
- * one more than an hour after the latest sample (a clock jump; see nav/sensor_limits.h).
+ * one more than an hour after the latest sample (a clock jump; see core/sensor_limits.h).
  *
  * Memory: pushing a sensor sample allocates nothing; each step and each measurement is
  * queued inside the handle until read (apmap_nav_read_*), so read them regularly.

@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "apmap/core/units.h"
-#include "apmap/nav/sensor_limits.h"
+#include "apmap/core/sensor_limits.h"
 
 namespace apmap::nav {
 

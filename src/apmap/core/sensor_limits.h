@@ -15,7 +15,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
-namespace apmap::nav {
+namespace apmap {
 
 inline constexpr double kMaxAccelMps2 = 32.0 * 9.80665;
 inline constexpr double kMaxGyroRadps = 80.0;
@@ -27,4 +27,4 @@ inline bool WithinRange(const Eigen::Vector3d& v, double limit) {
   return v.allFinite() && v.cwiseAbs().maxCoeff() <= limit;
 }
 
-}  // namespace apmap::nav
+}  // namespace apmap
