@@ -58,6 +58,10 @@ TEST(Hygiene, UsableMeasurements) {
   EXPECT_FALSE(IsUsableMeasurement(M(0, 0, 12.0)));
   EXPECT_FALSE(IsUsableMeasurement(M(0, std::nan(""), -60)));
   EXPECT_FALSE(IsUsableMeasurement(M(0, 0, std::nan(""))));
+  // Outside the site extent (issue 9: one x of 1e308 made the centroid print 300 digits).
+  EXPECT_FALSE(IsUsableMeasurement(M(1e308, 0, -60)));
+  EXPECT_FALSE(IsUsableMeasurement(M(0, -1.5e5, -60)));
+  EXPECT_TRUE(IsUsableMeasurement(M(-9.9e4, 9.9e4, -60)));
 }
 
 TEST(Hygiene, FewScansAndSpread) {

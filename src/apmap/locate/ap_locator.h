@@ -105,7 +105,7 @@ struct ApResult {
 struct LocateSummary {
   std::vector<ApResult> aps;  // sorted by BSSID
   std::size_t measurements_in = 0;
-  std::size_t measurements_unusable = 0;   // non-finite or RSSI ≥ 0 dBm
+  std::size_t measurements_unusable = 0;   // IsUsableMeasurement false (hygiene.h)
   std::size_t aps_nomap = 0;               // skipped `_nomap` APs
   std::map<int, double> site_c_prior_dbm;  // band (RadioBand) → prior C used (site prior)
 };

@@ -34,8 +34,9 @@ bool IsLocallyAdministered(std::string_view bssid) {
 }
 
 bool IsUsableMeasurement(const Measurement& m) {
-  return std::isfinite(m.rssi_dbm) && m.rssi_dbm < 0.0 && std::isfinite(m.x_m) &&
-         std::isfinite(m.y_m) && std::isfinite(m.e_m);
+  const auto within = [](double v) { return std::abs(v) <= kMaxLocalCoordinateM; };
+  return std::isfinite(m.rssi_dbm) && m.rssi_dbm < 0.0 && within(m.x_m) && within(m.y_m) &&
+         within(m.e_m);
 }
 
 std::uint32_t HygieneFlags(std::span<const Measurement> measurements, std::string_view bssid,
