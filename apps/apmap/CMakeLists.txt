@@ -1,8 +1,13 @@
 add_executable(apmap
   main.cc
   cli_common.cc
+  nav_options.cc
   cmd_track.cc
-  cmd_imu.cc
+  cmd_eval_track.cc
+  cli_limits.cc
+  cmd_allan.cc
+  cmd_calibrate.cc
+  cmd_simulate_imu.cc
   cmd_locate.cc
   cmd_eval.cc)
 target_include_directories(apmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

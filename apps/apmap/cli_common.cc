@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <utility>
 
@@ -15,6 +16,17 @@ double NowSeconds() {
   return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
 }
 }  // namespace
+
+void RequireInputFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw CommandError(path + ": is a directory, not a file");
+  }
+}
+
+void RequireInputFiles(const std::vector<std::string>& paths) {
+  for (const std::string& path : paths) RequireInputFile(path);
+}
 
 void PrintJson(const nlohmann::json& document) { std::cout << document.dump(2) << '\n'; }
 

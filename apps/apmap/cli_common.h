@@ -4,10 +4,10 @@
 #pragma once
 
 #include <cstddef>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
-
-#include <nlohmann/json.hpp>
+#include <vector>
 
 namespace apmap::cli {
 
@@ -21,6 +21,11 @@ class CommandError : public std::runtime_error {
  private:
   int exit_code_;
 };
+
+// Throws CommandError (exit 1) "<path>: is a directory, not a file" when path is a directory:
+// the same message and status for every command (a missing file is the command's own error).
+void RequireInputFile(const std::string& path);
+void RequireInputFiles(const std::vector<std::string>& paths);
 
 // Prints one JSON document on stdout (for --json).
 void PrintJson(const nlohmann::json& document);

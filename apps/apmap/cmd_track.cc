@@ -1,5 +1,5 @@
-// apmap track | steps | eval-track: pedestrian dead reckoning on recorded phone logs
-// (thesis chapters 6-8, measurement vectors of §10.1.1).
+// apmap track | steps: pedestrian dead reckoning and step counting on recorded phone logs
+// (thesis chapters 6-8, measurement vectors of §10.1.1). eval-track: cmd_eval_track.cc.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -10,92 +10,23 @@
 #include <string>
 #include <vector>
 
-#include "apmap/core/statistics.h"
 #include "apmap/core/units.h"
 #include "apmap/formats/geojson.h"
-#include "apmap/formats/log_reader.h"
 #include "apmap/formats/measurement_file.h"
-#include "apmap/formats/plot.h"
 #include "apmap/formats/step_events_csv.h"
 #include "apmap/formats/trajectory_csv.h"
 #include "apmap/nav/replay.h"
-#include "apmap/nav/trajectory_evaluation.h"
 #include "cli_common.h"
 #include "commands.h"
+#include "nav_options.h"
 
 namespace apmap::cli {
 namespace {
-
-// Navigation options shared by the three commands.
-struct NavOptions {
-  bool thesis = false;
-  std::optional<double> step_length_m;
-  std::optional<double> weinberg_k;
-  std::optional<double> cutoff_hz;
-  std::optional<double> threshold;
-
-  void Add(CLI::App& cmd) {
-    cmd.add_flag("--thesis", thesis,
-                 "Use the thesis design exactly (gyro-only quaternion heading, no tilt "
-                 "correction, step detector without interval/gate options)");
-    auto* constant = cmd.add_option("--step-length", step_length_m,
-                                    "Constant step length in metres (default 0.9, thesis §6.5)")
-                         ->check(CLI::Range(0.1, 3.0));
-    cmd.add_option("--weinberg", weinberg_k,
-                   "Weinberg step length K·(a_max − a_min)^¼ with this K instead of a constant")
-        ->check(CLI::Range(0.01, 5.0))
-        ->excludes(constant);
-    cmd.add_option("--cutoff", cutoff_hz, "Step-detector low-pass cut-off, Hz (default 2)")
-        ->check(CLI::Range(0.2, 9.9));
-    cmd.add_option("--threshold", threshold,
-                   "Step-detector derivative threshold T, (m/s²)/s (default: see docs/steps.md)");
-  }
-
-  nav::NavigatorSettings Settings() const {
-    nav::NavigatorSettings s = thesis ? nav::NavigatorSettings::Thesis() : nav::NavigatorSettings{};
-    if (step_length_m) {
-      s.tracker.step_length.model = nav::StepLengthSettings::Model::kConstant;
-      s.tracker.step_length.constant_m = *step_length_m;
-    }
-    if (weinberg_k) {
-      s.tracker.step_length.model = nav::StepLengthSettings::Model::kWeinberg;
-      s.tracker.step_length.weinberg_k = *weinberg_k;
-    }
-    if (cutoff_hz) s.step_detector.cutoff_hz = *cutoff_hz;
-    if (threshold) s.step_detector.threshold_mps3 = *threshold;
-    try {
-      s.Validate();
-    } catch (const std::invalid_argument& e) {
-      throw CommandError(std::string("bad navigation option: ") + e.what(), 2);
-    }
-    return s;
-  }
-};
-
-formats::SensorLog LoadLog(const std::string& path) {
-  formats::SensorLog log = formats::ReadSensorLog(std::filesystem::path(path));
-  if (log.accel.empty()) throw CommandError(path + ": the log has no accelerometer samples");
-  return log;
-}
 
 nlohmann::json SkippedJson(const formats::ParseReport& report) {
   nlohmann::json skipped = nlohmann::json::object();
   for (const auto& [what, count] : report.skipped) skipped[what] = count;
   return skipped;
-}
-
-void PrintSkipped(const formats::ParseReport& report) {
-  if (report.skipped.empty()) return;
-  std::cerr << "skipped:";
-  for (const auto& [what, count] : report.skipped) std::cerr << ' ' << what << '=' << count;
-  std::cerr << '\n';
-}
-
-std::vector<nav::TimedPosition> ToTimed(const std::vector<TruthPoint>& truth) {
-  std::vector<nav::TimedPosition> out;
-  out.reserve(truth.size());
-  for (const auto& p : truth) out.push_back({p.t_s, p.x_m, p.y_m});
-  return out;
 }
 
 // How the start position and heading were chosen (thesis §8.2: both must be known).
@@ -303,199 +234,6 @@ void RunSteps(const StepsOptions& o) {
   }
 }
 
-// ----------------------------------------------------------------------------- eval-track
-struct EvalOptions {
-  std::vector<std::string> logs;
-  std::string plot_dir;
-  bool json = false;
-  bool fit_step_length = false;
-  NavOptions nav;
-};
-
-struct WalkResult {
-  std::string log;
-  nav::TrackEvaluation evaluation;
-  std::vector<nav::TimedPosition> trajectory;
-  std::vector<TruthPoint> truth;
-};
-
-std::vector<WalkResult> EvaluateAll(const std::vector<formats::SensorLog>& logs,
-                                    const nav::NavigatorSettings& settings) {
-  std::vector<WalkResult> results;
-  for (const auto& log : logs) {
-    const StartChoice start = ChooseStart(log, {}, std::nullopt);
-    nav::ReplayResult run = Replay(log, settings, start);
-    WalkResult r;
-    r.log = log.source;
-    r.evaluation = nav::EvaluateTrack(run.trajectory, ToTimed(log.truth));
-    r.trajectory = std::move(run.trajectory);
-    r.truth = log.truth;
-    results.push_back(std::move(r));
-  }
-  return results;
-}
-
-std::vector<double> AllErrors(const std::vector<WalkResult>& results) {
-  std::vector<double> errors;
-  for (const auto& r : results) {
-    for (const auto& e : r.evaluation.errors) errors.push_back(e.error_m);
-  }
-  return errors;
-}
-
-void RunEvalTrack(const EvalOptions& o) {
-  nav::NavigatorSettings settings = o.nav.Settings();
-  std::vector<formats::SensorLog> logs;
-  {
-    ProgressBar progress("reading", static_cast<double>(o.logs.size()));
-    for (const auto& path : o.logs) {
-      progress.Update(static_cast<double>(logs.size()));
-      formats::SensorLog log = LoadLog(path);
-      if (log.truth.size() < 2) {
-        throw CommandError(path + ": needs at least two ground-truth points (waypoints / POSI)");
-      }
-      logs.push_back(std::move(log));
-    }
-  }
-  // Optional: the one constant step length for all walks that minimises the median error
-  // (golden-section search on [0.4, 1.2] m; a calibration, reported, not a default).
-  std::optional<double> best_step_m;
-  if (o.fit_step_length) {
-    settings.tracker.step_length.model = nav::StepLengthSettings::Model::kConstant;
-    ProgressBar progress("fitting step length", 22.0);  // 2 + 20 golden-section evaluations
-    double evaluations = 0.0;
-    const auto median_at = [&](double length_m) {
-      progress.Update(evaluations++);
-      settings.tracker.step_length.constant_m = length_m;
-      return Quantile(AllErrors(EvaluateAll(logs, settings)), 0.5);
-    };
-    double lo = 0.4, hi = 1.2;
-    const double g = (std::sqrt(5.0) - 1.0) / 2.0;
-    double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
-    double fa = median_at(a), fb = median_at(b);
-    for (int i = 0; i < 20; ++i) {
-      if (fa < fb) {
-        hi = b;
-        b = a;
-        fb = fa;
-        a = hi - g * (hi - lo);
-        fa = median_at(a);
-      } else {
-        lo = a;
-        a = b;
-        fa = fb;
-        b = lo + g * (hi - lo);
-        fb = median_at(b);
-      }
-    }
-    best_step_m = 0.5 * (lo + hi);
-    settings.tracker.step_length.constant_m = *best_step_m;
-  }
-  const std::vector<WalkResult> results = EvaluateAll(logs, settings);
-
-  std::vector<nav::PositionErrorSample> samples;
-  for (const auto& r : results)
-    samples.insert(samples.end(), r.evaluation.errors.begin(), r.evaluation.errors.end());
-  const std::vector<double> errors = AllErrors(results);
-  const double median = Quantile(errors, 0.5);
-  const double p90 = Quantile(errors, 0.9);
-  const double max = errors.empty() ? 0.0 : *std::max_element(errors.begin(), errors.end());
-  double sq = 0.0;
-  for (const double e : errors) sq += e * e;
-  const double ate = errors.empty() ? 0.0 : std::sqrt(sq / static_cast<double>(errors.size()));
-  const nav::ErrorModelFit fit = nav::FitErrorModel(samples);
-  const nav::ErrorModel thesis_model;
-
-  std::vector<std::string> plots;
-  if (!o.plot_dir.empty()) {
-    std::filesystem::create_directories(o.plot_dir);
-    for (const auto& r : results) {
-      formats::PlotSpec spec;
-      spec.title = std::filesystem::path(r.log).filename().string() +
-                   fmt::format(": median error {:.2f} m", r.evaluation.median_m);
-      spec.x_label = "x (m)";
-      spec.y_label = "y (m)";
-      spec.equal_axes = true;
-      formats::PlotSeries est{"dead reckoning", {}, {}, "lines lw 2"};
-      for (const auto& p : r.trajectory) {
-        est.x.push_back(p.x_m);
-        est.y.push_back(p.y_m);
-      }
-      formats::PlotSeries truth{"ground truth", {}, {}, "linespoints pt 7 ps 1"};
-      for (const auto& p : r.truth) {
-        truth.x.push_back(p.x_m);
-        truth.y.push_back(p.y_m);
-      }
-      formats::PlotSeries links{"error at truth points", {}, {}, "lines dt 2"};
-      // Link each truth point to its estimate (gnuplot breaks lines at blank rows: use NaN).
-      for (const auto& e : r.evaluation.errors) {
-        links.x.insert(links.x.end(), {e.truth_m.x(), e.estimate_m.x(), std::nan("")});
-        links.y.insert(links.y.end(), {e.truth_m.y(), e.estimate_m.y(), std::nan("")});
-      }
-      spec.series = {est, truth, links};
-      const auto png = std::filesystem::path(o.plot_dir) /
-                       (std::filesystem::path(r.log).stem().string() + ".png");
-      const formats::PlotResult plotted = formats::WritePlot(spec, png);
-      if (plotted.written) {
-        plots.push_back(png.string());
-      } else {
-        std::cerr << "apmap: warning: " << plotted.message << '\n';
-      }
-    }
-  }
-
-  if (o.json) {
-    nlohmann::json walks = nlohmann::json::array();
-    for (const auto& r : results) {
-      walks.push_back({{"log", r.log},
-                       {"points", r.evaluation.errors.size()},
-                       {"mean_m", r.evaluation.mean_m},
-                       {"median_m", r.evaluation.median_m},
-                       {"p90_m", r.evaluation.p90_m},
-                       {"max_m", r.evaluation.max_m},
-                       {"ate_m", r.evaluation.ate_m},
-                       {"rte_m", r.evaluation.rte_m}});
-    }
-    nlohmann::json doc = {{"walks", walks},
-                          {"all",
-                           {{"points", errors.size()},
-                            {"median_m", median},
-                            {"p90_m", p90},
-                            {"max_m", max},
-                            {"ate_m", ate}}},
-                          {"error_model",
-                           {{"usable", fit.summary.usable},
-                            {"samples", fit.samples},
-                            {"c", fit.model.c_m},
-                            {"k1", fit.model.k1_mps},
-                            {"k2", fit.model.k2},
-                            {"residual_std_m", fit.summary.residual_std}}},
-                          {"plots", plots}};
-    if (best_step_m) doc["best_step_length_m"] = *best_step_m;
-    PrintJson(doc);
-    return;
-  }
-  std::cout << fmt::format("{:<40} {:>6} {:>8} {:>8} {:>8} {:>8} {:>8}\n", "walk", "points",
-                           "median", "p90", "max", "ATE", "RTE");
-  for (const auto& r : results) {
-    std::cout << fmt::format("{:<40} {:>6} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f}\n",
-                             std::filesystem::path(r.log).filename().string(),
-                             r.evaluation.errors.size(), r.evaluation.median_m, r.evaluation.p90_m,
-                             r.evaluation.max_m, r.evaluation.ate_m, r.evaluation.rte_m);
-  }
-  std::cout << fmt::format("{:<40} {:>6} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f}\n", "all (m)",
-                           errors.size(), median, p90, max, ate);
-  if (best_step_m) std::cout << fmt::format("best single step length: {:.3f} m\n", *best_step_m);
-  std::cout << fmt::format("error model e(t, d) = c + k1·t + k2·d over {} points{}:\n", fit.samples,
-                           fit.summary.usable ? "" : " (not usable: too few or degenerate points)");
-  std::cout << fmt::format(
-      "  fitted:  c = {:+.4f} m, k1 = {:.4f} m/s, k2 = {:.4f}  (residual {:.2f} m)\n",
-      fit.model.c_m, fit.model.k1_mps, fit.model.k2, fit.summary.residual_std);
-  std::cout << fmt::format("  thesis:  c = {:+.4f} m, k1 = {:.4f} m/s, k2 = {:.4f}  (eq. 8.4.1)\n",
-                           thesis_model.c_m, thesis_model.k1_mps, thesis_model.k2);
-  for (const auto& p : plots) std::cout << "wrote " << p << '\n';
-}
-
 }  // namespace
 
 void RegisterTrackCommands(CLI::App& app) {
@@ -531,22 +269,6 @@ void RegisterTrackCommands(CLI::App& app) {
     cmd->add_flag("--json", o->json, "Print one JSON document");
     o->nav.Add(*cmd);
     cmd->callback([o] { RunSteps(*o); });
-  }
-  {
-    auto o = std::make_shared<EvalOptions>();
-    CLI::App* cmd = app.add_subcommand(
-        "eval-track",
-        "Compare dead reckoning with the logs' ground truth; fit the error model e(t, d)");
-    cmd->add_option("LOG", o->logs, "Phone logs with ground truth (waypoints / POSI)")
-        ->required()
-        ->check(CLI::ExistingFile);
-    cmd->add_option("--plot", o->plot_dir,
-                    "Write one PNG per walk (trajectory vs ground truth) here");
-    cmd->add_flag("--fit-step-length", o->fit_step_length,
-                  "Also find the single constant step length that minimises the median error");
-    cmd->add_flag("--json", o->json, "Print one JSON document");
-    o->nav.Add(*cmd);
-    cmd->callback([o] { RunEvalTrack(*o); });
   }
 }
 

@@ -7,11 +7,20 @@
 
 namespace apmap::cli {
 
-// track, steps, eval-track (pedestrian dead reckoning; issue 2).
+// track, steps (pedestrian dead reckoning; issue 2).
 void RegisterTrackCommands(CLI::App& app);
 
-// allan, calibrate, and `simulate imu|ins` under the shared `simulate` command (issue 3).
-void RegisterImuCommands(CLI::App& app, CLI::App& simulate);
+// eval-track: dead reckoning against ground truth, the error model (issue 2).
+void RegisterEvalTrackCommand(CLI::App& app);
+
+// allan (issue 3).
+void RegisterAllanCommand(CLI::App& app);
+
+// calibrate idle | rotation (issue 3).
+void RegisterCalibrateCommands(CLI::App& app);
+
+// `simulate imu|ins` under the shared `simulate` command (issue 3).
+void RegisterSimulateImuCommands(CLI::App& simulate);
 
 // fit-pathloss, locate, eval-aps, convert, and `simulate survey` (issue 4).
 void RegisterLocateCommands(CLI::App& app, CLI::App& simulate);

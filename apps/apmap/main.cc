@@ -17,7 +17,10 @@ int main(int argc, char** argv) {
   simulate->require_subcommand(1);
 
   apmap::cli::RegisterTrackCommands(app);
-  apmap::cli::RegisterImuCommands(app, *simulate);
+  apmap::cli::RegisterEvalTrackCommand(app);
+  apmap::cli::RegisterAllanCommand(app);
+  apmap::cli::RegisterCalibrateCommands(app);
+  apmap::cli::RegisterSimulateImuCommands(*simulate);
   apmap::cli::RegisterLocateCommands(app, *simulate);
   apmap::cli::RegisterEvalCommand(app);
 

@@ -11,3 +11,9 @@ apmap_add_test(apmap_core_signal_tests
     resampler_test.cc
     butterworth_test.cc
   DEPS apmap::core)
+
+# Golden-section search (eval-track's step-length fit, issue 9).
+apmap_add_test(apmap_core_search_tests
+  SOURCES
+    golden_section_test.cc
+  DEPS apmap::core)

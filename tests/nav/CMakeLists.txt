@@ -44,3 +44,9 @@ apmap_add_test(apmap_nav_msilc_tests
     msilc_eval_test.cc
   DEPS apmap::nav apmap::formats)
 # --- end navigation --------------------------------------------------------------------------
+
+# Walks against their truth, pooled errors and the step-length fit (issue 9: out of the CLI).
+apmap_add_test(apmap_nav_walk_tests
+  SOURCES
+    walk_evaluation_test.cc
+  DEPS apmap::nav apmap_nav_testing)

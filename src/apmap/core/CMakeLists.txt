@@ -5,4 +5,5 @@ apmap_add_library(core
     statistics.cc
     resampler.cc
     butterworth.cc
+    golden_section.cc
   DEPS Eigen3::Eigen)

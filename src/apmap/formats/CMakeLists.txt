@@ -23,6 +23,8 @@ apmap_add_library(formats
     imu_text.cc
     imu_yaml.cc
     imu_outputs.cc
+    imu_rate_input.cc
+    imu_yaml_mapping.cc
 
     # --- radio / AP localisation inputs and outputs (issue 4) -----------------------------
     ap_files.cc

@@ -10,4 +10,6 @@ apmap_add_library(imu
     strapdown.cc
     imu_log_simulation.cc
     drift_experiment.cc
+    drift_curve_at.cc
+    still_window.cc
   DEPS apmap::core)

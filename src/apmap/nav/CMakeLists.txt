@@ -13,4 +13,6 @@ apmap_add_library(nav
     trajectory_evaluation.cc
     navigator.cc
     replay.cc
+    walk_evaluation.cc
+    step_length_fit.cc
   DEPS apmap::core)

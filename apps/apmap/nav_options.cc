@@ -1,0 +1,62 @@
+#include "nav_options.h"
+
+#include <filesystem>
+#include <iostream>
+#include <stdexcept>
+
+#include "apmap/formats/log_reader.h"
+#include "cli_common.h"
+
+namespace apmap::cli {
+
+void NavOptions::Add(CLI::App& cmd) {
+  cmd.add_flag("--thesis", thesis,
+               "Use the thesis design exactly (gyro-only quaternion heading, no tilt "
+               "correction, step detector without interval/gate options)");
+  auto* constant = cmd.add_option("--step-length", step_length_m,
+                                  "Constant step length in metres (default 0.9, thesis §6.5)")
+                       ->check(CLI::Range(0.1, 3.0));
+  cmd.add_option("--weinberg", weinberg_k,
+                 "Weinberg step length K·(a_max − a_min)^¼ with this K instead of a constant")
+      ->check(CLI::Range(0.01, 5.0))
+      ->excludes(constant);
+  cmd.add_option("--cutoff", cutoff_hz, "Step-detector low-pass cut-off, Hz (default 2)")
+      ->check(CLI::Range(0.2, 9.9));
+  cmd.add_option("--threshold", threshold,
+                 "Step-detector derivative threshold T, (m/s²)/s (default: see docs/steps.md)");
+}
+
+nav::NavigatorSettings NavOptions::Settings() const {
+  nav::NavigatorSettings s = thesis ? nav::NavigatorSettings::Thesis() : nav::NavigatorSettings{};
+  if (step_length_m) {
+    s.tracker.step_length.model = nav::StepLengthSettings::Model::kConstant;
+    s.tracker.step_length.constant_m = *step_length_m;
+  }
+  if (weinberg_k) {
+    s.tracker.step_length.model = nav::StepLengthSettings::Model::kWeinberg;
+    s.tracker.step_length.weinberg_k = *weinberg_k;
+  }
+  if (cutoff_hz) s.step_detector.cutoff_hz = *cutoff_hz;
+  if (threshold) s.step_detector.threshold_mps3 = *threshold;
+  try {
+    s.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw CommandError(std::string("bad navigation option: ") + e.what(), 2);
+  }
+  return s;
+}
+
+formats::SensorLog LoadLog(const std::string& path) {
+  formats::SensorLog log = formats::ReadSensorLog(std::filesystem::path(path));
+  if (log.accel.empty()) throw CommandError(path + ": the log has no accelerometer samples");
+  return log;
+}
+
+void PrintSkipped(const formats::ParseReport& report) {
+  if (report.skipped.empty()) return;
+  std::cerr << "skipped:";
+  for (const auto& [what, count] : report.skipped) std::cerr << ' ' << what << '=' << count;
+  std::cerr << '\n';
+}
+
+}  // namespace apmap::cli

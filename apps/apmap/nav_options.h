@@ -1,0 +1,32 @@
+// Navigation options shared by `apmap track`, `steps` and `eval-track` (thesis chapters 6-8),
+// and reading the phone log they all start from.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+
+#include "apmap/formats/sensor_log.h"
+#include "apmap/nav/navigator.h"
+
+namespace apmap::cli {
+
+struct NavOptions {
+  bool thesis = false;
+  std::optional<double> step_length_m;
+  std::optional<double> weinberg_k;
+  std::optional<double> cutoff_hz;
+  std::optional<double> threshold;
+
+  void Add(CLI::App& cmd);
+  // The settings these options select; CommandError (exit 2) when they are inconsistent.
+  nav::NavigatorSettings Settings() const;
+};
+
+// The log at path; CommandError when it has no accelerometer samples.
+formats::SensorLog LoadLog(const std::string& path);
+
+// "skipped: what=count ..." on stderr (nothing when nothing was skipped), and as JSON.
+void PrintSkipped(const formats::ParseReport& report);
+
+}  // namespace apmap::cli
