@@ -354,10 +354,11 @@ TEST(ApLocator, MemberLeftOutOfTheSharedFitIsNotMerged) {
   EXPECT_LT(std::hypot(sum.aps[0].x_m - 20.0, sum.aps[0].y_m - 15.0), 1.0);
 }
 
-// Any finite coordinate is binned (the readers accept any finite value): one 10^19 m away
-// lands in the outermost bin instead of an out-of-range float-to-integer conversion (the
-// sanitizer build would report it), with negative information on so the scan coverage bins too.
-TEST(ApLocator, HugeCoordinatesAreBinnedWithoutOverflow) {
+// Coordinates beyond the site extent (hygiene.h) are unusable, counted, and the AP heard only
+// there gets no estimate (issue 9: they used to be located, 1e300 away). Binning itself stays
+// safe for any finite value: 10^19 m lands in the outermost bin instead of an out-of-range
+// float-to-integer conversion (the sanitizer build would report it).
+TEST(ApLocator, CoordinatesBeyondTheSiteAreUnusable) {
   std::vector<Measurement> all = Ap("00:00:00:00:00:01", 20, 15, 50, 9);
   for (double x : {2e19, -2e19, 1e300}) {
     Measurement m;
@@ -370,9 +371,11 @@ TEST(ApLocator, HugeCoordinatesAreBinnedWithoutOverflow) {
   LocateSettings s;
   s.joint.negative_information = true;
   const LocateSummary sum = LocateAccessPoints(all, s);
+  EXPECT_EQ(sum.measurements_unusable, 3u);
   ASSERT_EQ(sum.aps.size(), 2u);
   EXPECT_TRUE(sum.aps[0].has_position);
-  EXPECT_NE(sum.aps[1].flags & kFlagFallback, 0u);
+  EXPECT_FALSE(sum.aps[1].has_position);
+  EXPECT_NE(sum.aps[1].flags & kFlagNoEstimate, 0u);
   EXPECT_EQ(CellKey(2e19, 0.5), 4611686018427387904LL);
   EXPECT_EQ(CellKey(-1e300, 2.0), -4611686018427387904LL);
   EXPECT_EQ(CellKey(-0.1, 0.5), -1);
