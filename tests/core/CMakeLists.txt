@@ -17,3 +17,8 @@ apmap_add_test(apmap_core_search_tests
   SOURCES
     golden_section_test.cc
   DEPS apmap::core)
+# The one thread pool (core/parallel_for.h).
+apmap_add_test(apmap_core_parallel_tests
+  SOURCES
+    parallel_for_test.cc
+  DEPS apmap::core Threads::Threads)

@@ -1,16 +1,14 @@
 #include "apmap/locate/ap_locator.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <map>
 #include <mutex>
 #include <stdexcept>
-#include <system_error>
 #include <thread>
 #include <utility>
 
+#include "apmap/core/parallel_for.h"
 #include "apmap/locate/baselines.h"
 #include "apmap/locate/dual_band.h"
 #include "apmap/locate/field_method.h"
@@ -282,38 +280,6 @@ BssidSummary SummaryOf(const Job& job) {
   return b;
 }
 
-// Runs fn(k) for k in [0, count) on `threads` threads (dynamic assignment). If the system
-// cannot start a thread the others do its share; the first exception thrown by fn (e.g.
-// bad_alloc) stops the remaining items and is rethrown on the calling thread after every
-// thread has been joined (an exception unwinding past a joinable std::thread would
-// terminate the program).
-void ParallelFor(std::size_t count, unsigned threads, const std::function<void(std::size_t)>& fn) {
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  const auto worker = [&]() {
-    try {
-      for (std::size_t k = next++; k < count; k = next++) fn(k);
-    } catch (...) {
-      next = count;
-      std::lock_guard<std::mutex> lock(failure_mutex);
-      if (!failure) failure = std::current_exception();
-    }
-  };
-  threads = std::min<unsigned>(threads, static_cast<unsigned>(std::max<std::size_t>(count, 1)));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) {
-    try {
-      pool.emplace_back(worker);
-    } catch (const std::system_error&) {
-      break;
-    }
-  }
-  worker();
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
-}
-
 }  // namespace
 
 int RadioBand(double freq_mhz) {
@@ -452,7 +418,7 @@ LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
       finish(r, jobs[k]);
       results[k] = std::move(r);
     };
-    ParallelFor(units.size(), threads, [&](std::size_t u) {
+    ParallelFor(units.size(), static_cast<int>(threads), [&](std::size_t u) {
       const std::vector<std::size_t>& unit = units[u];
       if (unit.size() == 1 || !use_groups) {
         for (std::size_t k : unit) single(k);

@@ -5,15 +5,13 @@
 #include <atomic>
 #include <cassert>
 #include <cmath>
-#include <condition_variable>
+#include <functional>
 #include <limits>
-#include <mutex>
 #include <stdexcept>
-#include <system_error>
-#include <thread>
 #include <utility>
 #include <vector>
 
+#include "apmap/core/parallel_for.h"
 #include "apmap/core/units.h"
 #include "apmap/locate/ring_kernel.h"
 
@@ -89,113 +87,18 @@ void FinishCredible(GridEstimate& est, std::vector<Piece>& pieces, Fusion fusion
   est.r95_m = std::sqrt(est.area95_m2 / kPi);
 }
 
-// The worker threads of one EstimateOnGrid call. Run(count, task) calls task(k) once for
-// every k in [0, count), on the calling thread and on the helpers (items are claimed one at
-// a time, so a helper that the OS does not schedule just leaves its share to the others),
-// and returns when every call has returned. A task writes only its own result slot, so the
-// outcome does not depend on which thread ran which item; tasks must not throw (they only
-// evaluate rings into preallocated slots). Helpers are started at the first Run with more
-// than one item (at most count − 1 of them, up to threads − 1), and if the system cannot
-// start a thread the others go on without it. Their ring evaluations are added to the
-// calling thread's RingEvaluationCounter when the Workers are destroyed.
-class Workers {
+// The helpers' ring evaluations (a thread_local count, ring_kernel.h), added to the calling
+// thread's count when the pool has joined them: declare it before the pool.
+class HelperRingEvaluations {
  public:
-  explicit Workers(int threads) : threads_(std::max(threads, 1)) {}
-  Workers(const Workers&) = delete;
-  Workers& operator=(const Workers&) = delete;
-  ~Workers();
-
-  int threads() const { return threads_; }
-  int started() const { return 1 + static_cast<int>(helpers_.size()); }
-
-  template <class Task>
-  void Run(std::size_t count, const Task& task) {
-    RunErased(
-        count, [](const void* t, std::size_t k) { (*static_cast<const Task*>(t))(k); }, &task);
+  ~HelperRingEvaluations() { RingEvaluationCounter() += sum_.load(); }
+  std::function<void()> hook() {
+    return [this] { sum_ += RingEvaluationCounter(); };
   }
 
  private:
-  using Call = void (*)(const void*, std::size_t);
-  void RunErased(std::size_t count, Call call, const void* task);
-  void Help();
-
-  const int threads_;
-  std::vector<std::thread> helpers_;
-  std::mutex mutex_;
-  std::condition_variable work_cv_, done_cv_;
-  // The current job; guarded by mutex_, except next_ (the next unclaimed item).
-  Call call_ = nullptr;
-  const void* task_ = nullptr;
-  std::size_t count_ = 0;
-  std::atomic<std::size_t> next_{0};
-  unsigned long long generation_ = 0;
-  bool open_ = false;  // helpers may join the current job
-  int active_ = 0;     // helpers that joined it and are not done
-  bool stop_ = false;
-  unsigned long long helper_evaluations_ = 0;
+  std::atomic<unsigned long long> sum_{0};
 };
-
-Workers::~Workers() {
-  if (helpers_.empty()) return;
-  {
-    std::lock_guard lock(mutex_);
-    stop_ = true;
-  }
-  work_cv_.notify_all();
-  for (std::thread& t : helpers_) t.join();
-  RingEvaluationCounter() += helper_evaluations_;
-}
-
-void Workers::RunErased(std::size_t count, Call call, const void* task) {
-  const std::size_t wanted =
-      std::min(static_cast<std::size_t>(threads_ - 1), count > 0 ? count - 1 : 0);
-  while (helpers_.size() < wanted) {
-    try {
-      helpers_.emplace_back([this] { Help(); });
-    } catch (const std::system_error&) {
-      break;  // no more threads available: carry on with those there are
-    }
-  }
-  if (helpers_.empty() || count <= 1) {
-    for (std::size_t k = 0; k < count; ++k) call(task, k);
-    return;
-  }
-  {
-    std::lock_guard lock(mutex_);
-    call_ = call;
-    task_ = task;
-    count_ = count;
-    next_.store(0, std::memory_order_relaxed);
-    open_ = true;
-    ++generation_;
-  }
-  work_cv_.notify_all();
-  for (std::size_t k; (k = next_.fetch_add(1, std::memory_order_relaxed)) < count;) call(task, k);
-  std::unique_lock lock(mutex_);
-  open_ = false;
-  done_cv_.wait(lock, [this] { return active_ == 0; });
-}
-
-void Workers::Help() {
-  unsigned long long seen = 0;
-  std::unique_lock lock(mutex_);
-  for (;;) {
-    work_cv_.wait(lock, [&] { return stop_ || (open_ && generation_ != seen); });
-    if (stop_) break;
-    seen = generation_;
-    ++active_;
-    const Call call = call_;
-    const void* const task = task_;
-    const std::size_t count = count_;
-    lock.unlock();
-    for (std::size_t k; (k = next_.fetch_add(1, std::memory_order_relaxed)) < count;) {
-      call(task, k);
-    }
-    lock.lock();
-    if (--active_ == 0) done_cv_.notify_one();
-  }
-  helper_evaluations_ += RingEvaluationCounter();
-}
 
 // Threads worth using for a job of about `evaluations` ring evaluations.
 int ThreadsFor(const GridEstimatorSettings& s, double evaluations) {
@@ -230,7 +133,7 @@ struct Outcome {
 };
 
 GridEstimate CoarseToFine(const RingSet& rings, const GridSpec& spec,
-                          const GridEstimatorSettings& s, Workers& workers) {
+                          const GridEstimatorSettings& s, ThreadPool& workers) {
   const Fusion fusion = rings.fusion;
   GridEstimate est;
   std::vector<Block> active;
@@ -469,15 +372,20 @@ GridEstimate EstimateOnGrid(std::span<const Measurement> measurements,
   const double dense_evaluations =
       static_cast<double>(spec.size()) * static_cast<double>(rings.padded());
   if (mode == GridSearch::kCoarseToFine) {
-    Workers workers(ThreadsFor(settings, dense_evaluations / 32.0));
-    GridEstimate c2f = CoarseToFine(rings, spec, settings, workers);
-    c2f.threads_used = workers.started();
+    HelperRingEvaluations helper_evaluations;
+    GridEstimate c2f;
+    {
+      ThreadPool workers(ThreadsFor(settings, dense_evaluations / 32.0), helper_evaluations.hook());
+      c2f = CoarseToFine(rings, spec, settings, workers);
+      c2f.threads_used = workers.started();
+    }
     return c2f;
   }
   Grid grid;
   grid.spec = spec;
   grid.values.assign(spec.size(), 0.0);
-  Workers workers(ThreadsFor(settings, dense_evaluations));
+  HelperRingEvaluations helper_evaluations;
+  ThreadPool workers(ThreadsFor(settings, dense_evaluations), helper_evaluations.hook());
   // One row per item: every cell is written by exactly one thread, and its value does not
   // depend on which.
   if (mode == GridSearch::kDenseReference) {
