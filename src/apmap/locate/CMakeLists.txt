@@ -13,6 +13,10 @@ apmap_add_library(locate
     geometric_median.cc
     field_method.cc
     scan_coverage.cc
+    method.cc
+    locate_jobs.cc
+    shared_position_test.cc
+    site_prior.cc
     ap_locator.cc
     survey_simulator.cc
     ap_evaluation.cc

@@ -12,21 +12,14 @@
 #include "apmap/locate/baselines.h"
 #include "apmap/locate/dual_band.h"
 #include "apmap/locate/field_method.h"
+#include "apmap/locate/locate_jobs.h"
 #include "apmap/locate/scan_coverage.h"
+#include "apmap/locate/shared_position_test.h"
+#include "apmap/locate/site_prior.h"
+#include "apmap/radio/band.h"
 
 namespace apmap::locate {
 namespace {
-
-constexpr std::pair<Method, std::string_view> kMethodNames[] = {
-    {Method::kField, "field"},          {Method::kThesis, "thesis"},
-    {Method::kLogLikelihood, "loglik"}, {Method::kJoint, "joint"},
-    {Method::kCentroid, "centroid"},    {Method::kTopCentroid, "centroid10"},
-    {Method::kStrongest, "strongest"},  {Method::kBbox, "bbox"}};
-constexpr Method kAllMethods[] = {Method::kField,     Method::kThesis,   Method::kLogLikelihood,
-                                  Method::kJoint,     Method::kCentroid, Method::kTopCentroid,
-                                  Method::kStrongest, Method::kBbox};
-
-bool UsesJoint(Method m) { return m == Method::kJoint || m == Method::kField; }
 
 void SetPoint(ApResult& r, const PointEstimate& p, std::string_view method) {
   r.has_position = p.ok;
@@ -70,22 +63,6 @@ void SetJoint(ApResult& r, JointEstimate est, std::span<const Measurement> m, bo
 
 }  // namespace
 
-std::string_view MethodName(Method method) {
-  for (const auto& [m, name] : kMethodNames) {
-    if (m == method) return name;
-  }
-  return "unknown";
-}
-
-std::span<const Method> AllMethods() { return kAllMethods; }
-
-std::optional<Method> MethodFromName(std::string_view name) {
-  for (const auto& [m, n] : kMethodNames) {
-    if (n == name) return m;
-  }
-  return std::nullopt;
-}
-
 void LocateSettings::Validate() const {
   grid.Validate();
   joint.Validate();
@@ -109,10 +86,8 @@ ApResult LocateOne(std::span<const Measurement> measurements, const LocateSettin
   }
   if (settings.keep_grids) r.used.assign(measurements.begin(), measurements.end());
   // (field falls back on its own: field_method.h)
-  const bool grid_method = settings.method == Method::kThesis ||
-                           settings.method == Method::kLogLikelihood ||
-                           settings.method == Method::kJoint;
-  if (grid_method && static_cast<int>(measurements.size()) < settings.min_measurements) {
+  if (IsGridMethod(settings.method) &&
+      static_cast<int>(measurements.size()) < settings.min_measurements) {
     Fallback(r, measurements, "too few measurements");
     return r;
   }
@@ -180,140 +155,137 @@ ApResult LocateOne(std::span<const Measurement> measurements, const LocateSettin
 
 namespace {
 
-// One AP to locate: its measurements on the floor where it was heard strongest.
-struct Job {
-  std::string bssid, ssid;
-  std::vector<Measurement> own;
-  int floor = 0;
-  bool has_floor = false;
-  bool multi_floor = false;
-  bool bad_rssi = false;
-  double freq_mhz = 0.0;          // median frequency of its measurements (0: unknown)
-  std::vector<MissPoint> misses;  // scanned places where it was never heard (negative info)
+// LocateAccessPoints' work: the jobs, their units, and one pass over them with given
+// settings per job (the site prior runs two passes).
+class Passes {
+ public:
+  Passes(std::vector<Job> jobs, const LocateSettings& settings,
+         const std::function<void(std::size_t, std::size_t)>& progress, std::size_t total_passes)
+      : jobs_(std::move(jobs)), settings_(settings), progress_(progress) {
+    threads_ = settings.threads > 0 ? static_cast<unsigned>(settings.threads)
+                                    : std::max(1u, std::thread::hardware_concurrency());
+    total_ = jobs_.size() * total_passes;
+    for (const Job& job : jobs_) usable_total_ += job.own.size();
+    std::vector<std::vector<std::size_t>> groups;
+    if (settings.method == Method::kJoint && settings.merge_bssids.enabled) {
+      std::vector<BssidSummary> summaries;
+      for (const Job& job : jobs_) summaries.push_back(SummaryOf(job));
+      groups = GroupDualBand(summaries, settings.merge_bssids);
+    }
+    units_ = WorkUnits(jobs_, std::move(groups));
+  }
+
+  const std::vector<Job>& jobs() const { return jobs_; }
+
+  // settings_of(k): the settings for job k; use_groups: fit a unit's BSSIDs jointly.
+  std::vector<ApResult> Run(const std::function<LocateSettings(std::size_t)>& settings_of,
+                            bool use_groups) {
+    std::vector<ApResult> results(jobs_.size());
+    ParallelFor(units_.size(), static_cast<int>(threads_), [&](std::size_t u) {
+      const std::vector<std::size_t>& unit = units_[u];
+      if (unit.size() == 1 || !use_groups) {
+        for (std::size_t k : unit) results[k] = Single(k, settings_of(k));
+      } else {
+        RunGroup(unit, settings_of, results);
+      }
+      Report(unit.size());
+    });
+    return results;
+  }
+
+ private:
+  void Report(std::size_t count) {
+    if (!progress_) return;
+    std::lock_guard<std::mutex> lock(progress_mutex_);
+    done_ += count;
+    progress_(done_, total_);
+  }
+
+  void Finish(ApResult& r, const Job& job) const {
+    r.bssid = job.bssid;
+    r.ssid = job.ssid;
+    r.floor = job.floor;
+    r.has_floor = job.has_floor;
+    r.flags |= HygieneFlags(job.own, r.bssid, settings_.hygiene);
+    if (job.bad_rssi) r.flags |= kFlagBadRssi;
+    if (job.multi_floor) r.flags |= kFlagMultiFloor;
+  }
+
+  ApResult Single(std::size_t k, LocateSettings s) const {
+    // A large AP (or a job of fewer APs than threads) shares its grid between all threads;
+    // EstimateOnGrid itself starts none for small grids, and results do not depend on it.
+    const bool large = units_.size() < threads_ || jobs_[k].own.size() * threads_ >= usable_total_;
+    s.grid.threads = large ? static_cast<int>(threads_) : 1;
+    ApResult r = LocateOne(jobs_[k].own, s, jobs_[k].misses);
+    Finish(r, jobs_[k]);
+    return r;
+  }
+
+  // The BSSIDs of one physical AP: one shared fit when the likelihood-ratio test accepts it
+  // (shared_position_test.h), else each on its own, as if not merged.
+  void RunGroup(const std::vector<std::size_t>& unit,
+                const std::function<LocateSettings(std::size_t)>& settings_of,
+                std::vector<ApResult>& results) const {
+    // Each member carries its own prior on C (its band's site prior, or the settings' own, or
+    // none), so the unit's settings hold none.
+    LocateSettings s = settings_of(unit.front());
+    s.joint.c_prior_dbm = kNoValue;
+    std::vector<JointGroup> members;
+    for (std::size_t k : unit) {
+      const JointSettings& own = settings_of(k).joint;
+      members.push_back({jobs_[k].own, jobs_[k].misses, own.c_prior_dbm, own.c_prior_std_db});
+    }
+    const JointEstimate est = EstimateJoint(members, s.joint, s.keep_grids);
+    // Members the shared fit left out (too few bins of their own) are located alone; the test
+    // compares the shared fit with the fitted members' own fits.
+    std::vector<std::size_t> fitted;
+    for (std::size_t g = 0; g < unit.size(); ++g) {
+      if (est.ok && std::isfinite(est.group_c_dbm[g])) {
+        fitted.push_back(g);
+      } else {
+        results[unit[g]] = Single(unit[g], settings_of(unit[g]));
+      }
+    }
+    std::vector<JointEstimate> alone;
+    for (std::size_t g : fitted) {
+      alone.push_back(EstimateJoint(std::span<const JointGroup>(&members[g], 1), s.joint, false));
+    }
+    if (fitted.size() < 2 || est.ill_conditioned ||
+        !SharedPositionFits(est, alone, s.joint.min_points)) {
+      for (std::size_t g : fitted) results[unit[g]] = Single(unit[g], settings_of(unit[g]));
+      return;
+    }
+    for (std::size_t g : fitted) {
+      const Job& job = jobs_[unit[g]];
+      ApResult r;
+      r.n_meas = job.own.size();
+      if (s.keep_grids) r.used = job.own;
+      SetJoint(r, est, job.own, s.keep_grids);
+      r.c_dbm = est.group_c_dbm[g];
+      r.n = est.group_n[g];
+      r.flags |= kFlagMerged;
+      std::string others;
+      for (std::size_t h : fitted) {
+        if (h != g) others += (others.empty() ? "" : " ") + jobs_[unit[h]].bssid;
+      }
+      r.note = "one AP with " + others;
+      Finish(r, job);
+      results[unit[g]] = std::move(r);
+    }
+  }
+
+  std::vector<Job> jobs_;
+  const LocateSettings& settings_;
+  const std::function<void(std::size_t, std::size_t)>& progress_;
+  std::vector<std::vector<std::size_t>> units_;
+  unsigned threads_ = 1;
+  std::size_t total_ = 0, usable_total_ = 0, done_ = 0;
+  std::mutex progress_mutex_;
 };
 
-Job MakeJob(std::string bssid, std::string ssid, std::vector<Measurement> usable, bool bad_rssi) {
-  Job job{std::move(bssid), std::move(ssid), {}, 0, false, false, bad_rssi, 0.0, {}};
-  // Floor where heard strongest (ties: more measurements); only that floor is used.
-  std::map<int, std::pair<double, std::size_t>> floors;  // floor → (max RSSI, count)
-  for (const Measurement& m : usable) {
-    auto [it, inserted] = floors.try_emplace(m.has_floor ? m.floor : 0, m.rssi_dbm, 0);
-    it->second.first = std::max(it->second.first, m.rssi_dbm);
-    ++it->second.second;
-  }
-  if (floors.size() > 1) {
-    auto best = floors.begin();
-    for (auto it = floors.begin(); it != floors.end(); ++it) {
-      if (it->second > best->second) best = it;
-    }
-    for (Measurement& m : usable) {
-      if ((m.has_floor ? m.floor : 0) == best->first) job.own.push_back(std::move(m));
-    }
-    job.multi_floor = true;
-  } else {
-    job.own = std::move(usable);
-  }
-  for (const Measurement& m : job.own) {
-    if (m.has_floor) {
-      job.has_floor = true;
-      job.floor = m.floor;
-      break;
-    }
-  }
-  std::vector<double> freqs;
-  for (const Measurement& m : job.own) {
-    if (m.freq_mhz > 0.0) freqs.push_back(m.freq_mhz);
-  }
-  if (!freqs.empty()) {
-    std::nth_element(freqs.begin(), freqs.begin() + static_cast<std::ptrdiff_t>(freqs.size() / 2),
-                     freqs.end());
-    job.freq_mhz = freqs[freqs.size() / 2];
-  }
-  return job;
-}
-
-// Likelihood-ratio test of "one position" against "one position per BSSID": the shared fit
-// has 2(G − 1) fewer unknowns; with s² the separate fits' residual variance,
-// (SSR_shared − Σ SSR_alone)/s² is χ² with 2(G − 1) degrees of freedom when the BSSIDs are
-// one AP. Rejected above the 99.9 % quantile (Wilson–Hilferty): a false merge costs more
-// than a missed one, and spatially correlated residuals make the test reject too often, not
-// too rarely. A BSSID with too few bins (< min_points) for a fit of its own counts as fitting
-// its bins exactly (SSR 0, no degrees of freedom), which only makes the test stricter; s² then
-// comes from the others, or from the shared fit when none has a fit of its own.
-bool SharedPositionFits(const JointEstimate& shared, std::span<const JointEstimate> alone,
-                        int min_points) {
-  double ssr = 0.0, dof = 0.0;
-  for (const JointEstimate& a : alone) {
-    if (a.ok) {
-      ssr += a.ssr_db2;
-      dof += std::max(a.points - a.unknowns, 1);
-    } else if (a.points >= min_points) {
-      return false;  // it failed for another reason (grid too large)
-    }
-  }
-  const double s2 =
-      dof > 0.0 ? std::max(ssr / dof, 0.25)
-                : std::max(shared.ssr_db2 / std::max(shared.points - shared.unknowns, 1), 0.25);
-  const double df = 2.0 * static_cast<double>(alone.size() - 1);
-  constexpr double kZ999 = 3.090232306167813;
-  const double w = 2.0 / (9.0 * df);
-  const double quantile = df * std::pow(1.0 - w + kZ999 * std::sqrt(w), 3.0);
-  return (shared.ssr_db2 - ssr) / s2 <= quantile;
-}
-
-BssidSummary SummaryOf(const Job& job) {
-  BssidSummary b;
-  b.bssid = job.bssid;
-  b.ssid = job.ssid;
-  b.freq_mhz = job.freq_mhz;
-  b.n_meas = job.own.size();
-  b.floor = job.floor;
-  b.has_floor = job.has_floor;
-  if (!job.own.empty()) {
-    const Measurement& strongest = *std::max_element(
-        job.own.begin(), job.own.end(),
-        [](const Measurement& a, const Measurement& c) { return a.rssi_dbm < c.rssi_dbm; });
-    b.x_m = strongest.x_m;
-    b.y_m = strongest.y_m;
-    b.max_rssi_dbm = strongest.rssi_dbm;
-  }
-  return b;
-}
-
-}  // namespace
-
-int RadioBand(double freq_mhz) {
-  if (!(freq_mhz > 0.0)) return 0;
-  if (freq_mhz < 3000.0) return 2;
-  if (freq_mhz < 5925.0) return 5;
-  return 6;
-}
-
-std::map<int, double> SitePathLossPriors(std::span<const ApResult> results,
-                                         std::span<const double> freq_mhz,
-                                         const LocateSettings& settings) {
-  std::map<int, std::vector<double>> c_by_band;
-  for (std::size_t k = 0; k < results.size(); ++k) {
-    const ApResult& r = results[k];
-    if (r.method != "joint" || (r.flags & kFlagFallback) != 0 || !std::isfinite(r.c_dbm)) continue;
-    c_by_band[RadioBand(freq_mhz[k])].push_back(r.c_dbm);
-  }
-  std::map<int, double> priors;
-  for (auto& [band, cs] : c_by_band) {
-    if (static_cast<int>(cs.size()) < settings.site_prior_min_aps) continue;
-    std::sort(cs.begin(), cs.end());
-    const std::size_t h = cs.size() / 2;
-    priors[band] = cs.size() % 2 == 1 ? cs[h] : 0.5 * (cs[h - 1] + cs[h]);
-  }
-  return priors;
-}
-
-LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
-                                 const LocateSettings& settings,
-                                 const std::function<void(std::size_t, std::size_t)>& progress) {
-  settings.Validate();
-  LocateSummary summary;
-  summary.measurements_in = measurements.size();
+// Step 1: usable measurements by BSSID (unusable and `_nomap` ones counted), one job each.
+std::vector<Job> MakeJobs(std::span<const Measurement> measurements, const LocateSettings& settings,
+                          LocateSummary& summary) {
   struct Group {
     std::string ssid;
     std::vector<Measurement> usable;
@@ -338,147 +310,41 @@ LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
     }
     jobs.push_back(MakeJob(bssid, g.ssid, std::move(g.usable), g.bad_rssi));
   }
-  groups.clear();
+  return jobs;
+}
+
+// Step 2 (negative information): every job's misses, and the receiver floor if not set.
+void AddMisses(std::vector<Job>& jobs, const LocateSettings& settings, LocateSettings& base) {
+  ScanCoverage coverage(settings.miss_cell_m);
+  std::vector<Measurement> all;
+  for (const Job& job : jobs) {
+    coverage.Add(job.own);
+    all.insert(all.end(), job.own.begin(), job.own.end());
+  }
+  if (!std::isfinite(base.joint.miss_floor_dbm)) base.joint.miss_floor_dbm = ReceiverFloorDbm(all);
+  for (Job& job : jobs) {
+    job.misses = coverage.MissesOf(job.own, settings.joint.margin_m, settings.max_misses);
+  }
+}
+
+}  // namespace
+
+LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
+                                 const LocateSettings& settings,
+                                 const std::function<void(std::size_t, std::size_t)>& progress) {
+  settings.Validate();
+  LocateSummary summary;
+  summary.measurements_in = measurements.size();
+  std::vector<Job> jobs = MakeJobs(measurements, settings, summary);
   LocateSettings base = settings;
   if (UsesJoint(settings.method) && settings.joint.negative_information) {
-    ScanCoverage coverage(settings.miss_cell_m);
-    std::vector<Measurement> all;
-    for (const Job& job : jobs) {
-      coverage.Add(job.own);
-      all.insert(all.end(), job.own.begin(), job.own.end());
-    }
-    if (!std::isfinite(base.joint.miss_floor_dbm))
-      base.joint.miss_floor_dbm = ReceiverFloorDbm(all);
-    for (Job& job : jobs) {
-      job.misses = coverage.MissesOf(job.own, settings.joint.margin_m, settings.max_misses);
-    }
+    AddMisses(jobs, settings, base);
   }
-
-  const unsigned threads = settings.threads > 0 ? static_cast<unsigned>(settings.threads)
-                                                : std::max(1u, std::thread::hardware_concurrency());
   // The site prior needs a first pass of every AP without it: progress counts both passes.
   const bool site_pass = UsesJoint(settings.method) && settings.site_prior;
-  const std::size_t total = jobs.size() * (site_pass ? 2 : 1);
-  std::size_t usable_total = 0;
-  for (const Job& job : jobs) usable_total += job.own.size();
-  std::size_t done = 0;
-  std::mutex progress_mutex;
-  // Units of work: one BSSID, or (joint, merge_bssids) the BSSIDs of one physical AP.
-  std::vector<std::vector<std::size_t>> units;
-  {
-    std::vector<std::vector<std::size_t>> merged;
-    if (settings.method == Method::kJoint && settings.merge_bssids.enabled) {
-      std::vector<BssidSummary> summaries;
-      for (const Job& job : jobs) summaries.push_back(SummaryOf(job));
-      merged = GroupDualBand(summaries, settings.merge_bssids);
-    }
-    std::vector<char> in_group(jobs.size(), 0);
-    for (const auto& g : merged) {
-      for (std::size_t k : g) in_group[k] = 1;
-    }
-    for (std::size_t k = 0; k < jobs.size(); ++k) {
-      if (!in_group[k]) units.push_back({k});
-    }
-    for (auto& g : merged) units.push_back(std::move(g));
-    // Largest first, so that one big AP does not start last and leave the other threads idle
-    // (results do not depend on the order: each unit writes its own rows).
-    const auto size_of = [&](const std::vector<std::size_t>& unit) {
-      std::size_t n = 0;
-      for (std::size_t k : unit) n += jobs[k].own.size();
-      return n;
-    };
-    std::stable_sort(units.begin(), units.end(),
-                     [&](const auto& a, const auto& b) { return size_of(a) > size_of(b); });
-  }
-  const auto finish = [&](ApResult& r, const Job& job) {
-    r.bssid = job.bssid;
-    r.ssid = job.ssid;
-    r.floor = job.floor;
-    r.has_floor = job.has_floor;
-    r.flags |= HygieneFlags(job.own, r.bssid, settings.hygiene);
-    if (job.bad_rssi) r.flags |= kFlagBadRssi;
-    if (job.multi_floor) r.flags |= kFlagMultiFloor;
-  };
-  const auto run = [&](const std::function<LocateSettings(std::size_t)>& settings_of,
-                       bool use_groups) {
-    std::vector<ApResult> results(jobs.size());
-    const auto report = [&](std::size_t count) {
-      if (!progress) return;
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      done += count;
-      progress(done, total);
-    };
-    const auto single = [&](std::size_t k) {
-      LocateSettings s = settings_of(k);
-      // A large AP (or a job of fewer APs than threads) shares its grid between all threads;
-      // EstimateOnGrid itself starts none for small grids, and results do not depend on it.
-      const bool large = units.size() < threads || jobs[k].own.size() * threads >= usable_total;
-      s.grid.threads = large ? static_cast<int>(threads) : 1;
-      ApResult r = LocateOne(jobs[k].own, s, jobs[k].misses);
-      finish(r, jobs[k]);
-      results[k] = std::move(r);
-    };
-    ParallelFor(units.size(), static_cast<int>(threads), [&](std::size_t u) {
-      const std::vector<std::size_t>& unit = units[u];
-      if (unit.size() == 1 || !use_groups) {
-        for (std::size_t k : unit) single(k);
-        report(unit.size());
-        return;
-      }
-      // Each member carries its own prior on C (its band's site prior, or the settings'
-      // own, or none), so the unit's settings hold none.
-      LocateSettings s = settings_of(unit.front());
-      s.joint.c_prior_dbm = kNoValue;
-      std::vector<JointGroup> members;
-      for (std::size_t k : unit) {
-        const JointSettings& own = settings_of(k).joint;
-        members.push_back({jobs[k].own, jobs[k].misses, own.c_prior_dbm, own.c_prior_std_db});
-      }
-      const JointEstimate est = EstimateJoint(members, s.joint, s.keep_grids);
-      // Members the shared fit left out (too few bins of their own) are located alone; the
-      // likelihood-ratio test compares the shared fit with the fitted members' own fits.
-      std::vector<std::size_t> fitted;
-      for (std::size_t g = 0; g < unit.size(); ++g) {
-        if (est.ok && std::isfinite(est.group_c_dbm[g])) {
-          fitted.push_back(g);
-        } else {
-          single(unit[g]);
-        }
-      }
-      std::vector<JointEstimate> alone;
-      for (std::size_t g : fitted) {
-        alone.push_back(EstimateJoint(std::span<const JointGroup>(&members[g], 1), s.joint, false));
-      }
-      if (fitted.size() < 2 || est.ill_conditioned ||
-          !SharedPositionFits(est, alone, s.joint.min_points)) {
-        // each BSSID on its own, as if not merged
-        for (std::size_t g : fitted) single(unit[g]);
-        report(unit.size());
-        return;
-      }
-      for (std::size_t g : fitted) {
-        const Job& job = jobs[unit[g]];
-        ApResult r;
-        r.n_meas = job.own.size();
-        if (s.keep_grids) r.used = job.own;
-        SetJoint(r, est, job.own, s.keep_grids);
-        r.c_dbm = est.group_c_dbm[g];
-        r.n = est.group_n[g];
-        r.flags |= kFlagMerged;
-        std::string others;
-        for (std::size_t h : fitted) {
-          if (h != g) others += (others.empty() ? "" : " ") + jobs[unit[h]].bssid;
-        }
-        r.note = "one AP with " + others;
-        finish(r, job);
-        results[unit[g]] = std::move(r);
-      }
-      report(unit.size());
-    });
-    return results;
-  };
+  Passes passes(std::move(jobs), settings, progress, site_pass ? 2 : 1);
   if (!site_pass) {
-    summary.aps = run([&](std::size_t) { return base; }, true);
+    summary.aps = passes.Run([&](std::size_t) { return base; }, true);
     return summary;
   }
   // The first pass only has to deliver the C of well-conditioned fits: a 4× coarser profile
@@ -489,14 +355,14 @@ LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
   first.joint.res_m = 4.0 * settings.joint.res_m;
   first.joint.model_error = false;
   first.joint.jackknife_sectors = 0;
-  const std::vector<ApResult> pass1 = run([&](std::size_t) { return first; }, false);
+  const std::vector<ApResult> pass1 = passes.Run([&](std::size_t) { return first; }, false);
   std::vector<double> freqs;
-  for (const Job& job : jobs) freqs.push_back(job.freq_mhz);
-  summary.site_c_prior_dbm = SitePathLossPriors(pass1, freqs, settings);
-  summary.aps = run(
+  for (const Job& job : passes.jobs()) freqs.push_back(job.freq_mhz);
+  summary.site_c_prior_dbm = SitePathLossPriors(pass1, freqs, settings.site_prior_min_aps);
+  summary.aps = passes.Run(
       [&](std::size_t k) {
         LocateSettings s = base;
-        const auto it = summary.site_c_prior_dbm.find(RadioBand(jobs[k].freq_mhz));
+        const auto it = summary.site_c_prior_dbm.find(radio::RadioBand(passes.jobs()[k].freq_mhz));
         if (it != summary.site_c_prior_dbm.end()) {
           s.joint.c_prior_dbm = it->second;
           s.joint.c_prior_std_db = settings.site_c_prior_std_db;

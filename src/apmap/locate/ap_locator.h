@@ -26,34 +26,15 @@
 #include <vector>
 
 #include "apmap/core/measurement.h"
+#include "apmap/locate/ap_result.h"
 #include "apmap/locate/dual_band.h"
 #include "apmap/locate/field_estimator.h"
 #include "apmap/locate/grid_estimator.h"
 #include "apmap/locate/hygiene.h"
 #include "apmap/locate/joint_estimator.h"
+#include "apmap/locate/method.h"
 
 namespace apmap::locate {
-
-enum class Method {
-  kField,          // "field": RSSI-field peak near the survey, joint beyond it (field_estimator.h)
-  kThesis,         // "thesis"
-  kLogLikelihood,  // "loglik"
-  kJoint,          // "joint"
-  kCentroid,       // "centroid": ichnaea-weighted centroid of every reading
-  kTopCentroid,    // "centroid10": ichnaea-weighted centroid of the 10 strongest readings
-  kStrongest,      // "strongest"
-  kBbox            // "bbox"
-};
-
-// The default for `apmap locate` (see docs/locate.md for why).
-inline constexpr Method kDefaultMethod = Method::kField;
-
-std::string_view MethodName(Method method);
-std::optional<Method> MethodFromName(std::string_view name);
-// Every method, in the order above (for evaluations that run them all).
-std::span<const Method> AllMethods();
-// The baselines a new method has to beat (issue 8): strongest sample and top-10 centroid.
-inline bool IsBaseline(Method m) { return m == Method::kStrongest || m == Method::kTopCentroid; }
 
 struct LocateSettings {
   Method method = kDefaultMethod;
@@ -83,42 +64,6 @@ struct LocateSettings {
 
   void Validate() const;  // throws std::invalid_argument
 };
-
-inline constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
-
-struct ApResult {
-  std::string bssid, ssid;
-  int floor = 0;
-  bool has_floor = false;
-  bool has_position = false;
-  double x_m = kNoValue, y_m = kNoValue;
-  std::string method;  // the method that produced the position
-  double a_m2 = kNoValue, area95_m2 = kNoValue, r95_m = kNoValue;
-  double c_dbm = kNoValue, n = kNoValue;  // fitted (joint) path-loss parameters
-  std::size_t n_meas = 0;                 // measurements used
-  std::uint32_t flags = 0;
-  std::string note;               // e.g. why the joint fit fell back
-  Grid grid;                      // when keep_grids (thesis/loglik: G or L; joint: profile L)
-  std::vector<Measurement> used;  // when keep_grids: the measurements used
-};
-
-struct LocateSummary {
-  std::vector<ApResult> aps;  // sorted by BSSID
-  std::size_t measurements_in = 0;
-  std::size_t measurements_unusable = 0;   // IsUsableMeasurement false (hygiene.h)
-  std::size_t aps_nomap = 0;               // skipped `_nomap` APs
-  std::map<int, double> site_c_prior_dbm;  // band (RadioBand) → prior C used (site prior)
-};
-
-// 2 (2.4 GHz), 5 (5 GHz), 6 (6 GHz) or 0 (unknown frequency, e.g. BLE data sets).
-int RadioBand(double freq_mhz);
-
-// The site prior's C per band from a first pass (results[k] came from an AP whose median
-// frequency is freq_mhz[k]); bands with fewer than settings.site_prior_min_aps usable fits
-// get none.
-std::map<int, double> SitePathLossPriors(std::span<const ApResult> results,
-                                         std::span<const double> freq_mhz,
-                                         const LocateSettings& settings);
 
 // progress(done, total) is called from worker threads (serialised) as APs finish.
 LocateSummary LocateAccessPoints(
