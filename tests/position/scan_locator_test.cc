@@ -208,3 +208,27 @@ TEST(LocateScan, RejectsInvalidSettings) {
 
 }  // namespace
 }  // namespace apmap::position
+
+namespace apmap::position {
+namespace {
+
+// Absurd but finite inputs (an r95 of 1e300 m, a reading 1e300 s old, C = 1e300 dBm) give a
+// finite fix instead of inf/inf = NaN; positions beyond 100 km are refused by the map.
+TEST(LocateScan, ExtremeValuesGiveAFiniteFix) {
+  std::vector<MapAp> rows = MapOf(GridAps(3, 3, 10.0), 3.0, false);
+  rows[0].r95_m = 1e300;
+  rows[1].c_dbm = 1e300;
+  const ApMap map(rows);
+  Scan scan;
+  scan.observations.push_back({testing::Bssid(0), "", -50.0, 0.0, 1e300});
+  scan.observations.push_back({testing::Bssid(1), "", -1e300, 0.0, 0.0});
+  scan.observations.push_back({testing::Bssid(2), "", -60.0, 0.0, 0.0});
+  const Fix fix = LocateScan(map, scan);
+  ASSERT_TRUE(fix.ok);
+  EXPECT_TRUE(std::isfinite(fix.x_m) && std::isfinite(fix.y_m) && std::isfinite(fix.r95_m));
+  rows[2].x_m = 2e5;
+  EXPECT_THROW(ApMap{rows}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace apmap::position

@@ -14,6 +14,11 @@ std::vector<position::MapAp> ApMapRows(const std::vector<ApRecord>& records,
       r.Skip("no position");
       continue;
     }
+    if (std::abs(rec.x_m) > position::kMaxMapCoordinateM ||
+        std::abs(rec.y_m) > position::kMaxMapCoordinateM) {
+      r.Skip("position beyond 100 km");
+      continue;
+    }
     position::MapAp a;
     a.bssid = rec.bssid;
     a.x_m = rec.x_m;

@@ -28,10 +28,15 @@ namespace apmap::position {
 
 inline constexpr double kNotGiven = std::numeric_limits<double>::quiet_NaN();
 
+// |x|, |y| bound of a map position, m: the local frame is a site's plane (thesis ch. 5), which
+// departs from the Earth's surface long before 100 km (as locate/hygiene.h's bound); it also
+// keeps the search boxes finite.
+inline constexpr double kMaxMapCoordinateM = 1e5;
+
 // One row of the map as read.
 struct MapAp {
   std::string bssid;           // lower-case ':' form (the key scans are matched with)
-  double x_m = 0.0, y_m = 0.0;  // local frame, m; finite
+  double x_m = 0.0, y_m = 0.0;  // local frame, m; |x|, |y| ≤ kMaxMapCoordinateM
   int floor = 0;
   bool has_floor = false;       // false: on every floor (a map without floor numbers)
   double r95_m = kNotGiven;     // 95 % position radius, m, > 0; NaN: unknown
@@ -61,8 +66,8 @@ struct ResolvedAp {
 
 class ApMap {
  public:
-  // Throws std::invalid_argument for a non-finite position, an empty or duplicate BSSID, a
-  // non-positive r95 or invalid settings.
+  // Throws std::invalid_argument for a position beyond kMaxMapCoordinateM (or non-finite), an
+  // empty or duplicate BSSID, a non-positive r95 or invalid settings.
   explicit ApMap(std::vector<MapAp> aps, const ApMapSettings& settings = {});
 
   std::size_t size() const { return aps_.size(); }

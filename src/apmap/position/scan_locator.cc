@@ -64,7 +64,12 @@ RingTerm MakeTerm(const ResolvedAp& a, const Floor& floor, const LikelihoodSetti
   t.slope2 = slope * slope;
   t.var_fixed = s.sigma_rssi_db * s.sigma_rssi_db +
                 (a.fitted ? 0.0 : s.sigma_c_unfitted_db * s.sigma_c_unfitted_db);
-  t.var_pos = a.sigma_pos_m * a.sigma_pos_m + walked_m * walked_m;
+  // Beyond the map's own extent (2 × 100 km) a position uncertainty means "anywhere": capped
+  // there so that a huge r95 or age cannot overflow to inf/inf.
+  constexpr double kMaxSigmaM = 2.0 * kMaxMapCoordinateM;
+  const double sigma_pos_m = std::min(a.sigma_pos_m, kMaxSigmaM);
+  const double walked_capped_m = std::min(walked_m, kMaxSigmaM);
+  t.var_pos = sigma_pos_m * sigma_pos_m + walked_capped_m * walked_capped_m;
   t.vertical2 = s.height_offset_m * s.height_offset_m + vertical_m * vertical_m;
   return t;
 }

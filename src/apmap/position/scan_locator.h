@@ -21,8 +21,9 @@
 // σ_d = 3 m is the size of that structure: about the correlation length of indoor shadowing
 // (Gudmundson 1991: 1–5 m indoors) and the typical r95 of the map's well-sampled APs.
 //
-// Cost: (heard + unheard sites) × cells log/erfc evaluations; ~1 ms per scan on the MS ILC
-// walks (bench/position_benchmark.cc, docs/performance.md).
+// Cost: (used readings + unheard sites) × cells log/erfc evaluations, bounded by
+// max_heard_sites, max_unheard_sites and max_coarse_cells: 5–7 ms of CPU per scan on a
+// 1 800-BSSID map on a loaded 2-core box (bench/position_benchmark.cc, docs/performance.md).
 #pragma once
 
 #include <cstddef>
