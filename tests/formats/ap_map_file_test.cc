@@ -19,12 +19,14 @@ TEST(ApMapFile, RowsWithAPositionWithTheirFits) {
       "bssid,ssid,floor,x_m,y_m,method,a_m2,area95_m2,r95_m,n_meas,flags,c_dbm,n\n"
       "00:00:00:00:00:01,a,4,10,20,field,,50,4,30,,-41.5,2.75\n"
       "00:00:00:00:00:02,b,,,,,,,,1,no_estimate,,\n"
-      "00:00:00:00:00:03,c,4,12,22,centroid10,,,0,3,fallback,,\n");
+      "00:00:00:00:00:03,c,4,12,22,centroid10,,,0,3,fallback,,\n"
+      "00:00:00:00:00:04,d,4,1e6,22,field,,,3,3,,,\n");
   ParseReport report;
   const auto rows = ApMapRows(ReadApEstimates(in, "aps.csv"), &report);
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(report.skipped.at("no position"), 1u);
   EXPECT_EQ(report.skipped.at("r95_m not positive"), 1u);
+  EXPECT_EQ(report.skipped.at("position beyond 100 km"), 1u);
   EXPECT_DOUBLE_EQ(rows[0].c_dbm, -41.5);
   EXPECT_DOUBLE_EQ(rows[0].n, 2.75);
   EXPECT_DOUBLE_EQ(rows[0].r95_m, 4.0);
