@@ -27,8 +27,7 @@ struct Scene {
 
 Scene Mall() {
   std::mt19937 rng(600);
-  std::uniform_real_distribution<double> ux(0.0, 200.0), uy(0.0, 100.0), un(2.0, 3.5),
-      ur(2.0, 8.0);
+  std::uniform_real_distribution<double> ux(0.0, 200.0), uy(0.0, 100.0), un(2.0, 3.5), ur(2.0, 8.0);
   std::normal_distribution<double> power(-40.0, 4.0), shadow(0.0, 6.0);
   Scene s;
   for (int site = 0; site < 600; ++site) {

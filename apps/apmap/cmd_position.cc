@@ -113,8 +113,8 @@ void RunEvalPosition(const EvalPositionOptions& o) {
     std::cout << fmt::format(
         "{}: {} scans scored, median {:.2f} m, p90 {:.2f} m, {:.0f} % inside r95 ({} without a "
         "map AP, {} outside the truth's time span)\n",
-        w.file, w.summary.points, w.summary.median_m, w.summary.p90_m,
-        100.0 * w.summary.coverage, w.evaluation.no_fix, w.evaluation.outside_truth);
+        w.file, w.summary.points, w.summary.median_m, w.summary.p90_m, 100.0 * w.summary.coverage,
+        w.evaluation.no_fix, w.evaluation.outside_truth);
   }
   std::cout << fmt::format(
       "all: {} scans, median {:.2f} m, p90 {:.2f} m, mean {:.2f} m, {:.1f} % inside r95\n",
@@ -138,7 +138,7 @@ void RegisterPositionCommands(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_flag("--wifi-only", o->wifi_only, "position every scan alone (single-scan fixes)");
   cmd->add_flag("--no-negative-info", o->no_negative_info,
-                 "do not use the map's unheard APs (negative information)");
+                "do not use the map's unheard APs (negative information)");
   cmd->add_flag("--json", o->json, "print one JSON document");
   cmd->add_option("--plot", o->plot_dir, "write DIR/position_cdf.png (needs gnuplot)");
   cmd->callback([o]() { RunEvalPosition(*o); });

@@ -35,8 +35,9 @@ TEST(ApMapFile, RowsWithAPositionWithTheirFits) {
   EXPECT_TRUE(std::isnan(rows[1].c_dbm));
   EXPECT_TRUE(std::isnan(rows[1].r95_m));
 
-  std::istringstream old("bssid,ssid,floor,x_m,y_m,method,a_m2,area95_m2,r95_m,n_meas,flags\n"
-                         "00:00:00:00:00:01,a,,1,2,joint,,,3,9,\n");
+  std::istringstream old(
+      "bssid,ssid,floor,x_m,y_m,method,a_m2,area95_m2,r95_m,n_meas,flags\n"
+      "00:00:00:00:00:01,a,,1,2,joint,,,3,9,\n");
   const auto old_rows = ApMapRows(ReadApEstimates(old, "old.csv"));
   ASSERT_EQ(old_rows.size(), 1u);
   EXPECT_TRUE(std::isnan(old_rows[0].n));

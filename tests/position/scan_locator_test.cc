@@ -30,7 +30,7 @@ struct Score {
 
 // Phones uniform in [x0, x1] × [y0, y1]; errors of LocateScan against the truth.
 Score Simulated(const ApMap& map, const std::vector<TrueAp>& world, double x0, double x1, double y0,
-          double y1, int count, unsigned seed, const ScanSettings& settings = {}) {
+                double y1, int count, unsigned seed, const ScanSettings& settings = {}) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> ux(x0, x1), uy(y0, y1);
   std::vector<double> errors;
@@ -100,8 +100,7 @@ TEST(LocateScan, AMissingApCostsLittle) {
 // image (≈ 5 m away, −76 dBm), not at (10, 10) (≈ 25 m, −97 dBm). Each silence is worth a
 // factor ≈ 0.9 / q = 4.5 (q = 0.2 bounds it), three of them ≈ 90.
 TEST(LocateScan, NegativeInformationResolvesTheMirrorImage) {
-  std::vector<TrueAp> world = {{0.0, 0.0}, {20.0, 0.0}, {0.0, -15.0}, {10.0, -15.0},
-                               {20.0, -15.0}};
+  std::vector<TrueAp> world = {{0.0, 0.0}, {20.0, 0.0}, {0.0, -15.0}, {10.0, -15.0}, {20.0, -15.0}};
   world[2].c_dbm = world[3].c_dbm = world[4].c_dbm = -55.0;
   const ApMap map(MapOf(world, 1.0, false));
   Scan scan;

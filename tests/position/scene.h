@@ -65,8 +65,8 @@ inline Scan Simulate(const std::vector<TrueAp>& aps, double x_m, double y_m, int
     const TrueAp& a = aps[k];
     const int apart = std::abs(a.floor - floor);
     const double dz = 4.0 * apart;
-    const double d = std::sqrt((x_m - a.x_m) * (x_m - a.x_m) + (y_m - a.y_m) * (y_m - a.y_m) +
-                               1.0 + dz * dz);
+    const double d =
+        std::sqrt((x_m - a.x_m) * (x_m - a.x_m) + (y_m - a.y_m) * (y_m - a.y_m) + 1.0 + dz * dz);
     const double rssi = a.c_dbm - 10.0 * a.n * std::log10(d) - 15.0 * apart + noise(rng);
     if (rssi < threshold_dbm) continue;
     scan.observations.push_back({Bssid(static_cast<int>(k)), "", std::round(rssi), 2437.0, 0.0});

@@ -4,8 +4,7 @@
 
 namespace apmap::formats {
 
-std::vector<position::MapAp> ApMapRows(const std::vector<ApRecord>& records,
-                                       ParseReport* report) {
+std::vector<position::MapAp> ApMapRows(const std::vector<ApRecord>& records, ParseReport* report) {
   ParseReport ignored;
   ParseReport& r = report != nullptr ? *report : ignored;
   std::vector<position::MapAp> rows;

@@ -35,18 +35,18 @@ inline constexpr double kMaxMapCoordinateM = 1e5;
 
 // One row of the map as read.
 struct MapAp {
-  std::string bssid;           // lower-case ':' form (the key scans are matched with)
+  std::string bssid;            // lower-case ':' form (the key scans are matched with)
   double x_m = 0.0, y_m = 0.0;  // local frame, m; |x|, |y| ≤ kMaxMapCoordinateM
   int floor = 0;
-  bool has_floor = false;       // false: on every floor (a map without floor numbers)
-  double r95_m = kNotGiven;     // 95 % position radius, m, > 0; NaN: unknown
-  double c_dbm = kNotGiven;     // fitted RSSI at 1 m, dBm; NaN: not fitted
-  double n = kNotGiven;         // fitted path-loss exponent; NaN: not fitted
+  bool has_floor = false;    // false: on every floor (a map without floor numbers)
+  double r95_m = kNotGiven;  // 95 % position radius, m, > 0; NaN: unknown
+  double c_dbm = kNotGiven;  // fitted RSSI at 1 m, dBm; NaN: not fitted
+  double n = kNotGiven;      // fitted path-loss exponent; NaN: not fitted
 };
 
 struct ApMapSettings {
-  double default_r95_m = 15.0;  // r95 of an AP without one, m, > 0 (a baseline's typical error,
-                                // docs/accuracy.md: centroid p90 on the real sets ≈ 10–20 m)
+  double default_r95_m = 15.0;    // r95 of an AP without one, m, > 0 (a baseline's typical error,
+                                  // docs/accuracy.md: centroid p90 on the real sets ≈ 10–20 m)
   double fallback_c_dbm = -30.0;  // thesis §10.1.3, used when the map has < min_fits fits
   double fallback_n = 3.75;
   double n_min = 1.5, n_max = 6.0;  // the fitters' bounds: a value on/outside them is not a fit

@@ -28,9 +28,9 @@ struct ScoredFix {
 };
 
 struct WalkScanEvaluation {
-  std::vector<ScoredFix> fixes;      // in scan order
-  std::size_t outside_truth = 0;     // scans before the first / after the last truth point
-  std::size_t no_fix = 0;            // scans without a map AP
+  std::vector<ScoredFix> fixes;   // in scan order
+  std::size_t outside_truth = 0;  // scans before the first / after the last truth point
+  std::size_t no_fix = 0;         // scans without a map AP
 };
 
 WalkScanEvaluation EvaluateScans(const ApMap& map, const std::vector<Scan>& scans,

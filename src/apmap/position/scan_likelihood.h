@@ -40,11 +40,11 @@ struct LikelihoodSettings {
   // Extra spread of C for an AP with the map's default (C, n), dB, ≥ 0: the spread of fitted C
   // between APs of one site (docs/locate.md, site prior on C: 5 dB); 6 rounds it up for n.
   double sigma_c_unfitted_db = 6.0;
-  double height_offset_m = 1.0;  // h, m, ≥ 0: as the AP fitters (docs/locate.md)
-  double outlier_fraction = 0.1;  // ε in (0, 1)
-  double rssi_span_db = 80.0;     // W, dB, > 0: readings lie in about [−100, −20] dBm
+  double height_offset_m = 1.0;            // h, m, ≥ 0: as the AP fitters (docs/locate.md)
+  double outlier_fraction = 0.1;           // ε in (0, 1)
+  double rssi_span_db = 80.0;              // W, dB, > 0: readings lie in about [−100, −20] dBm
   double detection_threshold_dbm = -90.0;  // R_th
-  double miss_probability = 0.2;  // q in (0, 1): Android scans miss ~10–30 % of audible APs
+  double miss_probability = 0.2;       // q in (0, 1): Android scans miss ~10–30 % of audible APs
   double floor_attenuation_db = 15.0;  // FAF per floor, dB, ≥ 0 (Seidel & Rappaport: 13–16)
   double floor_height_m = 4.0;         // H, m, ≥ 0
   double walker_speed_mps = 1.4;       // v, m/s, ≥ 0: walking speed (Bohannon 1997)
@@ -53,14 +53,14 @@ struct LikelihoodSettings {
 // One AP as seen from one candidate floor, everything but the position precomputed.
 struct RingTerm {
   double x_m = 0.0, y_m = 0.0;
-  double c_dbm = 0.0;        // C − Δ·FAF
-  double half_10n = 0.0;     // 5 n: μ = c − 5 n log10(d²)
-  double slope2 = 0.0;       // s² = (10 n / ln 10)²
-  double var_fixed = 0.0;    // σ_R² (+ σ_C²)
-  double var_pos = 0.0;      // σ_p², m²
-  double vertical2 = 0.0;    // h² + (Δ·H)², m²
-  double rssi_dbm = 0.0;     // the reading (heard terms)
-  double weight = 1.0;       // 1 / (BSSIDs heard of its site)
+  double c_dbm = 0.0;      // C − Δ·FAF
+  double half_10n = 0.0;   // 5 n: μ = c − 5 n log10(d²)
+  double slope2 = 0.0;     // s² = (10 n / ln 10)²
+  double var_fixed = 0.0;  // σ_R² (+ σ_C²)
+  double var_pos = 0.0;    // σ_p², m²
+  double vertical2 = 0.0;  // h² + (Δ·H)², m²
+  double rssi_dbm = 0.0;   // the reading (heard terms)
+  double weight = 1.0;     // 1 / (BSSIDs heard of its site)
 };
 
 // 1 / Var(ln r) of a Rayleigh-distributed r: 24 / π².

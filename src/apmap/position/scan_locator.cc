@@ -147,8 +147,8 @@ std::vector<Cell> Search(const FloorProblem& p, const ScanSettings& s) {
   const auto by_ll = [](const Cell& a, const Cell& b) { return a.ll > b.ll; };
   while (size_m > s.res_m * (1.0 + 1e-9)) {
     const std::size_t keep = std::min(level.size(), s.keep_cells);
-    std::partial_sort(level.begin(), level.begin() + static_cast<std::ptrdiff_t>(keep),
-                      level.end(), by_ll);
+    std::partial_sort(level.begin(), level.begin() + static_cast<std::ptrdiff_t>(keep), level.end(),
+                      by_ll);
     leaves.insert(leaves.end(), level.begin() + static_cast<std::ptrdiff_t>(keep), level.end());
     std::vector<Cell> next;
     next.reserve(keep * 16);
@@ -209,9 +209,8 @@ void Summarise(std::vector<Cell> leaves, Fix& fix) {
   for (std::size_t k = 0; k < leaves.size(); ++k) {
     dist[k] = std::hypot(leaves[k].x_m - fix.x_m, leaves[k].y_m - fix.y_m);
   }
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return dist[a] < dist[b];
-  });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return dist[a] < dist[b]; });
   acc = 0.0;
   double radial_m = 0.0;
   for (std::size_t k : order) {
@@ -226,8 +225,9 @@ void Summarise(std::vector<Cell> leaves, Fix& fix) {
 
 void Validate(const ScanSettings& s) {
   Validate(s.likelihood);
-  if (s.max_heard_sites < 1 || !(s.margin_m > 0.0) || !(s.coarse_m > 0.0) || !(s.res_m > 0.0) || s.res_m > s.coarse_m ||
-      s.max_coarse_cells < 1 || s.keep_cells < 1 || !(s.discrepancy_sigma_m >= 0.0) ||
+  if (s.max_heard_sites < 1 || !(s.margin_m > 0.0) || !(s.coarse_m > 0.0) || !(s.res_m > 0.0) ||
+      s.res_m > s.coarse_m || s.max_coarse_cells < 1 || s.keep_cells < 1 ||
+      !(s.discrepancy_sigma_m >= 0.0) ||
       !std::isfinite(s.margin_m + s.coarse_m + s.discrepancy_sigma_m) ||
       !(s.ambiguous_floor_probability >= 0.0 && s.ambiguous_floor_probability <= 1.0)) {
     throw std::invalid_argument(

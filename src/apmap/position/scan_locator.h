@@ -51,10 +51,10 @@ struct ScanSettings {
   // Sites beyond the cap still count as heard (never as negative information).
   std::size_t max_heard_sites = 40;
   std::size_t max_unheard_sites = 64;  // the loudest unheard sites used, ≥ 0 (cost bound)
-  double margin_m = 25.0;       // search box = heard APs' box + margin, m, > 0 (a reading at
-                                // −90 dBm from a C = −40, n = 3.5 AP is ~27 m away)
-  double coarse_m = 2.0;        // coarse cells, m, > 0 (grown until ≤ max_coarse_cells)
-  double res_m = 0.5;           // finest cells, m, in (0, coarse_m]
+  double margin_m = 25.0;              // search box = heard APs' box + margin, m, > 0 (a reading at
+                                       // −90 dBm from a C = −40, n = 3.5 AP is ~27 m away)
+  double coarse_m = 2.0;               // coarse cells, m, > 0 (grown until ≤ max_coarse_cells)
+  double res_m = 0.5;                  // finest cells, m, in (0, coarse_m]
   std::size_t max_coarse_cells = 400;  // ≥ 1 (a 40 × 40 m box at 2 m; larger boxes coarser)
   std::size_t keep_cells = 16;         // cells split per level, ≥ 1
   double discrepancy_sigma_m = 3.0;    // σ_d, m, ≥ 0 (see above)
@@ -73,13 +73,13 @@ struct Fix {
   double x_m = 0.0, y_m = 0.0;  // local frame, m (posterior mean)
   int floor = 0;
   bool has_floor = false;
-  double r95_m = 0.0;           // calibrated 95 % radius about (x, y), m
-  double area95_m2 = 0.0;       // area of the 95 % highest-posterior region, m²
+  double r95_m = 0.0;              // calibrated 95 % radius about (x, y), m
+  double area95_m2 = 0.0;          // area of the 95 % highest-posterior region, m²
   double floor_probability = 0.0;  // posterior probability of the chosen floor
-  std::size_t used = 0;         // readings matched to map APs (on any floor) and used
-  std::size_t sites = 0;        // distinct map sites heard (all, also beyond the cap)
-  std::size_t unheard = 0;      // unheard sites used as negative information
-  std::uint32_t flags = 0;      // FixFlags
+  std::size_t used = 0;            // readings matched to map APs (on any floor) and used
+  std::size_t sites = 0;           // distinct map sites heard (all, also beyond the cap)
+  std::size_t unheard = 0;         // unheard sites used as negative information
+  std::uint32_t flags = 0;         // FixFlags
 };
 
 // Throws std::invalid_argument naming the rule when a setting is outside its range.
