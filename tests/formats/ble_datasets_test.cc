@@ -4,6 +4,7 @@
 
 #include <sstream>
 
+#include "formats/parse_error_of.h"
 #include "test_data.h"
 
 namespace apmap::formats {
@@ -51,6 +52,27 @@ TEST(KolakowskiBle, SmallInline) {
   std::istringstream bad(",ts,x,y,rssi_1\n0,1,2,3,oops\n");
   std::istringstream anchors2("id,x,y,z\n1,5.48,2.41,2.08\n");
   EXPECT_THROW(ParseKolakowskiBle(bad, anchors2, "bad.csv"), ParseError);
+}
+
+TEST(KolakowskiBle, DuplicateAnchorIdIsAnError) {
+  // Two rows for anchor 1: which position is the truth of rssi_1 is ambiguous.
+  std::istringstream df(",ts,x,y,rssi_1\n0,1,2,3,-50\n");
+  std::istringstream anchors("id,x,y,z\n1,5.48,2.41,2.08\n2,0.79,6.75,2.62\n1,9,9,2\n");
+  EXPECT_EQ(testing::ParseErrorOf([&] { ParseKolakowskiBle(df, anchors, "df.csv"); }),
+            "anchors.csv:4: duplicate id '1' (listed on line 2 too)");
+  std::istringstream df2(",ts,x,rssi_1,y,rssi_1\n0,1,2,-50,3,-60\n");
+  std::istringstream anchors2("id,x,y,z\n1,5.48,2.41,2.08\n");
+  EXPECT_EQ(testing::ParseErrorOf([&] { ParseKolakowskiBle(df2, anchors2, "df.csv"); }),
+            "df.csv:1: duplicate column 'rssi_1' in header (columns 4 and 6): which one holds "
+            "the data is ambiguous");
+}
+
+TEST(UjiBle, DuplicateBeaconIdIsAnError) {
+  std::istringstream rss("-70,100\n");
+  std::istringstream crd("1.0,2.0\n");
+  std::istringstream dep("id,x,y\nB1,0.5,0.5\nB1,9.5,9.5\n");
+  EXPECT_EQ(testing::ParseErrorOf([&] { ParseUjiBle(rss, crd, nullptr, dep, "geo"); }),
+            "dep/geo.csv:3: duplicate id 'B1' (listed on line 2 too)");
 }
 
 TEST(UjiBle, RealDataSetConverts) {

@@ -106,6 +106,13 @@ TEST(MeasurementFile, ErrorsNameFileLineAndColumn) {
             "m.csv:2: floor: not an integer: '1.5'");
 }
 
+TEST(MeasurementFile, DuplicateColumnIsAnErrorNotFirstWins) {
+  // An extra x_m (e.g. pasted from another file): which one is the position is ambiguous.
+  EXPECT_EQ(ErrorOf("t_s,bssid,rssi_dbm,x_m,y_m,e_m,x_m\n1,00:11:22:33:44:55,-50,0,0,1,99\n"),
+            "m.csv:1: duplicate column 'x_m' in header (columns 4 and 7): which one holds the "
+            "data is ambiguous");
+}
+
 TEST(MeasurementFile, WriteThenReadRoundTrips) {
   std::vector<Measurement> in(3);
   in[0] = {1574155838.741, "04:40:a9:a1:89:c0", "JOY CITY", 5745, -49, 194.5, 132.4, 0.8, 4,

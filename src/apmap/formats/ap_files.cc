@@ -27,7 +27,7 @@ CsvHeader ReadHeader(LineReader& reader, std::vector<std::string_view>& fields,
   if (!SplitCsvFields(line, fields, scratch)) reader.Fail("malformed quoting in the header");
   std::vector<std::string_view> trimmed;
   for (std::string_view f : fields) trimmed.push_back(Trim(f));
-  return CsvHeader(trimmed);
+  return CsvHeader(trimmed, reader);
 }
 
 bool NextRow(LineReader& reader, std::vector<std::string_view>& fields, std::string& scratch,
@@ -123,9 +123,7 @@ void WriteApTruth(std::ostream& out, const std::vector<ApTruth>& truth) {
 }
 
 void WriteApTruth(const std::filesystem::path& path, const std::vector<ApTruth>& truth) {
-  std::ofstream out = OpenForWriting(path);
-  WriteApTruth(out, truth);
-  FinishWriting(out, path);
+  WriteFileAtomically(path, [&](std::ostream& out) { WriteApTruth(out, truth); });
 }
 
 std::vector<ApRecord> ReadApEstimates(std::istream& in, const std::string& name) {
@@ -200,9 +198,7 @@ void WriteApEstimates(std::ostream& out, const std::vector<ApRecord>& records) {
 }
 
 void WriteApEstimates(const std::filesystem::path& path, const std::vector<ApRecord>& records) {
-  std::ofstream out = OpenForWriting(path);
-  WriteApEstimates(out, records);
-  FinishWriting(out, path);
+  WriteFileAtomically(path, [&](std::ostream& out) { WriteApEstimates(out, records); });
 }
 
 }  // namespace apmap::formats

@@ -59,9 +59,7 @@ void WriteApGeoJson(std::ostream& out, const std::vector<ApRecord>& records,
 
 void WriteApGeoJson(const std::filesystem::path& path, const std::vector<ApRecord>& records,
                     const std::optional<GeodeticOrigin>& origin) {
-  std::ofstream out = OpenForWriting(path);
-  WriteApGeoJson(out, records, origin);
-  FinishWriting(out, path);
+  WriteFileAtomically(path, [&](std::ostream& out) { WriteApGeoJson(out, records, origin); });
 }
 
 }  // namespace apmap::formats

@@ -50,11 +50,7 @@ PlotResult WriteHeatmap(const HeatmapSpec& spec, const std::filesystem::path& ou
   fmt::format_to(std::back_inserter(data), "{} {}\n\n\n", spec.est_x_m, spec.est_y_m);
   if (spec.truth)
     fmt::format_to(std::back_inserter(data), "{} {}\n", spec.truth->first, spec.truth->second);
-  {
-    std::ofstream f = OpenForWriting(data_path);
-    f << data;
-    FinishWriting(f, data_path);
-  }
+  WriteFileAtomically(data_path, [&](std::ostream& f) { f << data; });
   const double width = spec.res_m * spec.nx, height = spec.res_m * spec.ny;
   double bar = 10.0;
   while (bar * 5.0 < width) bar *= 2.0;
@@ -81,11 +77,7 @@ PlotResult WriteHeatmap(const HeatmapSpec& spec, const std::filesystem::path& ou
         ", \\\n  '' index 3 using 1:2 with points pt 6 ps 2.5 lw 3 lc rgb '#008000' title 'truth'";
   }
   script += "\n";
-  {
-    std::ofstream f = OpenForWriting(script_path);
-    f << script;
-    FinishWriting(f, script_path);
-  }
+  WriteFileAtomically(script_path, [&](std::ostream& f) { f << script; });
   return RunGnuplot(script_path, out);
 }
 

@@ -12,8 +12,9 @@ namespace apmap::formats {
 namespace {
 
 struct Beacon {
-  std::string label;
+  std::string label;  // the id column: unique in the file
   double x_m = 0.0, y_m = 0.0;
+  std::size_t line = 0;  // where it was listed
 };
 
 std::vector<Beacon> ReadBeacons(std::istream& in, const std::string& name) {
@@ -25,7 +26,7 @@ std::vector<Beacon> ReadBeacons(std::istream& in, const std::string& name) {
   if (!SplitCsvFields(line, fields, scratch)) reader.Fail("malformed header");
   std::vector<std::string_view> names;
   for (std::string_view f : fields) names.push_back(Trim(f));
-  const CsvHeader header(names);
+  const CsvHeader header(names, reader);
   const std::size_t c_id = header.Require("id", reader);
   const std::size_t c_x = header.Require("x", reader);
   const std::size_t c_y = header.Require("y", reader);
@@ -37,6 +38,13 @@ std::vector<Beacon> ReadBeacons(std::istream& in, const std::string& name) {
     }
     Beacon b;
     b.label = Trim(fields[c_id]);
+    for (const Beacon& other : beacons) {
+      if (other.label == b.label) {
+        reader.Fail("duplicate id " + QuoteForMessage(b.label) + " (listed on line " +
+                    std::to_string(other.line) + " too)");
+      }
+    }
+    b.line = reader.line_number();
     if (!ParseDouble(Trim(fields[c_x]), b.x_m) || !ParseDouble(Trim(fields[c_y]), b.y_m)) {
       reader.Fail("x, y: not finite numbers");
     }
@@ -150,7 +158,7 @@ ConvertedDataSet ParseKolakowskiBle(std::istream& df, std::istream& anchors_in,
   if (!SplitCsvFields(line, fields, scratch)) reader.Fail("malformed header");
   std::vector<std::string_view> names;
   for (std::string_view f : fields) names.push_back(Trim(f));
-  const CsvHeader header(names);
+  const CsvHeader header(names, reader);
   const std::size_t c_x = header.Require("x", reader);
   const std::size_t c_y = header.Require("y", reader);
   const std::optional<std::size_t> c_ts = header.Find("ts");

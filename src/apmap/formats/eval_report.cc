@@ -181,13 +181,8 @@ EvalReportFiles WriteEvalReport(const std::filesystem::path& dir,
   }
 
   files.report = dir / "report.md";
-  const std::filesystem::path temp_report = dir / ".tmp-report.md";
-  {
-    std::ofstream out = OpenForWriting(temp_report);
-    out << EvalReportMarkdown(sets, notes);
-    FinishWriting(out, temp_report);
-  }
-  Rename(temp_report, files.report);
+  WriteFileAtomically(files.report,
+                      [&](std::ostream& out) { out << EvalReportMarkdown(sets, notes); });
   return files;
 }
 

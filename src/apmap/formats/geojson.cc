@@ -92,9 +92,7 @@ void WriteGeoJson(std::ostream& out, const nlohmann::json& document) {
 }
 
 void WriteGeoJson(const std::filesystem::path& path, const nlohmann::json& document) {
-  std::ofstream out = OpenForWriting(path);
-  WriteGeoJson(out, document);
-  FinishWriting(out, path);
+  WriteFileAtomically(path, [&](std::ostream& out) { WriteGeoJson(out, document); });
 }
 
 }  // namespace apmap::formats

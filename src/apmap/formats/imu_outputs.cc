@@ -42,9 +42,7 @@ void WriteAllanCsv(std::ostream& out, const std::vector<LabelledAllanCurve>& cur
 
 void WriteAllanCsv(const std::filesystem::path& path,
                    const std::vector<LabelledAllanCurve>& curves) {
-  std::ofstream out = OpenForWriting(path);
-  WriteAllanCsv(out, curves);
-  FinishWriting(out, path);
+  WriteFileAtomically(path, [&](std::ostream& out) { WriteAllanCsv(out, curves); });
 }
 
 void WriteDriftCsv(std::ostream& out, const std::vector<LabelledDriftCurve>& curves) {
@@ -67,9 +65,7 @@ void WriteDriftCsv(std::ostream& out, const std::vector<LabelledDriftCurve>& cur
 
 void WriteDriftCsv(const std::filesystem::path& path,
                    const std::vector<LabelledDriftCurve>& curves) {
-  std::ofstream out = OpenForWriting(path);
-  WriteDriftCsv(out, curves);
-  FinishWriting(out, path);
+  WriteFileAtomically(path, [&](std::ostream& out) { WriteDriftCsv(out, curves); });
 }
 
 void WriteAllanGnuplotScript(const std::filesystem::path& script_path,
@@ -77,70 +73,70 @@ void WriteAllanGnuplotScript(const std::filesystem::path& script_path,
                              const std::filesystem::path& image_path,
                              const std::vector<LabelledAllanCurve>& curves,
                              const std::string& unit_label) {
-  std::ofstream out = OpenForWriting(script_path);
-  out << "# gnuplot script written by apmap allan; run: gnuplot " << script_path.filename().string()
-      << "\n";
-  out << "set terminal " << Terminal(image_path, true) << "\nset output " << Quoted(image_path)
-      << "\n";
-  out << "set datafile separator ','\nset logscale xy\nset grid xtics ytics mxtics mytics\n";
-  out << "set format x '10^{%L}'\nset format y '10^{%L}'\nset key bottom left\n";
-  out << "set xlabel 'averaging time {/Symbol t} (s)'\n";
-  std::string stat =
-      curves.empty() ? "adev" : std::string(imu::ToString(curves[0].curve.statistic));
-  out << "set ylabel '" << stat << " (" << unit_label << ")'\n";
-  out << "set title 'Allan deviation with fitted asymptotes (slope -1/2: white noise N, +1/2: "
-         "rate random walk K)'\n";
-  std::vector<std::string> plots;
-  const char* colors[] = {"#d62728", "#2ca02c", "#1f77b4"};
-  for (std::size_t i = 0; i < curves.size(); ++i) {
-    const auto& c = curves[i];
-    const std::string color = colors[i % 3];
-    plots.push_back(
-        fmt::format("{} using (strcol(1) eq '{}' ? $3 : NaN):5 with linespoints lw 2 pt 7 "
-                    "ps 0.6 lc rgb '{}' title '{} axis'",
-                    Quoted(csv_path), c.axis, color, c.axis));
-    if (c.readout.random_walk.usable) {
+  WriteFileAtomically(script_path, [&](std::ostream& out) {
+    out << "# gnuplot script written by apmap allan; run: gnuplot "
+        << script_path.filename().string() << "\n";
+    out << "set terminal " << Terminal(image_path, true) << "\nset output " << Quoted(image_path)
+        << "\n";
+    out << "set datafile separator ','\nset logscale xy\nset grid xtics ytics mxtics mytics\n";
+    out << "set format x '10^{%L}'\nset format y '10^{%L}'\nset key bottom left\n";
+    out << "set xlabel 'averaging time {/Symbol t} (s)'\n";
+    std::string stat =
+        curves.empty() ? "adev" : std::string(imu::ToString(curves[0].curve.statistic));
+    out << "set ylabel '" << stat << " (" << unit_label << ")'\n";
+    out << "set title 'Allan deviation with fitted asymptotes (slope -1/2: white noise N, +1/2: "
+           "rate random walk K)'\n";
+    std::vector<std::string> plots;
+    const char* colors[] = {"#d62728", "#2ca02c", "#1f77b4"};
+    for (std::size_t i = 0; i < curves.size(); ++i) {
+      const auto& c = curves[i];
+      const std::string color = colors[i % 3];
       plots.push_back(
-          fmt::format("{:.10g}/sqrt(x) with lines dt 2 lc rgb '{}' title '{} N = "
-                      "{:.3g} (fit tau {:.3g}-{:.3g} s)'",
-                      c.readout.random_walk.value, color, c.axis, c.readout.random_walk.value,
-                      c.readout.random_walk.tau_lo_s, c.readout.random_walk.tau_hi_s));
+          fmt::format("{} using (strcol(1) eq '{}' ? $3 : NaN):5 with linespoints lw 2 pt 7 "
+                      "ps 0.6 lc rgb '{}' title '{} axis'",
+                      Quoted(csv_path), c.axis, color, c.axis));
+      if (c.readout.random_walk.usable) {
+        plots.push_back(
+            fmt::format("{:.10g}/sqrt(x) with lines dt 2 lc rgb '{}' title '{} N = "
+                        "{:.3g} (fit tau {:.3g}-{:.3g} s)'",
+                        c.readout.random_walk.value, color, c.axis, c.readout.random_walk.value,
+                        c.readout.random_walk.tau_lo_s, c.readout.random_walk.tau_hi_s));
+      }
+      if (c.readout.rate_random_walk.usable) {
+        plots.push_back(fmt::format(
+            "{:.10g}*sqrt(x/3) with lines dt 3 lc rgb '{}' title '{} K = "
+            "{:.3g} (fit tau {:.3g}-{:.3g} s)'",
+            c.readout.rate_random_walk.value, color, c.axis, c.readout.rate_random_walk.value,
+            c.readout.rate_random_walk.tau_lo_s, c.readout.rate_random_walk.tau_hi_s));
+      }
+      out << fmt::format("set label {} at {:.10g},{:.10g} point pt 6 ps 2 lc rgb '{}'\n", i + 1,
+                         c.readout.tau_at_min_s, c.readout.min_deviation, color);
     }
-    if (c.readout.rate_random_walk.usable) {
-      plots.push_back(fmt::format(
-          "{:.10g}*sqrt(x/3) with lines dt 3 lc rgb '{}' title '{} K = "
-          "{:.3g} (fit tau {:.3g}-{:.3g} s)'",
-          c.readout.rate_random_walk.value, color, c.axis, c.readout.rate_random_walk.value,
-          c.readout.rate_random_walk.tau_lo_s, c.readout.rate_random_walk.tau_hi_s));
-    }
-    out << fmt::format("set label {} at {:.10g},{:.10g} point pt 6 ps 2 lc rgb '{}'\n", i + 1,
-                       c.readout.tau_at_min_s, c.readout.min_deviation, color);
-  }
-  out << "plot ";
-  for (std::size_t i = 0; i < plots.size(); ++i) out << (i ? ", \\\n     " : "") << plots[i];
-  out << "\n";
-  FinishWriting(out, script_path);
+    out << "plot ";
+    for (std::size_t i = 0; i < plots.size(); ++i) out << (i ? ", \\\n     " : "") << plots[i];
+    out << "\n";
+  });
 }
 
 void WriteDriftGnuplotScript(const std::filesystem::path& script_path,
                              const std::filesystem::path& csv_path,
                              const std::filesystem::path& image_path,
                              const std::vector<LabelledDriftCurve>& curves) {
-  std::ofstream out = OpenForWriting(script_path);
-  out << "# gnuplot script written by apmap simulate ins\n";
-  out << "set terminal " << Terminal(image_path, false) << "\nset output " << Quoted(image_path)
-      << "\n";
-  out << "set datafile separator ','\nset key top left\nset grid\n";
-  out << "set xlabel 'time (s)'\nset ylabel 'mean position drift (m)'\n";
-  out << "set title 'Strapdown INS drift, mean over Monte Carlo runs (thesis Fig. 4.1)'\n";
-  out << "plot ";
-  for (std::size_t i = 0; i < curves.size(); ++i) {
-    out << (i ? ", \\\n     " : "")
-        << fmt::format("{} every ::1 using 1:{} with lines lw 2 dt {} title '{}'", Quoted(csv_path),
-                       2 + 2 * i, i + 1, curves[i].label);
-  }
-  out << "\n";
-  FinishWriting(out, script_path);
+  WriteFileAtomically(script_path, [&](std::ostream& out) {
+    out << "# gnuplot script written by apmap simulate ins\n";
+    out << "set terminal " << Terminal(image_path, false) << "\nset output " << Quoted(image_path)
+        << "\n";
+    out << "set datafile separator ','\nset key top left\nset grid\n";
+    out << "set xlabel 'time (s)'\nset ylabel 'mean position drift (m)'\n";
+    out << "set title 'Strapdown INS drift, mean over Monte Carlo runs (thesis Fig. 4.1)'\n";
+    out << "plot ";
+    for (std::size_t i = 0; i < curves.size(); ++i) {
+      out << (i ? ", \\\n     " : "")
+          << fmt::format("{} every ::1 using 1:{} with lines lw 2 dt {} title '{}'",
+                         Quoted(csv_path), 2 + 2 * i, i + 1, curves[i].label);
+    }
+    out << "\n";
+  });
 }
 
 }  // namespace apmap::formats

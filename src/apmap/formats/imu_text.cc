@@ -64,7 +64,13 @@ std::vector<double> ReadRateText(const std::filesystem::path& path,
   while (in.read(chunk.data(), static_cast<std::streamsize>(kChunk)) || in.gcount() > 0) {
     buffer.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
     const std::size_t last_newline = buffer.rfind('\n');
-    if (last_newline == std::string::npos) continue;  // a very long line: keep reading
+    if (last_newline == std::string::npos) {  // a very long line: keep reading, up to a limit
+      if (buffer.size() > LineReader::kMaxLineBytes) {
+        throw ParseError(name, line_number + 1,
+                         "line longer than 1 MiB: not a text file of one number per line");
+      }
+      continue;
+    }
     ParseLines(std::string_view(buffer).substr(0, last_newline), name, line_number, values);
     buffer.erase(0, last_newline + 1);
     if (progress && !ec && size > 0) {

@@ -64,9 +64,7 @@ void WriteImuYaml(std::ostream& out, const ImuYaml& yaml) {
 }
 
 void WriteImuYaml(const std::filesystem::path& path, const ImuYaml& yaml) {
-  std::ofstream out = OpenForWriting(path);
-  WriteImuYaml(out, yaml);
-  FinishWriting(out, path);
+  WriteFileAtomically(path, [&](std::ostream& out) { WriteImuYaml(out, yaml); });
 }
 
 ImuYaml ParseImuYaml(std::istream& in, const std::string& name) {

@@ -57,10 +57,11 @@ bool LooksLikeMeasurementFile(std::string_view line) {
          line.find("rssi_dbm") != std::string_view::npos;
 }
 
-// Reads up to the first non-blank line of in and restores the stream position; for a stream
-// that cannot seek (a pipe), the whole input is buffered in spill and its stream returned.
-std::istream& PeekFirstLine(std::istream& in, std::string& first_line, std::size_t& line_number,
-                            std::istringstream& spill) {
+// Reads up to the first non-blank line of in (with LineReader's limits) and restores the stream
+// position; for a stream that cannot seek (a pipe), the whole input is buffered in spill and its
+// stream returned.
+std::istream& PeekFirstLine(std::istream& in, const std::string& name, std::string& first_line,
+                            std::size_t& line_number, std::istringstream& spill) {
   std::istream* source = &in;
   const std::streampos start = in.tellg();
   if (start == std::streampos(-1)) {
@@ -69,18 +70,18 @@ std::istream& PeekFirstLine(std::istream& in, std::string& first_line, std::size
     spill.str(all.str());
     source = &spill;
   }
-  std::string line;
   line_number = 0;
   first_line.clear();
-  while (std::getline(*source, line)) {
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::string_view view(line);
-    if (line_number == 1 && view.substr(0, 3) == "\xEF\xBB\xBF") view.remove_prefix(3);
-    if (!Trim(view).empty()) {
-      first_line = view;
-      break;
+  {
+    LineReader reader(*source, name);
+    std::string_view view;
+    while (reader.Next(view)) {
+      if (!Trim(view).empty()) {
+        first_line = view;
+        break;
+      }
     }
+    line_number = reader.line_number();
   }
   source->clear();
   if (source == &spill) {
@@ -107,7 +108,7 @@ SensorLog ReadSensorLog(std::istream& in, const std::string& name, const ReadLog
   std::string first_line;
   std::size_t line_number = 0;
   std::istringstream spill;
-  std::istream& source = PeekFirstLine(in, first_line, line_number, spill);
+  std::istream& source = PeekFirstLine(in, name, first_line, line_number, spill);
   if (first_line.empty()) throw ParseError(name, 0, "empty file");
   const std::optional<LogFormat> format = DetectLogFormat(first_line);
   if (!format) {

@@ -65,7 +65,7 @@ std::vector<Measurement> ReadMeasurements(std::istream& in, const std::string& n
     throw ParseError(name, 0,
                      "empty file (expected the header '" + std::string(kMeasurementHeader) + "')");
   if (!SplitCsvFields(line, fields, scratch)) reader.Fail("malformed quoting in the header");
-  const CsvHeader header(fields);
+  const CsvHeader header(fields, reader);
   const Columns columns = FindColumns(header, reader);
 
   std::vector<Measurement> measurements;
@@ -148,9 +148,7 @@ void WriteMeasurements(std::ostream& out, const std::vector<Measurement>& measur
 
 void WriteMeasurements(const std::filesystem::path& path,
                        const std::vector<Measurement>& measurements) {
-  std::ofstream out = OpenForWriting(path);
-  WriteMeasurements(out, measurements);
-  FinishWriting(out, path);
+  WriteFileAtomically(path, [&](std::ostream& out) { WriteMeasurements(out, measurements); });
 }
 
 }  // namespace apmap::formats

@@ -109,9 +109,7 @@ void WriteNativeCsv(std::ostream& out, const SensorLog& log) {
 }
 
 void WriteNativeCsv(const std::filesystem::path& path, const SensorLog& log) {
-  std::ofstream out = OpenForWriting(path);
-  WriteNativeCsv(out, log);
-  FinishWriting(out, path);
+  WriteFileAtomically(path, [&](std::ostream& out) { WriteNativeCsv(out, log); });
 }
 
 }  // namespace apmap::formats

@@ -1,10 +1,18 @@
 #include "apmap/formats/plot.h"
 
 #include <fmt/format.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
+#include <system_error>
+
+#include "apmap/formats/file_io.h"
 
 namespace apmap::formats {
 namespace {
@@ -35,9 +43,7 @@ std::string ShellQuote(const std::string& text) {
 PlotResult WritePlot(const PlotSpec& spec, const std::filesystem::path& out) {
   const std::filesystem::path data_path = out.string() + ".dat";
   const std::filesystem::path script_path = out.string() + ".gp";
-  {
-    std::ofstream data(data_path);
-    if (!data) throw std::runtime_error("cannot write " + data_path.string());
+  WriteFileAtomically(data_path, [&](std::ostream& data) {
     // One gnuplot data block per series, separated by two blank lines (addressed by index).
     for (const auto& series : spec.series) {
       data << "# " << series.title << '\n';
@@ -46,10 +52,8 @@ PlotResult WritePlot(const PlotSpec& spec, const std::filesystem::path& out) {
         data << fmt::format("{:.9g} {:.9g}\n", series.x[i], series.y[i]);
       data << "\n\n";
     }
-  }
-  {
-    std::ofstream script(script_path);
-    if (!script) throw std::runtime_error("cannot write " + script_path.string());
+  });
+  WriteFileAtomically(script_path, [&](std::ostream& script) {
     const bool svg = out.extension() == ".svg";
     script << fmt::format("set terminal {} size {},{}\n", svg ? "svg" : "pngcairo", spec.width_px,
                           spec.height_px);
@@ -68,7 +72,7 @@ PlotResult WritePlot(const PlotSpec& spec, const std::filesystem::path& out) {
              << spec.series[i].style << " title " << Quote(spec.series[i].title);
     }
     script << '\n';
-  }
+  });
   return RunGnuplot(script_path, out);
 }
 
@@ -79,9 +83,61 @@ PlotResult RunGnuplot(const std::filesystem::path& script, const std::filesystem
         "gnuplot not found (apt-get install gnuplot-nox); wrote " + script.string() + " only";
     return result;
   }
-  const std::string command = "gnuplot " + ShellQuote(script.string()) + " 2>/dev/null";
-  if (std::system(command.c_str()) != 0 || !std::filesystem::exists(image)) {
-    result.message = "gnuplot failed on " + script.string();
+  // The script's own "set output" line is replaced by a bare one (gnuplot then draws on its
+  // stdout), and the image is written atomically from that stream: a failed gnuplot leaves the
+  // old image as it was.
+  std::string text;
+  {
+    std::ifstream in(script, std::ios::binary);
+    std::ostringstream all;
+    all << in.rdbuf();
+    text = all.str();
+  }
+  std::size_t output_line = text.rfind("\nset output ");
+  output_line = text.starts_with("set output ")    ? 0
+                : output_line == std::string::npos ? output_line
+                                                   : output_line + 1;
+  if (output_line == std::string::npos) {
+    result.message = script.string() + " has no 'set output' line";
+    return result;
+  }
+  const std::size_t line_end = text.find('\n', output_line);
+  text.replace(output_line,
+               line_end == std::string::npos ? std::string::npos : line_end - output_line,
+               "set output");
+  try {
+    std::string scratch_pattern =
+        (std::filesystem::temp_directory_path() / "apmap-gnuplot-XXXXXX").string();
+    const int fd = ::mkstemp(scratch_pattern.data());
+    if (fd < 0) throw std::runtime_error("cannot create a scratch script");
+    const std::filesystem::path scratch = scratch_pattern;
+    struct RemoveScratch {
+      std::filesystem::path path;
+      ~RemoveScratch() {
+        std::error_code ec;
+        std::filesystem::remove(path, ec);
+      }
+    } remove_scratch{scratch};
+    ::close(fd);
+    {
+      std::ofstream out(scratch, std::ios::binary | std::ios::trunc);
+      out << text;
+      if (!out.flush()) throw std::runtime_error("cannot write a scratch script");
+    }
+    const std::string command = "gnuplot " + ShellQuote(scratch.string()) + " 2>/dev/null";
+    WriteFileAtomically(image, [&](std::ostream& out) {
+      FILE* pipe = ::popen(command.c_str(), "r");
+      if (pipe == nullptr) throw std::runtime_error("cannot start gnuplot");
+      std::size_t total = 0;
+      char buffer[1 << 14];
+      for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) {
+        out.write(buffer, static_cast<std::streamsize>(n));
+        total += n;
+      }
+      if (::pclose(pipe) != 0 || total == 0) throw std::runtime_error("gnuplot failed");
+    });
+  } catch (const std::exception& e) {
+    result.message = "gnuplot failed on " + script.string() + " (" + e.what() + ")";
     return result;
   }
   result.written = true;

@@ -19,9 +19,7 @@ void WriteStepEventsCsv(std::ostream& out, const std::vector<StepEventRow>& step
 }
 
 void WriteStepEventsCsv(const std::filesystem::path& path, const std::vector<StepEventRow>& steps) {
-  std::ofstream out = OpenForWriting(path);
-  WriteStepEventsCsv(out, steps);
-  FinishWriting(out, path);
+  WriteFileAtomically(path, [&](std::ostream& out) { WriteStepEventsCsv(out, steps); });
 }
 
 std::vector<StepEventRow> ReadStepEventsCsv(std::istream& in, const std::string& name) {
@@ -30,7 +28,7 @@ std::vector<StepEventRow> ReadStepEventsCsv(std::istream& in, const std::string&
   std::vector<std::string_view> fields;
   if (!reader.Next(line)) throw ParseError(name, 0, "empty file");
   SplitFields(line, ',', fields);
-  const CsvHeader header(fields);
+  const CsvHeader header(fields, reader);
   const std::size_t t = header.Require("t_s", reader);
   const std::size_t index = header.Require("index", reader);
   std::vector<StepEventRow> steps;

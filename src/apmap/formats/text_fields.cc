@@ -1,5 +1,6 @@
 #include "apmap/formats/text_fields.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <string>
@@ -7,11 +8,43 @@
 namespace apmap::formats {
 
 bool LineReader::Next(std::string_view& line) {
-  if (!std::getline(in_, buffer_)) return false;
+  // istream::getline into a buffer that grows to kMaxLineBytes: a line end that never comes
+  // (/dev/zero, a binary file) costs at most that much memory before it is refused.
+  if (buffer_.size() < 256) buffer_.resize(256);
+  std::size_t length = 0;
+  while (true) {
+    in_.getline(buffer_.data() + length, static_cast<std::streamsize>(buffer_.size() - length));
+    const auto extracted = static_cast<std::size_t>(in_.gcount());
+    if (in_.eof() || !in_.fail()) {
+      // A whole line (the delimiter counted in gcount unless the input ended first).
+      length += in_.eof() ? extracted : extracted - 1;
+      if (length == 0 && in_.eof() && extracted == 0) return false;
+      if (in_.fail()) in_.clear(std::ios::eofbit);  // a last line without '\n'
+      break;
+    }
+    if (extracted == 0 && length == 0) return false;  // nothing left (failbit, no eof)
+    // The buffer filled up before the line ended.
+    length += extracted;
+    if (length >= kMaxLineBytes) {
+      ++line_number_;
+      Fail("line longer than " + std::to_string(kMaxLineBytes >> 20) +
+           " MiB: not a text file of this format (binary data?)");
+    }
+    in_.clear();
+    buffer_.resize(std::min(buffer_.size() * 2, kMaxLineBytes + 1));
+  }
   ++line_number_;
-  if (!buffer_.empty() && buffer_.back() == '\r') buffer_.pop_back();
-  std::string_view view(buffer_);
-  if (line_number_ == 1 && view.substr(0, 3) == "\xEF\xBB\xBF") view.remove_prefix(3);
+  std::string_view view(buffer_.data(), length);
+  if (!view.empty() && view.back() == '\r') view.remove_suffix(1);
+  if (line_number_ == 1) {
+    if (view.substr(0, 3) == "\xEF\xBB\xBF") view.remove_prefix(3);
+    // A file with CR-only (old Mac) line ends is one long first line with CRs inside.
+    if (view.find('\r') != std::string_view::npos) {
+      Fail(
+          "CR-only (old Mac) line endings are not supported: convert them to LF first "
+          "(tr '\\r' '\\n' < in > out)");
+    }
+  }
   line = view;
   return true;
 }
@@ -133,19 +166,26 @@ bool ExactTickDifference(std::int64_t a, std::int64_t b, double& difference) {
 
 std::string QuoteForMessage(std::string_view text) {
   constexpr std::size_t kMaxBytes = 40;
-  std::string out = "'";
-  for (std::size_t i = 0; i < text.size() && i < kMaxBytes; ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    out.push_back(c < 0x20 || c == 0x7f ? '?' : text[i]);
-  }
+  std::string out(1, '\'');
+  out += EscapeForMessage(text.substr(0, kMaxBytes));
   if (text.size() > kMaxBytes) out += "...";
   out.push_back('\'');
   return out;
 }
 
-CsvHeader::CsvHeader(const std::vector<std::string_view>& fields) {
+CsvHeader::CsvHeader(const std::vector<std::string_view>& fields, const LineReader& reader) {
   names_.reserve(fields.size());
-  for (const auto field : fields) names_.emplace_back(Trim(field));
+  for (const auto field : fields) {
+    const std::string_view name = Trim(field);
+    if (!name.empty()) {
+      if (const auto first = Find(name)) {
+        reader.Fail("duplicate column " + QuoteForMessage(name) + " in header (columns " +
+                    std::to_string(*first + 1) + " and " + std::to_string(names_.size() + 1) +
+                    "): which one holds the data is ambiguous");
+      }
+    }
+    names_.emplace_back(name);
+  }
 }
 
 std::optional<std::size_t> CsvHeader::Find(std::string_view name) const {

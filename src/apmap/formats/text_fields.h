@@ -15,9 +15,13 @@
 
 namespace apmap::formats {
 
-// Reads lines from a stream; strips a trailing '\r' and a UTF-8 byte-order mark on line 1.
+// Reads lines from a stream; strips a trailing '\r' (CRLF files) and a UTF-8 byte-order mark on
+// line 1. Refuses (ParseError) a line longer than kMaxLineBytes and a first line with a CR
+// inside it (CR-only line endings, which every reader here would see as one line).
 class LineReader {
  public:
+  static constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;  // as file_io's kSniffBytes
+
   LineReader(std::istream& in, std::string name) : in_(in), name_(std::move(name)) {}
 
   // Next line (without its newline); false at end of input.
@@ -63,14 +67,17 @@ bool ParseInt64(std::string_view text, std::int64_t& value);
 // not overflow; false otherwise. Readers subtract the first tick before converting to seconds.
 bool ExactTickDifference(std::int64_t a, std::int64_t b, double& difference);
 
-// text in single quotes for an error message, cut to 40 bytes ("...") and with control bytes
-// shown as '?', so that a message stays one readable line whatever the input.
+// text in single quotes for an error message, cut to 40 bytes ("...") and escaped
+// (EscapeForMessage: a control byte shows as \xNN), so that a message stays one readable line
+// whatever the input.
 std::string QuoteForMessage(std::string_view text);
 
 // Column lookup by name for CSV files whose columns are matched by name.
 class CsvHeader {
  public:
-  explicit CsvHeader(const std::vector<std::string_view>& fields);
+  // fields: the header line's fields (trimmed here). Throws ParseError at reader's line when a
+  // name appears twice (empty names, e.g. from trailing commas, are allowed to repeat).
+  CsvHeader(const std::vector<std::string_view>& fields, const LineReader& reader);
   std::optional<std::size_t> Find(std::string_view name) const;
   // Throws ParseError (at reader's line) naming the missing column.
   std::size_t Require(std::string_view name, const LineReader& reader) const;

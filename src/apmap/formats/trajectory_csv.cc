@@ -20,9 +20,7 @@ void WriteTrajectoryCsv(std::ostream& out, const std::vector<TrajectoryRow>& row
 }
 
 void WriteTrajectoryCsv(const std::filesystem::path& path, const std::vector<TrajectoryRow>& rows) {
-  std::ofstream out = OpenForWriting(path);
-  WriteTrajectoryCsv(out, rows);
-  FinishWriting(out, path);
+  WriteFileAtomically(path, [&](std::ostream& out) { WriteTrajectoryCsv(out, rows); });
 }
 
 std::vector<TrajectoryRow> ReadTrajectoryCsv(std::istream& in, const std::string& name,
@@ -34,7 +32,7 @@ std::vector<TrajectoryRow> ReadTrajectoryCsv(std::istream& in, const std::string
   std::vector<std::string_view> fields;
   if (!reader.Next(line)) throw ParseError(name, 0, "empty file");
   SplitFields(line, ',', fields);
-  const CsvHeader header(fields);
+  const CsvHeader header(fields, reader);
   const std::size_t t = header.Require("t_s", reader), x = header.Require("x_m", reader),
                     y = header.Require("y_m", reader),
                     heading = header.Require("heading_rad", reader),
