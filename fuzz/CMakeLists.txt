@@ -41,3 +41,7 @@ apmap_add_fuzzer(fuzz_ble_datasets SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_ble_da
 # The whole locate path on any measurement file (reader, hygiene, grid, joint fit, merging).
 apmap_add_fuzzer(fuzz_locate SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_locate.cc
   DEPS apmap::formats apmap::locate CORPUS fuzz_locate)
+
+# --- command-line values parsed by formats (issue 9) -----------------------------------------
+apmap_add_fuzzer(fuzz_origin SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_origin.cc
+  DEPS apmap::formats CORPUS fuzz_origin)

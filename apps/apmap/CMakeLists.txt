@@ -8,7 +8,9 @@ add_executable(apmap
   cmd_allan.cc
   cmd_calibrate.cc
   cmd_simulate_imu.cc
+  ap_common.cc
   cmd_locate.cc
+  cmd_aps.cc
   cmd_eval.cc)
 target_include_directories(apmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(apmap PRIVATE apmap::formats apmap::nav apmap::imu apmap::locate

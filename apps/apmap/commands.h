@@ -22,8 +22,14 @@ void RegisterCalibrateCommands(CLI::App& app);
 // `simulate imu|ins` under the shared `simulate` command (issue 3).
 void RegisterSimulateImuCommands(CLI::App& simulate);
 
-// fit-pathloss, locate, eval-aps, convert, and `simulate survey` (issue 4).
-void RegisterLocateCommands(CLI::App& app, CLI::App& simulate);
+// fit-pathloss (issue 4).
+void RegisterFitPathLossCommand(CLI::App& app);
+
+// locate (issue 4).
+void RegisterLocateCommand(CLI::App& app);
+
+// eval-aps, convert, and `simulate survey` (issue 4).
+void RegisterApCommands(CLI::App& app, CLI::App& simulate);
 
 // eval: every AP-localisation method on every data set with known positions (issue 8).
 void RegisterEvalCommand(CLI::App& app);

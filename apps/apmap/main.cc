@@ -21,7 +21,9 @@ int main(int argc, char** argv) {
   apmap::cli::RegisterAllanCommand(app);
   apmap::cli::RegisterCalibrateCommands(app);
   apmap::cli::RegisterSimulateImuCommands(*simulate);
-  apmap::cli::RegisterLocateCommands(app, *simulate);
+  apmap::cli::RegisterFitPathLossCommand(app);
+  apmap::cli::RegisterLocateCommand(app);
+  apmap::cli::RegisterApCommands(app, *simulate);
   apmap::cli::RegisterEvalCommand(app);
 
   try {

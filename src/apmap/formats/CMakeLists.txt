@@ -31,6 +31,9 @@ apmap_add_library(formats
     ap_geojson.cc
     ap_heatmap.cc
     ble_datasets.cc
+    geodetic_origin_text.cc
+    ap_result_files.cc
+    ap_result_heatmap.cc
 
     # --- method comparison report of `apmap eval` (issue 8) --------------------------------
     eval_report.cc

@@ -22,6 +22,8 @@ apmap_add_library(locate
     ap_evaluation.cc
     method_comparison.cc
     incremental_grid.cc
+    path_loss_pairs.cc
+    grid_normalisation.cc
   DEPS apmap::radio apmap::core Ceres::ceres Threads::Threads)
 # The kernel's loops vectorise only when sqrt need not set errno (its inputs are ≥ 0) and
 # comparisons/selects may be done unconditionally (no FP exceptions are relied on anywhere).

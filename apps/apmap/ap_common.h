@@ -1,0 +1,24 @@
+// Shared pieces of the AP commands (cmd_locate.cc, cmd_aps.cc): reading measurement files as
+// one input, and the number formats of their tables and JSON.
+#pragma once
+
+#include <cstddef>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "apmap/core/measurement.h"
+
+namespace apmap::cli {
+
+// All rows of all files, in order; unusable_rows counts what the reader skipped.
+std::vector<Measurement> ReadMeasurementFiles(const std::vector<std::string>& paths,
+                                              std::size_t& unusable_rows);
+
+// A number with digits decimals, "-" when not finite.
+std::string Fixed(double v, int digits = 1);
+
+// A number, null when not finite.
+nlohmann::json NumberOrNull(double v);
+
+}  // namespace apmap::cli
