@@ -195,3 +195,39 @@ apmap_add_cli_test(eval_malformed_file EXIT 1 STDERR "nan_meas\\.csv:2: rssi_dbm
           --set a=${LOC}/nan_meas.csv,${LOC}/small_truth.csv -o eval_bad)
 apmap_add_cli_test(eval_no_sets EXIT 1 STDERR "no data set to evaluate"
   COMMAND eval --data ${LOC}/no-such-dir --no-sim -o eval_bad)
+
+# --- option ranges and work budgets (issue 9; docs/cli.md): a short message, exit 2 ----------
+apmap_add_cli_test(range_locate_res EXIT 2 STDERR "^--res: -1 is not in \\[0\\.05, 100\\] m$"
+  COMMAND locate ${LOC}/small_meas.csv --res -1)
+apmap_add_cli_test(range_locate_margin EXIT 2 STDERR "^--margin: -1 is not in \\[0, 1000\\] m$"
+  COMMAND locate ${LOC}/small_meas.csv --margin -1)
+apmap_add_cli_test(range_locate_c EXIT 2 STDERR "^--C: 5 is not in \\[-150, 0\\] dBm$"
+  COMMAND locate ${LOC}/small_meas.csv --method thesis --C 5)
+apmap_add_cli_test(range_locate_n EXIT 2 STDERR "^--n: 50 is not in \\[0\\.5, 10\\]$"
+  COMMAND locate ${LOC}/small_meas.csv --method thesis --n 50)
+apmap_add_cli_test(range_locate_threads EXIT 2 STDERR "^--threads: -1 is not in \\[0, 1024\\]$"
+  COMMAND locate ${LOC}/small_meas.csv --threads -1)
+apmap_add_cli_test(range_locate_origin_latitude EXIT 2
+  STDERR "^apmap: --origin: latitude 91 is not in \\[-90, 90\\]$"
+  COMMAND locate ${LOC}/small_meas.csv --method centroid --geojson range_origin.geojson --origin 91,13)
+apmap_add_cli_test(range_locate_origin_height EXIT 2
+  STDERR "^apmap: --origin: height x is not a number$"
+  COMMAND locate ${LOC}/small_meas.csv --method centroid --geojson range_origin.geojson --origin 55.7,13.2,x)
+apmap_add_cli_test(range_allan_rate EXIT 2 STDERR "^--rate: -1 is not in \\[1e-06, 1e\\+06\\] Hz$"
+  COMMAND allan ${IMU_DATA}/nbs14_10.txt --rate -1)
+apmap_add_cli_test(range_allan_rate_huge EXIT 2 STDERR "^--rate: 1e400 is not in "
+  COMMAND allan ${IMU_DATA}/nbs14_10.txt --rate 1e400)
+apmap_add_cli_test(range_calibrate_angle EXIT 2 STDERR "^--angle: 0 is not in \\[1, 1e\\+06\\] deg$"
+  COMMAND calibrate rotation ${IMU_DATA}/backwards.csv --angle 0)
+apmap_add_cli_test(range_simulate_jitter EXIT 2 STDERR "^--jitter: -1 is not in \\[0, 1\\] s$"
+  COMMAND simulate imu --jitter -1 -o range_jitter.csv)
+apmap_add_cli_test(range_simulate_rotation_rate EXIT 2 STDERR "^--rotation-dps: 1e300 is not in "
+  COMMAND simulate imu --scenario rotation --rotation-dps 1e300 -o range_rotation.csv)
+apmap_add_cli_test(range_simulate_ins_runs EXIT 2 STDERR "^--runs: 0 is not in \\[1, 100000\\]$"
+  COMMAND simulate ins --runs 0 -o range_ins.csv)
+apmap_add_cli_test(budget_simulate_imu EXIT 2
+  STDERR "^apmap: simulate imu: duration x rate \\(samples\\) = 1e\\+11 exceeds the budget of 1e\\+07"
+  COMMAND simulate imu --duration 1e6 --rate 1e5 -o budget_imu.csv)
+apmap_add_cli_test(budget_simulate_ins EXIT 2
+  STDERR "^apmap: simulate ins: variants x runs x duration x rate \\(steps\\) = 3e\\+14 exceeds"
+  COMMAND simulate ins --compare --runs 100000 --duration 1e5 --rate 1e4 -o budget_ins.csv)
