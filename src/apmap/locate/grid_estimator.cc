@@ -132,10 +132,85 @@ struct Outcome {
   int child_count;
 };
 
+// A worker's part for an undecided block: its leaf cells, or its (up to 4) children with their
+// bounds.
+void Work(const RingSet& rings, const GridSpec& spec, const Block& b, Step step, Outcome& o) {
+  if (step == Step::kLeaf) {
+    std::array<double, kLeafCells * kLeafCells> xs, ys;
+    std::size_t c = 0;
+    for (int j = b.j0; j < b.j0 + b.h; ++j) {
+      for (int i = b.i0; i < b.i0 + b.w; ++i, ++c) {
+        xs[c] = spec.res_m * i;
+        ys[c] = spec.res_m * j;
+      }
+    }
+    EvaluateFastPoints(rings, {xs.data(), c}, {ys.data(), c}, {o.cells.data(), c});
+    return;
+  }
+  const int w1h = (b.w + 1) / 2, h1 = (b.h + 1) / 2;
+  const int ws[2] = {w1h, b.w - w1h}, hs[2] = {h1, b.h - h1};
+  o.child_count = 0;
+  for (int a = 0; a < 2; ++a) {
+    for (int c = 0; c < 2; ++c) {
+      if (ws[a] <= 0 || hs[c] <= 0) continue;
+      Block& child = o.children[static_cast<std::size_t>(o.child_count++)];
+      child = {b.i0 + a * w1h, b.j0 + c * h1, ws[a], hs[c], {}};
+      child.bounds = Bound(rings, spec, child);
+    }
+  }
+}
+
+struct Leaf {
+  std::size_t index;
+  double value;
+};
+
+// The search's result from its leaves (cells evaluated one by one) and pieces (undivided
+// blocks, valued at their centre cells, evaluated here in batches): argmax with the dense tie
+// rule (largest value, then smallest row-major index), A and the credible region.
+GridEstimate SummariseSearch(const RingSet& rings, const GridSpec& spec,
+                             const GridEstimatorSettings& s, ThreadPool& workers,
+                             const std::vector<Leaf>& leaves, std::vector<Piece>& pieces,
+                             const std::vector<double>& centres_x,
+                             const std::vector<double>& centres_y, std::size_t in_cells) {
+  GridEstimate est;
+  constexpr std::size_t kBatch = 16;
+  const std::size_t centres = centres_x.size();
+  std::vector<double> centre_values(centres);
+  workers.Run((centres + kBatch - 1) / kBatch, [&](std::size_t item) {
+    const std::size_t k0 = item * kBatch, n = std::min(kBatch, centres - k0);
+    EvaluateFastPoints(rings, {&centres_x[k0], n}, {&centres_y[k0], n}, {&centre_values[k0], n});
+  });
+  for (std::size_t k = 0; k < centres; ++k) pieces[k].value = centre_values[k];
+  if (leaves.empty()) {
+    est.failure = "search found no candidate cell (non-finite values)";
+    return est;
+  }
+  const Leaf* best = &leaves.front();
+  for (const Leaf& l : leaves) {
+    if (l.value > best->value || (l.value == best->value && l.index < best->index)) best = &l;
+  }
+  est.ok = true;
+  est.value_max = best->value;
+  est.i = static_cast<int>(best->index % static_cast<std::size_t>(spec.nx));
+  est.j = static_cast<int>(best->index / static_cast<std::size_t>(spec.nx));
+  est.x_m = spec.X(est.i);
+  est.y_m = spec.Y(est.j);
+  const double thr = Threshold(est.value_max, rings.fusion, s.a_fraction);
+  std::size_t a_cells = in_cells;
+  for (const Leaf& l : leaves) {
+    if (l.value >= thr) ++a_cells;
+    pieces.push_back({l.value, spec.cell_area_m2()});
+  }
+  est.a_m2 = static_cast<double>(a_cells) * spec.cell_area_m2();
+  est.cells_evaluated = leaves.size();
+  FinishCredible(est, pieces, rings.fusion, s.credible_mass);
+  return est;
+}
+
 GridEstimate CoarseToFine(const RingSet& rings, const GridSpec& spec,
                           const GridEstimatorSettings& s, ThreadPool& workers) {
   const Fusion fusion = rings.fusion;
-  GridEstimate est;
   std::vector<Block> active;
   for (int j0 = 0; j0 < spec.ny; j0 += kTopCells) {
     for (int i0 = 0; i0 < spec.nx; i0 += kTopCells) {
@@ -145,10 +220,6 @@ GridEstimate CoarseToFine(const RingSet& rings, const GridSpec& spec,
   }
   workers.Run(active.size(),
               [&](std::size_t k) { active[k].bounds = Bound(rings, spec, active[k]); });
-  struct Leaf {
-    std::size_t index;
-    double value;
-  };
   std::vector<Leaf> leaves;
   std::vector<Piece> pieces;                 // undivided blocks; values filled in after the search
   std::vector<double> centres_x, centres_y;  // of pieces
@@ -199,31 +270,7 @@ GridEstimate CoarseToFine(const RingSet& rings, const GridSpec& spec,
       }
       outcomes.resize(undecided.size());
       workers.Run(undecided.size(), [&](std::size_t u) {
-        const Block& b = active[undecided[u]];
-        Outcome& o = outcomes[u];
-        if (steps[undecided[u] - w0] == Step::kLeaf) {
-          std::array<double, kLeafCells * kLeafCells> xs, ys;
-          std::size_t c = 0;
-          for (int j = b.j0; j < b.j0 + b.h; ++j) {
-            for (int i = b.i0; i < b.i0 + b.w; ++i, ++c) {
-              xs[c] = spec.res_m * i;
-              ys[c] = spec.res_m * j;
-            }
-          }
-          EvaluateFastPoints(rings, {xs.data(), c}, {ys.data(), c}, {o.cells.data(), c});
-          return;
-        }
-        const int w1h = (b.w + 1) / 2, h1 = (b.h + 1) / 2;
-        const int ws[2] = {w1h, b.w - w1h}, hs[2] = {h1, b.h - h1};
-        o.child_count = 0;
-        for (int a = 0; a < 2; ++a) {
-          for (int c = 0; c < 2; ++c) {
-            if (ws[a] <= 0 || hs[c] <= 0) continue;
-            Block& child = o.children[static_cast<std::size_t>(o.child_count++)];
-            child = {b.i0 + a * w1h, b.j0 + c * h1, ws[a], hs[c], {}};
-            child.bounds = Bound(rings, spec, child);
-          }
-        }
+        Work(rings, spec, active[undecided[u]], steps[undecided[u] - w0], outcomes[u]);
       });
       // Replay of the one-thread decisions, in order, with the running bound. A block that
       // is still undecided was undecided under the (lower) window bound, so its outcome is
@@ -264,40 +311,7 @@ GridEstimate CoarseToFine(const RingSet& rings, const GridSpec& spec,
     }
     std::swap(active, next);
   }
-  // Centre values of the pieces, kBatch per item (EvaluateFastPoints).
-  constexpr std::size_t kBatch = 16;
-  const std::size_t centres = centres_x.size();
-  std::vector<double> centre_values(centres);
-  workers.Run((centres + kBatch - 1) / kBatch, [&](std::size_t item) {
-    const std::size_t k0 = item * kBatch, n = std::min(kBatch, centres - k0);
-    EvaluateFastPoints(rings, {&centres_x[k0], n}, {&centres_y[k0], n}, {&centre_values[k0], n});
-  });
-  for (std::size_t k = 0; k < centres; ++k) pieces[k].value = centre_values[k];
-  if (leaves.empty()) {
-    est.failure = "search found no candidate cell (non-finite values)";
-    return est;
-  }
-  // Argmax with the dense tie rule: largest value, then smallest row-major index.
-  const Leaf* best = &leaves.front();
-  for (const Leaf& l : leaves) {
-    if (l.value > best->value || (l.value == best->value && l.index < best->index)) best = &l;
-  }
-  est.ok = true;
-  est.value_max = best->value;
-  est.i = static_cast<int>(best->index % static_cast<std::size_t>(spec.nx));
-  est.j = static_cast<int>(best->index / static_cast<std::size_t>(spec.nx));
-  est.x_m = spec.X(est.i);
-  est.y_m = spec.Y(est.j);
-  const double thr = Threshold(est.value_max, fusion, s.a_fraction);
-  std::size_t a_cells = in_cells;
-  for (const Leaf& l : leaves) {
-    if (l.value >= thr) ++a_cells;
-    pieces.push_back({l.value, spec.cell_area_m2()});
-  }
-  est.a_m2 = static_cast<double>(a_cells) * spec.cell_area_m2();
-  est.cells_evaluated = leaves.size();
-  FinishCredible(est, pieces, fusion, s.credible_mass);
-  return est;
+  return SummariseSearch(rings, spec, s, workers, leaves, pieces, centres_x, centres_y, in_cells);
 }
 
 }  // namespace
