@@ -31,6 +31,9 @@ function(apmap_add_cli_test name)
     "APMAP_TEST_DATA_DIR=${PROJECT_SOURCE_DIR}/tests/data;APMAP_SHARED_DATA_DIR=${APMAP_SHARED_DATA_DIR}")
 endfunction()
 
+# The layer rule of docs/architecture.md (includes point down only).
+add_test(NAME layers.includes COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers)
+
 # Test folders mirror src/apmap/<layer>, plus the CLI tests.
 foreach(dir IN ITEMS core nav imu radio locate formats capi cli)
   add_subdirectory(${dir})

@@ -9,6 +9,8 @@
 #include <iostream>
 #include <utility>
 
+#include "apmap/formats/file_io.h"
+
 namespace apmap::cli {
 namespace {
 double NowSeconds() {
@@ -26,6 +28,26 @@ void RequireInputFile(const std::string& path) {
 
 void RequireInputFiles(const std::vector<std::string>& paths) {
   for (const std::string& path : paths) RequireInputFile(path);
+}
+
+void RefuseToOverwriteInputs(const CommandFiles& files) {
+  std::vector<std::filesystem::path> inputs(files.inputs.begin(), files.inputs.end());
+  for (const std::string& folder : files.input_folders) {
+    std::error_code ec;
+    if (folder.empty() || !std::filesystem::is_directory(folder, ec)) continue;
+    for (auto it = std::filesystem::recursive_directory_iterator(folder, ec);
+         !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
+      if (it->is_regular_file(ec)) inputs.push_back(it->path());
+    }
+  }
+  std::vector<std::filesystem::path> outputs(files.outputs.begin(), files.outputs.end());
+  for (const std::string& plot : files.plots) {
+    if (plot.empty()) continue;
+    outputs.insert(outputs.end(), {plot, plot + ".dat", plot + ".gp"});
+  }
+  if (const auto message = formats::CheckNoOutputIsAnInput(inputs, outputs)) {
+    throw CommandError(*message, 2);
+  }
 }
 
 void PrintJson(const nlohmann::json& document) { std::cout << document.dump(2) << '\n'; }

@@ -27,6 +27,20 @@ class CommandError : public std::runtime_error {
 void RequireInputFile(const std::string& path);
 void RequireInputFiles(const std::vector<std::string>& paths);
 
+// The files one command reads and writes, for RefuseToOverwriteInputs (designated initializers:
+// {.inputs = {...}, .outputs = {...}}). Empty strings (an option not given) are ignored.
+struct CommandFiles {
+  std::vector<std::string> inputs = {};
+  std::vector<std::string> input_folders = {};  // every file below these is an input (data sets)
+  std::vector<std::string> outputs = {};
+  std::vector<std::string> plots = {};  // images, written with <plot>.dat and <plot>.gp beside them
+};
+
+// Throws CommandError (exit 2: the data is fine, the command line is not) when an output is the
+// same file as an input, by file identity (formats::CheckNoOutputIsAnInput: "./m.csv", hard
+// links and symlinks count). Every command calls it before it writes anything.
+void RefuseToOverwriteInputs(const CommandFiles& files);
+
 // Prints one JSON document on stdout (for --json).
 void PrintJson(const nlohmann::json& document);
 

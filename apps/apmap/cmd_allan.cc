@@ -220,6 +220,12 @@ void RunAllan(const AllanArgs& a) {
   }
   options.alpha = a.alpha;
   RequireInputFile(a.input);
+  const auto beside_plot = [&](const char* extension) {
+    return a.plot.empty() ? std::string() : fs::path(a.plot).replace_extension(extension).string();
+  };
+  RefuseToOverwriteInputs(
+      {.inputs = {a.input},
+       .outputs = {a.csv, a.yaml, a.plot, beside_plot(".csv"), beside_plot(".gp")}});
   formats::RateInput in = ReadInput(a);
   const auto samples = static_cast<std::int64_t>(in.axes.at(0).size());
   const std::vector<std::int64_t> ms =

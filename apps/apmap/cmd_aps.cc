@@ -124,6 +124,9 @@ void WritePathLossPlot(const locate::DistanceRssiPairs& pooled_pairs,
 
 void RunFitPathLoss(const std::vector<std::string>& inputs, const std::string& truth_path,
                     const std::string& plot, bool as_json) {
+  std::vector<std::string> files = inputs;
+  files.push_back(truth_path);
+  RefuseToOverwriteInputs({.inputs = files, .plots = {plot}});
   std::size_t skipped = 0;
   const std::vector<Measurement> meas = ReadMeasurementFiles(inputs, skipped);
   RequireInputFile(truth_path);
@@ -246,6 +249,7 @@ void RegisterApCommands(CLI::App& app, CLI::App& simulate) {
     cmd->add_flag("--json", *as_json, "print one JSON document");
     cmd->callback([=]() {
       RequireInputFiles({*est, *truth});
+      RefuseToOverwriteInputs({.inputs = {*est, *truth}, .plots = {*plot}});
       const auto records = formats::ReadApEstimates(std::filesystem::path(*est));
       const auto known = formats::ReadApTruth(std::filesystem::path(*truth));
       if (known.empty()) throw CommandError(*truth + ": no APs listed");
@@ -282,6 +286,7 @@ void RegisterApCommands(CLI::App& app, CLI::App& simulate) {
     cmd->add_option("--truth", *truth, "truth file to write");
     cmd->add_flag("--json", *as_json, "print one JSON document");
     cmd->callback([=]() {
+      RefuseToOverwriteInputs({.input_folders = {*dir}, .outputs = {*output, *truth}});
       const formats::ConvertedDataSet data =
           *kind == "uji-ble" ? formats::ReadUjiBle(*dir, *zone) : formats::ReadKolakowskiBle(*dir);
       formats::WriteMeasurements(std::filesystem::path(*output), data.measurements);

@@ -207,6 +207,11 @@ void RunEval(const EvalOptions& o) {
   for (const std::string& text : o.sets) given.push_back(ParseSet(text));
 
   std::vector<std::string> notes;
+  CommandFiles io{.input_folders = {o.data},
+                  .outputs = {(fs::path(o.output) / "report.md").string()}};
+  for (const SetFiles& set : given)
+    io.inputs.insert(io.inputs.end(), {set.measurements, set.truth});
+  RefuseToOverwriteInputs(io);
   std::vector<locate::ComparisonSet> sets = DiscoverSets(fs::path(o.data), notes);
   for (const std::string& note : notes) std::cerr << "apmap eval: " << note << '\n';
   for (const SetFiles& files : given) {

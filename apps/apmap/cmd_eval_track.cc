@@ -141,6 +141,13 @@ void PrintTable(const std::vector<nav::RecordedWalk>& walks,
 void RunEvalTrack(const EvalOptions& o) {
   nav::NavigatorSettings settings = o.nav.Settings();
   RequireInputFiles(o.logs);
+  CommandFiles files{.inputs = o.logs};
+  for (const std::string& log : o.logs) {  // PlotWalk's names
+    if (o.plot_dir.empty()) break;
+    files.plots.push_back(
+        (fs::path(o.plot_dir) / (fs::path(log).stem().string() + ".png")).string());
+  }
+  RefuseToOverwriteInputs(files);
   const std::vector<nav::RecordedWalk> walks = ReadWalks(o.logs);
   std::optional<double> best_step_m;
   if (o.fit_step_length) {

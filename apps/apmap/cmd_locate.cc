@@ -93,6 +93,9 @@ void PrintSummary(const LocateOptions& o, const locate::LocateSummary& summary,
 }
 
 void RunLocate(const LocateOptions& o) {
+  std::vector<std::string> inputs = o.inputs;
+  inputs.push_back(o.truth);
+  RefuseToOverwriteInputs({.inputs = inputs, .outputs = {o.output, o.geojson}});
   std::size_t skipped_rows = 0;
   const std::vector<Measurement> meas = ReadMeasurementFiles(o.inputs, skipped_rows);
   if (meas.empty())

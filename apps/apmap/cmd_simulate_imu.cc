@@ -48,6 +48,7 @@ void RunSimulateImu(const SimImuArgs& a) {
                       "simulate imu: duration x rate (samples)");
   imu::ImuErrorModel errors;
   if (!a.params.empty()) RequireInputFile(a.params);
+  RefuseToOverwriteInputs({.inputs = {a.params}, .outputs = {a.out}});
   if (!a.params.empty())
     errors = formats::ErrorModelFromImuYaml(formats::ReadImuYaml(fs::path(a.params)), a.rate_hz);
   std::unique_ptr<imu::Scenario> scenario;
@@ -103,6 +104,10 @@ struct SimInsArgs {
 
 void RunSimulateIns(const SimInsArgs& a) {
   if (!a.params.empty()) RequireInputFile(a.params);
+  RefuseToOverwriteInputs(
+      {.inputs = {a.params},
+       .outputs = {a.out, a.plot,
+                   a.plot.empty() ? "" : fs::path(a.plot).replace_extension(".gp").string()}});
   imu::DriftExperimentSettings base;
   base.runs = a.runs;
   base.duration_s = a.duration_s;

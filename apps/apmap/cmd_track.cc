@@ -121,6 +121,9 @@ void RunTrack(const TrackOptions& o) {
   const auto measurements_csv = dir / "measurements.csv";
   formats::WriteTrajectoryCsv(trajectory_csv, rows);
   formats::WriteStepEventsCsv(steps_csv, step_rows);
+  RefuseToOverwriteInputs({.inputs = {o.log},
+                           .outputs = {trajectory_csv.string(), steps_csv.string(),
+                                       geojson.string(), measurements_csv.string()}});
   // A geo-referenced log (IPIN: POSI latitude/longitude) gets WGS84 GeoJSON about its origin.
   formats::GeoJsonOptions geo;
   if (log.metadata.count("origin_lat_deg") != 0 && log.metadata.count("origin_lon_deg") != 0) {

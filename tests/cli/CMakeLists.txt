@@ -231,3 +231,39 @@ apmap_add_cli_test(budget_simulate_imu EXIT 2
 apmap_add_cli_test(budget_simulate_ins EXIT 2
   STDERR "^apmap: simulate ins: variants x runs x duration x rate \\(steps\\) = 3e\\+14 exceeds"
   COMMAND simulate ins --compare --runs 100000 --duration 1e5 --rate 1e4 -o budget_ins.csv)
+
+# --- input and output safety (issue 9, part 2; docs/formats.md "Input and output safety") ------
+# Each case is a function of tests/cli/io_safety.sh, run in a fresh folder io/<case> with copies
+# of the fixtures it may be asked to overwrite; it prints what it checks on stdout.
+function(apmap_io_safety_test name)
+  cmake_parse_arguments(ARG "" "EXIT;STDOUT;STDERR" "" ${ARGN})
+  add_test(NAME cli.${name}
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/check.sh "${ARG_EXIT}" "${ARG_STDOUT}" "${ARG_STDERR}"
+            bash ${PROJECT_SOURCE_DIR}/tests/cli/io_safety.sh ${name} $<TARGET_FILE:apmap> ${FIX}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 60)
+endfunction()
+# Never overwrite an input: exit 2 before anything is written, for the same path, another
+# spelling, a hard link and a symlink; the inputs are byte-identical afterwards.
+apmap_io_safety_test(overwrite_locate_output_is_input EXIT 0 STDOUT "^refused 2 2 2 2 2, intact$")
+apmap_io_safety_test(overwrite_track_trajectory_over_its_log EXIT 0
+  STDOUT "^refused 2, intact$"
+  STDERR "trajectory\\.csv is the input trajectory\\.csv: refusing to overwrite an input")
+apmap_io_safety_test(overwrite_allan_csv_and_plot_script EXIT 0 STDOUT "^refused 2 2, intact$")
+apmap_io_safety_test(overwrite_eval_aps_and_fit_pathloss_plots EXIT 0
+  STDOUT "^refused 2 2, intact$")
+apmap_io_safety_test(overwrite_convert_into_its_data_set EXIT 0 STDOUT "^refused 2, intact$"
+  STDERR "ds/anchors\\.csv is the input ds/anchors\\.csv")
+apmap_io_safety_test(overwrite_simulate_imu_over_its_params EXIT 0 STDOUT "^refused 2, intact$")
+# A pipe gives the same result as the file (allan's format sniffing lost the first 8 190 bytes).
+apmap_io_safety_test(pipe_allan_equals_file EXIT 0 STDOUT "^same$")
+apmap_io_safety_test(pipe_locate_and_track_equal_file EXIT 0 STDOUT "^same$")
+# Special files and line ends: refused fast with file:line and a reason; CRLF is still read.
+apmap_io_safety_test(dev_zero_is_refused_fast EXIT 0 STDOUT "^refused 1 1 1$")
+apmap_io_safety_test(cr_only_refused_crlf_read EXIT 0 STDOUT "^refused 1, crlf same$")
+# Duplicate columns and converter ids; control bytes of the input escaped in messages.
+apmap_io_safety_test(duplicate_column_is_an_error EXIT 1
+  STDERR "^apmap: dup\\.csv:1: duplicate column 'x_m' in header \\(columns 6 and 11\\)")
+apmap_io_safety_test(duplicate_anchor_id_is_an_error EXIT 1
+  STDERR "anchors\\.csv:3: duplicate id '1' \\(listed on line 2 too\\)")
+apmap_io_safety_test(control_bytes_are_escaped EXIT 0 STDOUT "^escaped$")
