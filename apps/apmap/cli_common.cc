@@ -50,6 +50,30 @@ void RefuseToOverwriteInputs(const CommandFiles& files) {
   }
 }
 
+std::optional<std::string> UnknownCommandMessage(const CLI::App& app, int argc,
+                                                 const char* const* argv) {
+  const CLI::App* current = &app;
+  std::string path = app.get_name().empty() ? "apmap" : app.get_name();
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word.empty() || word.front() == '-') return std::nullopt;
+    const auto subs = current->get_subcommands([](const CLI::App*) { return true; });
+    const auto it = std::find_if(subs.begin(), subs.end(),
+                                 [&](const CLI::App* sub) { return sub->get_name() == word; });
+    if (it != subs.end()) {
+      current = *it;
+      path += " " + word;
+      continue;
+    }
+    if (subs.empty() || current->get_require_subcommand_min() == 0) return std::nullopt;
+    std::string names;
+    for (const CLI::App* sub : subs) names += (names.empty() ? "" : ", ") + sub->get_name();
+    return "unknown command '" + word.substr(0, 40) + "'; the commands of " + path +
+           " are: " + names;
+  }
+  return std::nullopt;
+}
+
 void PrintJson(const nlohmann::json& document) { std::cout << document.dump(2) << '\n'; }
 
 ProgressBar::ProgressBar(std::string label, double total)

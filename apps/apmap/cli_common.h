@@ -3,8 +3,10 @@
 // prints; every exception is caught once, in main.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <cstddef>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -40,6 +42,13 @@ struct CommandFiles {
 // same file as an input, by file identity (formats::CheckNoOutputIsAnInput: "./m.csv", hard
 // links and symlinks count). Every command calls it before it writes anything.
 void RefuseToOverwriteInputs(const CommandFiles& files);
+
+// For `apmap bogus` (or `apmap simulate bogus`): "unknown command 'bogus'; the commands of
+// apmap are: track, steps, ..." when the first word that is not an option, after the
+// subcommands already recognised, names no subcommand of a command that requires one; nullopt
+// otherwise (CLI11 then parses as usual).
+std::optional<std::string> UnknownCommandMessage(const CLI::App& app, int argc,
+                                                 const char* const* argv);
 
 // Prints one JSON document on stdout (for --json).
 void PrintJson(const nlohmann::json& document);

@@ -20,6 +20,7 @@
 #include "apmap/locate/method_comparison.h"
 #include "apmap/locate/survey_simulator.h"
 #include "cli_common.h"
+#include "cli_limits.h"
 #include "commands.h"
 
 namespace apmap::cli {
@@ -91,6 +92,7 @@ locate::ComparisonSet FromConverted(std::string name, formats::ConvertedDataSet 
 locate::ComparisonSet ReadSet(const SetFiles& files) {
   locate::ComparisonSet set;
   set.name = files.name;
+  RequireInputFiles({files.measurements, files.truth});
   set.measurements = formats::ReadMeasurements(fs::path(files.measurements));
   if (set.measurements.empty()) throw CommandError(files.measurements + ": no measurements");
   set.truth = Known(formats::ReadApTruth(fs::path(files.truth)));
@@ -205,13 +207,13 @@ void RunEval(const EvalOptions& o) {
   const std::vector<locate::Method> methods = ParseMethods(o.methods);
   std::vector<SetFiles> given;
   for (const std::string& text : o.sets) given.push_back(ParseSet(text));
-
-  std::vector<std::string> notes;
   CommandFiles io{.input_folders = {o.data},
                   .outputs = {(fs::path(o.output) / "report.md").string()}};
   for (const SetFiles& set : given)
     io.inputs.insert(io.inputs.end(), {set.measurements, set.truth});
   RefuseToOverwriteInputs(io);
+
+  std::vector<std::string> notes;
   std::vector<locate::ComparisonSet> sets = DiscoverSets(fs::path(o.data), notes);
   for (const std::string& note : notes) std::cerr << "apmap eval: " << note << '\n';
   for (const SetFiles& files : given) {
@@ -276,7 +278,7 @@ void RegisterEvalCommand(CLI::App& app) {
       ->delimiter(',');
   cmd->add_flag("--no-sim", o->no_sim, "leave out the simulated thesis office survey");
   cmd->add_option("--threads", o->threads, "worker threads per locate run (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(InRange(0, 1024));
   cmd->add_option("-o,--output", o->output, "output folder (default eval-out)");
   cmd->add_flag("--json", o->json, "print one JSON document instead of the table");
   cmd->callback([o]() { RunEval(*o); });

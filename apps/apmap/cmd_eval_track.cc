@@ -185,7 +185,7 @@ void RegisterEvalTrackCommand(CLI::App& app) {
       "Compare dead reckoning with the logs' ground truth; fit the error model e(t, d)");
   cmd->add_option("LOG", o->logs, "Phone logs with ground truth (waypoints / POSI)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   cmd->add_option("--plot", o->plot_dir,
                   "Write one PNG per walk (trajectory vs ground truth) here");
   cmd->add_flag("--fit-step-length", o->fit_step_length,

@@ -73,7 +73,8 @@ void PrintSummary(const LocateOptions& o, const locate::LocateSummary& summary,
     return;
   }
   std::cout << fmt::format(
-      "{} measurements from {} file(s); {} unusable (non-finite or RSSI >= 0 dBm); {} _nomap "
+      "{} measurements from {} file(s); {} unusable (non-finite, beyond ±100 km or RSSI >= 0 dBm); "
+      "{} _nomap "
       "AP(s) skipped\n{} APs located with --method {} ({} positioned, {} flagged)\n",
       summary.measurements_in, o.inputs.size(), summary.measurements_unusable, summary.aps_nomap,
       records.size(), o.method, positioned, flagged);

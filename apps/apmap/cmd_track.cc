@@ -17,6 +17,7 @@
 #include "apmap/formats/trajectory_csv.h"
 #include "apmap/nav/replay.h"
 #include "cli_common.h"
+#include "cli_limits.h"
 #include "commands.h"
 #include "nav_options.h"
 
@@ -83,6 +84,7 @@ struct TrackOptions {
 
 void RunTrack(const TrackOptions& o) {
   const nav::NavigatorSettings settings = o.nav.Settings();
+  RequireInputFile(o.log);
   const formats::SensorLog log = LoadLog(o.log);
   const StartChoice start = ChooseStart(log, o.start, o.heading_deg);
   nav::ReplayResult run = Replay(log, settings, start);
@@ -119,11 +121,11 @@ void RunTrack(const TrackOptions& o) {
   const auto steps_csv = dir / "steps.csv";
   const auto geojson = dir / "trajectory.geojson";
   const auto measurements_csv = dir / "measurements.csv";
-  formats::WriteTrajectoryCsv(trajectory_csv, rows);
-  formats::WriteStepEventsCsv(steps_csv, step_rows);
   RefuseToOverwriteInputs({.inputs = {o.log},
                            .outputs = {trajectory_csv.string(), steps_csv.string(),
                                        geojson.string(), measurements_csv.string()}});
+  formats::WriteTrajectoryCsv(trajectory_csv, rows);
+  formats::WriteStepEventsCsv(steps_csv, step_rows);
   // A geo-referenced log (IPIN: POSI latitude/longitude) gets WGS84 GeoJSON about its origin.
   formats::GeoJsonOptions geo;
   if (log.metadata.count("origin_lat_deg") != 0 && log.metadata.count("origin_lon_deg") != 0) {
@@ -202,6 +204,7 @@ struct StepsOptions {
 
 void RunSteps(const StepsOptions& o) {
   const nav::NavigatorSettings settings = o.nav.Settings();
+  RequireInputFiles(o.logs);
   nlohmann::json walks = nlohmann::json::array();
   std::vector<std::string> lines;  // printed after the progress bar is gone
   ProgressBar progress("steps", static_cast<double>(o.logs.size()));
@@ -247,19 +250,22 @@ void RegisterTrackCommands(CLI::App& app) {
     cmd->add_option("LOG", o->log,
                     "Phone log (MS ILC path file, IPIN logfile, Oxford CSV, native CSV)")
         ->required()
-        ->check(CLI::ExistingFile);
+        ->check(CLI::ExistingPath);
     cmd->add_option(
            "--start", o->start,
            "Start position X,Y in local metres (default: the log's first ground-truth point)")
         ->delimiter(',')
-        ->expected(2);
+        ->expected(2)
+        ->check(InRange(-1e7, 1e7, "m"));
     cmd->add_option("--heading", o->heading_deg,
                     "Start heading in degrees, counter-clockwise from local north (default: "
-                    "towards the second ground-truth point)");
+                    "towards the second ground-truth point)")
+        ->check(InRange(-360.0, 360.0, "deg"));
     cmd->add_option("-o,--output-dir", o->out_dir, "Output folder (default: <log name>.track)");
     cmd->add_option("--device", o->device,
                     "Device name for the measurement file (default: the log's phone model)");
-    cmd->add_option("--floor", o->floor, "Floor number for the measurement file");
+    cmd->add_option("--floor", o->floor, "Floor number for the measurement file")
+        ->check(InRange(-1000, 1000));
     cmd->add_flag("--json", o->json, "Print one JSON document instead of the summary");
     o->nav.Add(*cmd);
     cmd->callback([o] { RunTrack(*o); });
@@ -268,7 +274,7 @@ void RegisterTrackCommands(CLI::App& app) {
     auto o = std::make_shared<StepsOptions>();
     CLI::App* cmd = app.add_subcommand(
         "steps", "Count steps in phone logs (with the error when the log has ground truth)");
-    cmd->add_option("LOG", o->logs, "Phone logs")->required()->check(CLI::ExistingFile);
+    cmd->add_option("LOG", o->logs, "Phone logs")->required()->check(CLI::ExistingPath);
     cmd->add_flag("--json", o->json, "Print one JSON document");
     o->nav.Add(*cmd);
     cmd->callback([o] { RunSteps(*o); });

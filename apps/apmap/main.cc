@@ -26,6 +26,10 @@ int main(int argc, char** argv) {
   apmap::cli::RegisterApCommands(app, *simulate);
   apmap::cli::RegisterEvalCommand(app);
 
+  if (const auto unknown = apmap::cli::UnknownCommandMessage(app, argc, argv)) {
+    std::cerr << "apmap: " << *unknown << "\nRun with --help for more information.\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -6,6 +6,7 @@
 
 #include "apmap/formats/log_reader.h"
 #include "cli_common.h"
+#include "cli_limits.h"
 
 namespace apmap::cli {
 
@@ -23,7 +24,8 @@ void NavOptions::Add(CLI::App& cmd) {
   cmd.add_option("--cutoff", cutoff_hz, "Step-detector low-pass cut-off, Hz (default 2)")
       ->check(CLI::Range(0.2, 9.9));
   cmd.add_option("--threshold", threshold,
-                 "Step-detector derivative threshold T, (m/s²)/s (default: see docs/steps.md)");
+                 "Step-detector derivative threshold T, (m/s²)/s (default: see docs/steps.md)")
+      ->check(InRange(0.01, 1000.0, "m/s^3"));
 }
 
 nav::NavigatorSettings NavOptions::Settings() const {

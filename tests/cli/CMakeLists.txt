@@ -267,3 +267,16 @@ apmap_io_safety_test(duplicate_column_is_an_error EXIT 1
 apmap_io_safety_test(duplicate_anchor_id_is_an_error EXIT 1
   STDERR "anchors\\.csv:3: duplicate id '1' \\(listed on line 2 too\\)")
 apmap_io_safety_test(control_bytes_are_escaped EXIT 0 STDOUT "^escaped$")
+
+# Issue 9, messages: an unknown command lists the commands there are (exit 2); a directory
+# where a file is expected is the same error (exit 1) for every command that reads files.
+apmap_add_cli_test(unknown_command_lists_commands EXIT 2
+  STDERR "unknown command 'bogus'; the commands of apmap are: simulate, track, .*locate.*eval"
+  COMMAND bogus)
+apmap_add_cli_test(unknown_subcommand_lists_its_commands EXIT 2
+  STDERR "unknown command 'bogus'; the commands of apmap simulate are: imu, ins, survey"
+  COMMAND simulate bogus)
+foreach(cmd IN ITEMS track steps allan locate eval-track)
+  apmap_add_cli_test(directory_input_${cmd} EXIT 1 STDERR "is a directory, not a file"
+    COMMAND ${cmd} ${PROJECT_SOURCE_DIR}/tests/data)
+endforeach()
