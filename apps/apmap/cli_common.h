@@ -3,8 +3,10 @@
 // prints; every exception is caught once, in main.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <cstddef>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -26,6 +28,27 @@ class CommandError : public std::runtime_error {
 // the same message and status for every command (a missing file is the command's own error).
 void RequireInputFile(const std::string& path);
 void RequireInputFiles(const std::vector<std::string>& paths);
+
+// The files one command reads and writes, for RefuseToOverwriteInputs (designated initializers:
+// {.inputs = {...}, .outputs = {...}}). Empty strings (an option not given) are ignored.
+struct CommandFiles {
+  std::vector<std::string> inputs = {};
+  std::vector<std::string> input_folders = {};  // every file below these is an input (data sets)
+  std::vector<std::string> outputs = {};
+  std::vector<std::string> plots = {};  // images, written with <plot>.dat and <plot>.gp beside them
+};
+
+// Throws CommandError (exit 2: the data is fine, the command line is not) when an output is the
+// same file as an input, by file identity (formats::CheckNoOutputIsAnInput: "./m.csv", hard
+// links and symlinks count). Every command calls it before it writes anything.
+void RefuseToOverwriteInputs(const CommandFiles& files);
+
+// For `apmap bogus` (or `apmap simulate bogus`): "unknown command 'bogus'; the commands of
+// apmap are: track, steps, ..." when the first word that is not an option, after the
+// subcommands already recognised, names no subcommand of a command that requires one; nullopt
+// otherwise (CLI11 then parses as usual).
+std::optional<std::string> UnknownCommandMessage(const CLI::App& app, int argc,
+                                                 const char* const* argv);
 
 // Prints one JSON document on stdout (for --json).
 void PrintJson(const nlohmann::json& document);

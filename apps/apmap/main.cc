@@ -21,10 +21,16 @@ int main(int argc, char** argv) {
   apmap::cli::RegisterAllanCommand(app);
   apmap::cli::RegisterCalibrateCommands(app);
   apmap::cli::RegisterSimulateImuCommands(*simulate);
-  apmap::cli::RegisterLocateCommands(app, *simulate);
+  apmap::cli::RegisterFitPathLossCommand(app);
+  apmap::cli::RegisterLocateCommand(app);
+  apmap::cli::RegisterApCommands(app, *simulate);
   apmap::cli::RegisterEvalCommand(app);
   apmap::cli::RegisterPositionCommands(app);
 
+  if (const auto unknown = apmap::cli::UnknownCommandMessage(app, argc, argv)) {
+    std::cerr << "apmap: " << *unknown << "\nRun with --help for more information.\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

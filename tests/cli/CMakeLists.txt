@@ -196,6 +196,91 @@ apmap_add_cli_test(eval_malformed_file EXIT 1 STDERR "nan_meas\\.csv:2: rssi_dbm
 apmap_add_cli_test(eval_no_sets EXIT 1 STDERR "no data set to evaluate"
   COMMAND eval --data ${LOC}/no-such-dir --no-sim -o eval_bad)
 
+# --- option ranges and work budgets (issue 9; docs/cli.md): a short message, exit 2 ----------
+apmap_add_cli_test(range_locate_res EXIT 2 STDERR "^--res: -1 is not in \\[0\\.05, 100\\] m$"
+  COMMAND locate ${LOC}/small_meas.csv --res -1)
+apmap_add_cli_test(range_locate_margin EXIT 2 STDERR "^--margin: -1 is not in \\[0, 1000\\] m$"
+  COMMAND locate ${LOC}/small_meas.csv --margin -1)
+apmap_add_cli_test(range_locate_c EXIT 2 STDERR "^--C: 5 is not in \\[-150, 0\\] dBm$"
+  COMMAND locate ${LOC}/small_meas.csv --method thesis --C 5)
+apmap_add_cli_test(range_locate_n EXIT 2 STDERR "^--n: 50 is not in \\[0\\.5, 10\\]$"
+  COMMAND locate ${LOC}/small_meas.csv --method thesis --n 50)
+apmap_add_cli_test(range_locate_threads EXIT 2 STDERR "^--threads: -1 is not in \\[0, 1024\\]$"
+  COMMAND locate ${LOC}/small_meas.csv --threads -1)
+apmap_add_cli_test(range_locate_origin_latitude EXIT 2
+  STDERR "^apmap: --origin: latitude 91 is not in \\[-90, 90\\]$"
+  COMMAND locate ${LOC}/small_meas.csv --method centroid --geojson range_origin.geojson --origin 91,13)
+apmap_add_cli_test(range_locate_origin_height EXIT 2
+  STDERR "^apmap: --origin: height x is not a number$"
+  COMMAND locate ${LOC}/small_meas.csv --method centroid --geojson range_origin.geojson --origin 55.7,13.2,x)
+apmap_add_cli_test(range_allan_rate EXIT 2 STDERR "^--rate: -1 is not in \\[1e-06, 1e\\+06\\] Hz$"
+  COMMAND allan ${IMU_DATA}/nbs14_10.txt --rate -1)
+apmap_add_cli_test(range_allan_rate_huge EXIT 2 STDERR "^--rate: 1e400 is not in "
+  COMMAND allan ${IMU_DATA}/nbs14_10.txt --rate 1e400)
+apmap_add_cli_test(range_calibrate_angle EXIT 2 STDERR "^--angle: 0 is not in \\[1, 1e\\+06\\] deg$"
+  COMMAND calibrate rotation ${IMU_DATA}/backwards.csv --angle 0)
+apmap_add_cli_test(range_simulate_jitter EXIT 2 STDERR "^--jitter: -1 is not in \\[0, 1\\] s$"
+  COMMAND simulate imu --jitter -1 -o range_jitter.csv)
+apmap_add_cli_test(range_simulate_rotation_rate EXIT 2 STDERR "^--rotation-dps: 1e300 is not in "
+  COMMAND simulate imu --scenario rotation --rotation-dps 1e300 -o range_rotation.csv)
+apmap_add_cli_test(range_simulate_ins_runs EXIT 2 STDERR "^--runs: 0 is not in \\[1, 100000\\]$"
+  COMMAND simulate ins --runs 0 -o range_ins.csv)
+apmap_add_cli_test(budget_simulate_imu EXIT 2
+  STDERR "^apmap: simulate imu: duration x rate \\(samples\\) = 1e\\+11 exceeds the budget of 1e\\+07"
+  COMMAND simulate imu --duration 1e6 --rate 1e5 -o budget_imu.csv)
+apmap_add_cli_test(budget_simulate_ins EXIT 2
+  STDERR "^apmap: simulate ins: variants x runs x duration x rate \\(steps\\) = 3e\\+14 exceeds"
+  COMMAND simulate ins --compare --runs 100000 --duration 1e5 --rate 1e4 -o budget_ins.csv)
+
+# --- input and output safety (issue 9, part 2; docs/formats.md "Input and output safety") ------
+# Each case is a function of tests/cli/io_safety.sh, run in a fresh folder io/<case> with copies
+# of the fixtures it may be asked to overwrite; it prints what it checks on stdout.
+function(apmap_io_safety_test name)
+  cmake_parse_arguments(ARG "" "EXIT;STDOUT;STDERR" "" ${ARGN})
+  add_test(NAME cli.${name}
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/check.sh "${ARG_EXIT}" "${ARG_STDOUT}" "${ARG_STDERR}"
+            bash ${PROJECT_SOURCE_DIR}/tests/cli/io_safety.sh ${name} $<TARGET_FILE:apmap> ${FIX}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 60)
+endfunction()
+# Never overwrite an input: exit 2 before anything is written, for the same path, another
+# spelling, a hard link and a symlink; the inputs are byte-identical afterwards.
+apmap_io_safety_test(overwrite_locate_output_is_input EXIT 0 STDOUT "^refused 2 2 2 2 2, intact$")
+apmap_io_safety_test(overwrite_track_trajectory_over_its_log EXIT 0
+  STDOUT "^refused 2, intact$"
+  STDERR "trajectory\\.csv is the input trajectory\\.csv: refusing to overwrite an input")
+apmap_io_safety_test(overwrite_allan_csv_and_plot_script EXIT 0 STDOUT "^refused 2 2, intact$")
+apmap_io_safety_test(overwrite_eval_aps_and_fit_pathloss_plots EXIT 0
+  STDOUT "^refused 2 2, intact$")
+apmap_io_safety_test(overwrite_convert_into_its_data_set EXIT 0 STDOUT "^refused 2, intact$"
+  STDERR "ds/anchors\\.csv is the input ds/anchors\\.csv")
+apmap_io_safety_test(overwrite_simulate_imu_over_its_params EXIT 0 STDOUT "^refused 2, intact$")
+# A pipe gives the same result as the file (allan's format sniffing lost the first 8 190 bytes).
+apmap_io_safety_test(pipe_allan_equals_file EXIT 0 STDOUT "^same$")
+apmap_io_safety_test(pipe_locate_and_track_equal_file EXIT 0 STDOUT "^same$")
+# Special files and line ends: refused fast with file:line and a reason; CRLF is still read.
+apmap_io_safety_test(dev_zero_is_refused_fast EXIT 0 STDOUT "^refused 1 1 1$")
+apmap_io_safety_test(cr_only_refused_crlf_read EXIT 0 STDOUT "^refused 1, crlf same$")
+# Duplicate columns and converter ids; control bytes of the input escaped in messages.
+apmap_io_safety_test(duplicate_column_is_an_error EXIT 1
+  STDERR "^apmap: dup\\.csv:1: duplicate column 'x_m' in header \\(columns 6 and 11\\)")
+apmap_io_safety_test(duplicate_anchor_id_is_an_error EXIT 1
+  STDERR "anchors\\.csv:3: duplicate id '1' \\(listed on line 2 too\\)")
+apmap_io_safety_test(control_bytes_are_escaped EXIT 0 STDOUT "^escaped$")
+
+# Issue 9, messages: an unknown command lists the commands there are (exit 2); a directory
+# where a file is expected is the same error (exit 1) for every command that reads files.
+apmap_add_cli_test(unknown_command_lists_commands EXIT 2
+  STDERR "unknown command 'bogus'; the commands of apmap are: simulate, track, .*locate.*eval"
+  COMMAND bogus)
+apmap_add_cli_test(unknown_subcommand_lists_its_commands EXIT 2
+  STDERR "unknown command 'bogus'; the commands of apmap simulate are: imu, ins, survey"
+  COMMAND simulate bogus)
+foreach(cmd IN ITEMS track steps allan locate eval-track)
+  apmap_add_cli_test(directory_input_${cmd} EXIT 1 STDERR "is a directory, not a file"
+    COMMAND ${cmd} ${PROJECT_SOURCE_DIR}/tests/data)
+endforeach()
+
 # --- positioning with the AP map: eval-position (issue 10) ------------------------------------
 # The map of the fixture walk from its own measurements (track → locate), then every scan of
 # the walk positioned alone against it.
