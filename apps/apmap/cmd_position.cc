@@ -20,6 +20,8 @@
 namespace apmap::cli {
 namespace {
 
+constexpr const char* kCdfName = "position_cdf.png";
+
 struct EvalPositionOptions {
   std::vector<std::string> logs;
   std::vector<std::string> aps;  // one map for all logs, or one per log (leave-one-walk-out)
@@ -57,7 +59,7 @@ void PlotCdf(const std::vector<position::ScoredFix>& fixes, const std::string& d
   spec.y_label = "fraction of scans";
   spec.series.push_back(std::move(cdf));
   std::filesystem::create_directories(dir);
-  const auto image = std::filesystem::path(dir) / "position_cdf.png";
+  const auto image = std::filesystem::path(dir) / kCdfName;
   const formats::PlotResult result = formats::WritePlot(spec, image);
   if (!result.written) std::cerr << "apmap: warning: no plot: " << result.message << '\n';
 }
@@ -73,6 +75,14 @@ void RunEvalPosition(const EvalPositionOptions& o) {
   }
   position::ScanSettings settings;
   settings.negative_information = !o.no_negative_info;
+  RequireInputFiles(o.logs);
+  RequireInputFiles(o.aps);
+  std::vector<std::string> inputs = o.logs;
+  inputs.insert(inputs.end(), o.aps.begin(), o.aps.end());
+  RefuseToOverwriteInputs(
+      {.inputs = inputs,
+       .plots = {o.plot_dir.empty() ? std::string()
+                                    : (std::filesystem::path(o.plot_dir) / kCdfName).string()}});
   std::vector<position::ApMap> maps;
   for (const std::string& path : o.aps) maps.push_back(formats::ReadApMap(path));
   std::vector<WalkScore> walks;
@@ -131,11 +141,11 @@ void RegisterPositionCommands(CLI::App& app) {
       "ground truth (docs/position.md)");
   cmd->add_option("LOG", o->logs, "Phone logs with ground truth")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   cmd->add_option("--aps", o->aps,
                   "AP map (aps.csv of apmap locate); one for all logs, or one per log in order")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   cmd->add_flag("--wifi-only", o->wifi_only, "position every scan alone (single-scan fixes)");
   cmd->add_flag("--no-negative-info", o->no_negative_info,
                 "do not use the map's unheard APs (negative information)");

@@ -280,6 +280,9 @@ foreach(cmd IN ITEMS track steps allan locate eval-track)
   apmap_add_cli_test(directory_input_${cmd} EXIT 1 STDERR "is a directory, not a file"
     COMMAND ${cmd} ${PROJECT_SOURCE_DIR}/tests/data)
 endforeach()
+apmap_add_cli_test(directory_input_eval-position EXIT 1 STDERR "is a directory, not a file"
+  COMMAND eval-position ${PROJECT_SOURCE_DIR}/tests/data --aps ${FIX}/position/small_aps.csv
+          --wifi-only)
 
 # --- positioning with the AP map: eval-position (issue 10) ------------------------------------
 # The map of the fixture walk from its own measurements (track → locate), then every scan of
