@@ -9,7 +9,7 @@ GENERATOR ?= Ninja
 CMAKE_ARGS ?=
 FUZZ_SECONDS ?= 60
 
-.PHONY: all bootstrap configure build demo test bench asan fuzz eval format tidy clean
+.PHONY: all bootstrap configure build demo test bench asan fuzz eval format check-format tidy clean
 
 all: build
 
@@ -51,6 +51,9 @@ eval: build
 
 format:
 	git ls-files '*.cc' '*.h' '*.c' | xargs clang-format -i
+
+check-format: bootstrap
+	scripts/check_format
 
 tidy: configure
 	git ls-files 'src/*.cc' 'apps/*.cc' | xargs clang-tidy -p $(BUILD) --quiet

@@ -20,10 +20,10 @@ inline std::filesystem::path SharedDataPath(const std::string& relative) {
 }  // namespace apmap::testing
 
 // Skips the current test when ../shared/data/<relative> is absent.
-#define APMAP_REQUIRE_SHARED_DATA(relative)                                              \
-  do {                                                                                  \
-    if (!std::filesystem::exists(::apmap::testing::SharedDataPath(relative))) {         \
+#define APMAP_REQUIRE_SHARED_DATA(relative)                                                    \
+  do {                                                                                         \
+    if (!std::filesystem::exists(::apmap::testing::SharedDataPath(relative))) {                \
       GTEST_SKIP() << "shared data set absent: " << ::apmap::testing::SharedDataPath(relative) \
-                   << " (only in the development workspace)";                          \
-    }                                                                                   \
+                   << " (only in the development workspace)";                                  \
+    }                                                                                          \
   } while (0)

@@ -8,8 +8,8 @@ apmap_add_test(apmap_nav_step_alloc_tests
   SOURCES
     step_detector_alloc_test.cc
   DEPS apmap::nav)
-# Real Oxford walks (skips without ../shared/data). oxford_walks.h is a temporary local reader
-# over apmap::formats text parsing, until the formats layer reads the Oxford CSVs.
+# Real Oxford walks (skips without ../shared/data): validation walks through the formats layer;
+# oxford_walks.h reads only the optimisation walks' undocumented two-CSV folder layout.
 apmap_add_test(apmap_nav_step_oxford_tests
   SOURCES
     step_detector_oxford_test.cc

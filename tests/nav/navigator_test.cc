@@ -2,9 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include "apmap/core/sensor_limits.h"
 #include "apmap/core/units.h"
 #include "apmap/nav/replay.h"
-#include "apmap/core/sensor_limits.h"
 #include "synthetic_walk.h"
 
 namespace apmap::nav {

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "apmap/core/units.h"
 #include "apmap/core/sensor_limits.h"
+#include "apmap/core/units.h"
 
 namespace apmap::nav {
 
