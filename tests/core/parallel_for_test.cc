@@ -35,20 +35,25 @@ TEST(ThreadPool, ReusesHelpersAndRunsTheExitHook) {
 }
 
 // The first exception reaches the caller after every thread has stopped, and the pool can
-// run again afterwards.
+// run again afterwards. With one thread the items after the throwing one are not run; with
+// several, others may already have claimed them, so only the rethrow is checked there.
 TEST(ThreadPool, RethrowsTheFirstExceptionOnTheCaller) {
-  ThreadPool pool(2);
-  std::atomic<int> calls{0};
-  EXPECT_THROW(pool.Run(10000,
-                        [&](std::size_t k) {
-                          ++calls;
-                          if (k == 10) throw std::runtime_error("item 10");
-                        }),
-               std::runtime_error);
-  EXPECT_LT(calls.load(), 10000);  // the unclaimed items were not run
-  std::atomic<int> after{0};
-  pool.Run(50, [&](std::size_t) { ++after; });
-  EXPECT_EQ(after.load(), 50);
+  for (int threads : {1, 2}) {
+    ThreadPool pool(threads);
+    std::atomic<int> calls{0};
+    EXPECT_THROW(pool.Run(10000,
+                          [&](std::size_t k) {
+                            ++calls;
+                            if (k == 10) throw std::runtime_error("item 10");
+                          }),
+                 std::runtime_error);
+    if (threads == 1) {
+      EXPECT_EQ(calls.load(), 11);
+    }
+    std::atomic<int> after{0};
+    pool.Run(50, [&](std::size_t) { ++after; });
+    EXPECT_EQ(after.load(), 50);
+  }
 }
 
 }  // namespace
