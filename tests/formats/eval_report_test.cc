@@ -33,8 +33,8 @@ locate::MethodScore Score(Method method, const std::vector<double>& errors,
     const double y = 10.0 * static_cast<double>(k);
     truth.push_back({bssid, 0.0, y});
     if (std::isfinite(errors[k]))
-      estimates.push_back({bssid, errors[k], y, locate::kNaN, locate::kNaN,
-                           k < r95.size() ? r95[k] : locate::kNaN});
+      estimates.push_back(
+          {bssid, errors[k], y, kNoValue, kNoValue, k < r95.size() ? r95[k] : kNoValue});
   }
   locate::MethodScore s;
   s.method = method;
@@ -53,7 +53,7 @@ std::vector<locate::SetScores> Sets() {
                     Score(Method::kTopCentroid, {1, 3, 5})};
   sets[1].name = "b/c d";
   sets[1].transmitters = 2;
-  sets[1].scores = {Score(c, {3, locate::kNaN}, {4.0}), Score(Method::kStrongest, {1, 1}),
+  sets[1].scores = {Score(c, {3, kNoValue}, {4.0}), Score(Method::kStrongest, {1, 1}),
                     Score(Method::kTopCentroid, {2, 2})};
   sets[2].name = "sim";
   sets[2].simulation = true;

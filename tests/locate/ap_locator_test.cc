@@ -318,7 +318,7 @@ TEST(ApLocator, OneSpotFallsBackToTheStrongestSample) {
     one.push_back(m);
   }
   const ApResult r = LocateOne(one, JointMethod());
-  EXPECT_EQ(r.method, "strongest");
+  EXPECT_EQ(r.method, Method::kStrongest);
   EXPECT_NE(r.flags & kFlagFallback, 0u);
   EXPECT_EQ(r.x_m, 10.0);
   EXPECT_EQ(r.y_m, 10.0);
@@ -349,7 +349,7 @@ TEST(ApLocator, MemberLeftOutOfTheSharedFitIsNotMerged) {
   ASSERT_EQ(sum.aps.size(), 2u);
   EXPECT_EQ(sum.aps[0].flags & kFlagMerged, 0u);
   EXPECT_EQ(sum.aps[1].flags & kFlagMerged, 0u);
-  EXPECT_EQ(sum.aps[1].method, "strongest");
+  EXPECT_EQ(sum.aps[1].method, Method::kStrongest);
   EXPECT_EQ(sum.aps[1].x_m, 19.0);
   EXPECT_LT(std::hypot(sum.aps[0].x_m - 20.0, sum.aps[0].y_m - 15.0), 1.0);
 }

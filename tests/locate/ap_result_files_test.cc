@@ -21,7 +21,7 @@ locate::ApResult Result(bool positioned) {
   r.has_position = positioned;
   r.x_m = 1.5;
   r.y_m = -2.0;
-  r.method = "joint";
+  r.method = locate::Method::kJoint;
   r.a_m2 = 4.0;
   r.r95_m = 2.5;
   r.n_meas = 17;

@@ -171,7 +171,7 @@ TEST(FieldMethod, TooFewPlacesFallsBackToTheTopTenCentroidAndSaysSo) {
   LocateSettings s;
   const LocateSummary sum = LocateAccessPoints(m, s);
   ASSERT_EQ(sum.aps.size(), 1u);
-  EXPECT_EQ(sum.aps[0].method, "centroid10");
+  EXPECT_EQ(sum.aps[0].method, Method::kTopCentroid);
   EXPECT_NE(sum.aps[0].flags & kFlagFallback, 0u);
   EXPECT_TRUE(std::isfinite(sum.aps[0].r95_m));
 }
@@ -236,7 +236,7 @@ TEST(FieldMethod, RealUjiGeotecExcerpt) {
     const auto it = std::find_if(sum.aps.begin(), sum.aps.end(),
                                  [&](const ApResult& r) { return r.bssid == t.bssid; });
     ASSERT_NE(it, sum.aps.end());
-    EXPECT_EQ(it->method, "field");
+    EXPECT_EQ(it->method, Method::kField);
     const double err = std::hypot(it->x_m - t.x_m, it->y_m - t.y_m);
     EXPECT_LE(err, it->r95_m) << t.bssid;
     worst = std::max(worst, err);

@@ -27,7 +27,7 @@ TEST(GridEstimator, FindsApInsideWalkedArea) {
   const auto meas = BoxMeasurements(scene, 0, 40, 0, 30, 400, 1);
   for (Fusion f : {Fusion::kSum, Fusion::kLogLikelihood}) {
     const GridEstimate est = EstimateOnGrid(meas, Settings(GridSearch::kCoarseToFine, f));
-    ASSERT_TRUE(est.ok) << est.failure;
+    ASSERT_TRUE(est.ok) << est.reason;
     EXPECT_LT(std::hypot(est.x_m - 20.0, est.y_m - 15.0), 3.0);
     EXPECT_GT(est.a_m2, 0.0);
     EXPECT_GE(est.area95_m2, est.a_m2 * 0.5);

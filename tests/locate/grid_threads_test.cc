@@ -45,7 +45,7 @@ Counted Estimate(const std::vector<Measurement>& meas, const GridEstimatorSettin
 // Exact equality of everything but the counters (doubles compared with ==, not NEAR).
 void ExpectIdentical(const GridEstimate& a, const GridEstimate& b) {
   ASSERT_EQ(a.ok, b.ok);
-  EXPECT_EQ(a.failure, b.failure);
+  EXPECT_EQ(a.reason, b.reason);
   EXPECT_EQ(a.i, b.i);
   EXPECT_EQ(a.j, b.j);
   EXPECT_EQ(a.x_m, b.x_m);
@@ -75,7 +75,7 @@ TEST(GridThreads, CoarseToFineIdenticalForAnyThreadCount) {
     const auto meas = BoxMeasurements(scene, 0, 60, 0, 50, 4000, seed++);
     for (Fusion f : {Fusion::kSum, Fusion::kLogLikelihood}) {
       const Counted one = Estimate(meas, Settings(GridSearch::kCoarseToFine, f, 1));
-      ASSERT_TRUE(one.est.ok) << one.est.failure;
+      ASSERT_TRUE(one.est.ok) << one.est.reason;
       EXPECT_EQ(one.est.threads_used, 1);
       for (int threads : kThreadCounts) {
         SCOPED_TRACE(::testing::Message()
@@ -154,7 +154,7 @@ TEST(GridThreads, TinySceneWithEightThreads) {
     s.margin_m = 1.0;  // 12 × 10 cells: a single top-level block
     s.min_parallel_evaluations = GridEstimatorSettings{}.min_parallel_evaluations;
     const GridEstimate one = EstimateOnGrid(meas, s);
-    ASSERT_TRUE(one.ok) << one.failure;
+    ASSERT_TRUE(one.ok) << one.reason;
     s.threads = 8;
     const GridEstimate eight = EstimateOnGrid(meas, s);
     EXPECT_EQ(eight.threads_used, 1);  // below the threshold

@@ -34,7 +34,8 @@ MethodScore Score(Method method, const std::vector<double>& errors,
     const double y = 10.0 * static_cast<double>(k);
     truth.push_back({bssid, 0.0, y});
     if (std::isfinite(errors[k])) {
-      estimates.push_back({bssid, errors[k], y, kNaN, kNaN, k < r95.size() ? r95[k] : kNaN});
+      estimates.push_back(
+          {bssid, errors[k], y, kNoValue, kNoValue, k < r95.size() ? r95[k] : kNoValue});
     }
   }
   MethodScore s;
@@ -80,7 +81,7 @@ TEST(MethodComparison, WinsAgainstTheBetterBaselineTiesIncluded) {
   EXPECT_EQ(WinsSet(set, c), std::optional<bool>(true));
   set.scores[0] = Score(c, {0, 3.01, 7});
   EXPECT_EQ(WinsSet(set, c), std::optional<bool>(false));
-  set.scores[0] = Score(c, {kNaN, kNaN, kNaN});  // no estimate at all: no win
+  set.scores[0] = Score(c, {kNoValue, kNoValue, kNoValue});  // no estimate at all: no win
   EXPECT_EQ(WinsSet(set, c), std::optional<bool>(false));
 
   // Without baselines there is nothing to win against.
@@ -143,7 +144,8 @@ TEST(MethodComparison, PoolsRealSetsWithKnownAnswers) {
 
 TEST(MethodComparison, MissingEstimatesCountAsTransmittersNotErrors) {
   const Method c = Candidate();
-  const std::vector<SetScores> sets{Set("a", false, {Score(c, {1, kNaN, 3}, {2.0, kNaN, 2.0})})};
+  const std::vector<SetScores> sets{
+      Set("a", false, {Score(c, {1, kNoValue, 3}, {2.0, kNoValue, 2.0})})};
   const std::vector<PooledScore> pooled = PoolSets(sets);
   ASSERT_EQ(pooled.size(), 1u);
   EXPECT_EQ(pooled[0].transmitters, 3u);

@@ -54,7 +54,7 @@ double Number(const LineReader& reader, std::string_view text, const char* colum
 }
 
 double OptionalNumber(const LineReader& reader, std::string_view text, const char* column) {
-  return Trim(text).empty() ? ApRecord::kNone : Number(reader, text, column);
+  return Trim(text).empty() ? kNoValue : Number(reader, text, column);
 }
 
 void Floor(const LineReader& reader, std::string_view text, int& floor, bool& has_floor) {

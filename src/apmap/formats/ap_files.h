@@ -25,6 +25,8 @@
 #include <string_view>
 #include <vector>
 
+#include "apmap/core/no_value.h"
+
 namespace apmap::formats {
 
 inline constexpr std::string_view kApTruthHeader = "bssid,x_m,y_m,floor";
@@ -40,16 +42,15 @@ struct ApTruth {
 
 // One row of aps.csv; NaN stands for an empty field.
 struct ApRecord {
-  static constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
   std::string bssid, ssid;
   int floor = 0;
   bool has_floor = false;
-  double x_m = kNone, y_m = kNone;
+  double x_m = kNoValue, y_m = kNoValue;
   std::string method;
-  double a_m2 = kNone, area95_m2 = kNone, r95_m = kNone;
+  double a_m2 = kNoValue, area95_m2 = kNoValue, r95_m = kNoValue;
   std::size_t n_meas = 0;
   std::string flags;
-  double c_dbm = kNone, n = kNone;  // fitted path loss (joint, field)
+  double c_dbm = kNoValue, n = kNoValue;  // fitted path loss (joint, field)
   // Not in the CSV; in --json and GeoJSON properties.
   std::string note;  // why a fallback, which BSSIDs were merged
 

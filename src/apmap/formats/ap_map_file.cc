@@ -13,8 +13,7 @@ std::vector<position::MapAp> ApMapRows(const std::vector<ApRecord>& records, Par
       r.Skip("no position");
       continue;
     }
-    if (std::abs(rec.x_m) > position::kMaxMapCoordinateM ||
-        std::abs(rec.y_m) > position::kMaxMapCoordinateM) {
+    if (!WithinLocalFrame(rec.x_m, rec.y_m)) {
       r.Skip("position beyond 100 km");
       continue;
     }
@@ -27,7 +26,7 @@ std::vector<position::MapAp> ApMapRows(const std::vector<ApRecord>& records, Par
     a.r95_m = rec.r95_m;
     if (!std::isnan(a.r95_m) && !(a.r95_m > 0.0)) {
       r.Skip("r95_m not positive");
-      a.r95_m = position::kNotGiven;
+      a.r95_m = kNoValue;
     }
     a.c_dbm = rec.c_dbm;
     a.n = rec.n;

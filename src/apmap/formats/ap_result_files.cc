@@ -12,7 +12,7 @@ ApRecord ToApRecord(const locate::ApResult& r) {
     rec.x_m = r.x_m;
     rec.y_m = r.y_m;
   }
-  rec.method = r.method;
+  if (r.method) rec.method = locate::MethodName(*r.method);
   rec.a_m2 = r.a_m2;
   rec.area95_m2 = r.area95_m2;
   rec.r95_m = r.r95_m;

@@ -8,7 +8,8 @@ HeatmapSpec ApHeatmapSpec(const locate::ApResult& r, locate::GridDomain domain,
                           const std::optional<std::pair<double, double>>& truth_m) {
   const locate::Grid& g = r.grid;
   HeatmapSpec spec;
-  spec.title = fmt::format("{} {} ({})", r.bssid, r.ssid, r.method);
+  spec.title = fmt::format("{} {} ({})", r.bssid, r.ssid,
+                           r.method ? locate::MethodName(*r.method) : "no estimate");
   spec.x0_m = g.spec.x0_m;
   spec.y0_m = g.spec.y0_m;
   spec.res_m = g.spec.res_m;

@@ -3,10 +3,10 @@
 #include <cmath>
 #include <limits>
 
+#include "apmap/core/no_value.h"
+
 namespace apmap::imu {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Series Σ x^n / (a (a+1) … (a+n)), converges fast for x < a + 1.
 double GammaPSeries(double a, double x) {
@@ -45,7 +45,7 @@ double GammaQContinuedFraction(double a, double x) {
 }  // namespace
 
 double RegularisedGammaP(double a, double x) {
-  if (!(a > 0.0) || !(x >= 0.0) || !std::isfinite(a)) return kNaN;
+  if (!(a > 0.0) || !(x >= 0.0) || !std::isfinite(a)) return kNoValue;
   if (x == 0.0) return 0.0;
   if (std::isinf(x)) return 1.0;
   if (x < a + 1.0) return GammaPSeries(a, x);
@@ -53,7 +53,7 @@ double RegularisedGammaP(double a, double x) {
 }
 
 double ChiSquaredQuantile(double p, double dof) {
-  if (!(p > 0.0 && p < 1.0) || !(dof > 0.0) || !std::isfinite(dof)) return kNaN;
+  if (!(p > 0.0 && p < 1.0) || !(dof > 0.0) || !std::isfinite(dof)) return kNoValue;
   const double a = 0.5 * dof;
   // Bracket in log x: the quantile lies within [dof·1e-300^(1/dof), dof + 100·√dof + 1000].
   double lo = std::log(1e-300);

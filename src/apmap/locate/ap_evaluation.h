@@ -12,14 +12,14 @@
 #include <string>
 #include <vector>
 
-namespace apmap::locate {
+#include "apmap/core/no_value.h"
 
-inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+namespace apmap::locate {
 
 struct EstimatedAp {
   std::string bssid;
-  double x_m = kNaN, y_m = kNaN;  // NaN: no position
-  double a_m2 = kNaN, area95_m2 = kNaN, r95_m = kNaN;
+  double x_m = kNoValue, y_m = kNoValue;  // NaN: no position
+  double a_m2 = kNoValue, area95_m2 = kNoValue, r95_m = kNoValue;
 };
 
 struct KnownAp {
@@ -31,8 +31,8 @@ struct ApErrorRow {
   std::string bssid;
   double true_x_m = 0.0, true_y_m = 0.0;
   bool estimated = false;
-  double est_x_m = kNaN, est_y_m = kNaN, error_m = kNaN;
-  double a_m2 = kNaN, area95_m2 = kNaN, r95_m = kNaN;
+  double est_x_m = kNoValue, est_y_m = kNoValue, error_m = kNoValue;
+  double a_m2 = kNoValue, area95_m2 = kNoValue, r95_m = kNoValue;
   std::optional<bool> inside95;  // when r95 is known
 };
 
@@ -40,8 +40,8 @@ struct ApEvaluation {
   std::vector<ApErrorRow> rows;  // in truth order
   std::size_t estimated = 0;     // truths with an estimate
   std::size_t missing = 0;       // truths without one
-  double median_m = kNaN, p90_m = kNaN, max_m = kNaN, mean_m = kNaN;
-  double inside95_fraction = kNaN;  // over rows with r95
+  double median_m = kNoValue, p90_m = kNoValue, max_m = kNoValue, mean_m = kNoValue;
+  double inside95_fraction = kNoValue;  // over rows with r95
   std::size_t with_r95 = 0;
   std::vector<double> sorted_errors_m;  // for CDF plots
 };

@@ -21,7 +21,7 @@
 namespace apmap::locate {
 namespace {
 
-void SetPoint(ApResult& r, const PointEstimate& p, std::string_view method) {
+void SetPoint(ApResult& r, const PointEstimate& p, Method method) {
   r.has_position = p.ok;
   if (!p.ok) return;
   r.x_m = p.x_m;
@@ -30,7 +30,7 @@ void SetPoint(ApResult& r, const PointEstimate& p, std::string_view method) {
 }
 
 void Fallback(ApResult& r, std::span<const Measurement> m, std::string note) {
-  SetPoint(r, StrongestSample(m), "strongest");
+  SetPoint(r, StrongestSample(m), Method::kStrongest);
   r.flags |= kFlagFallback;
   r.note = std::move(note);
   r.a_m2 = r.area95_m2 = r.r95_m = kNoValue;
@@ -53,7 +53,7 @@ void SetJoint(ApResult& r, JointEstimate est, std::span<const Measurement> m, bo
   r.has_position = true;
   r.x_m = est.x_m;
   r.y_m = est.y_m;
-  r.method = "joint";
+  r.method = Method::kJoint;
   r.a_m2 = est.a_m2;
   r.area95_m2 = est.area95_m2;
   r.r95_m = est.r95_m;
@@ -93,16 +93,16 @@ ApResult LocateOne(std::span<const Measurement> measurements, const LocateSettin
   }
   switch (settings.method) {
     case Method::kStrongest:
-      SetPoint(r, StrongestSample(measurements), "strongest");
+      SetPoint(r, StrongestSample(measurements), Method::kStrongest);
       break;
     case Method::kCentroid:
-      SetPoint(r, WeightedCentroid(measurements), "centroid");
+      SetPoint(r, WeightedCentroid(measurements), Method::kCentroid);
       break;
     case Method::kTopCentroid:
-      SetPoint(r, TopWeightedCentroid(measurements, 10), "centroid10");
+      SetPoint(r, TopWeightedCentroid(measurements, 10), Method::kTopCentroid);
       break;
     case Method::kBbox:
-      SetPoint(r, BoundingBoxCentre(measurements), "bbox");
+      SetPoint(r, BoundingBoxCentre(measurements), Method::kBbox);
       break;
     case Method::kThesis:
     case Method::kLogLikelihood: {
@@ -111,13 +111,13 @@ ApResult LocateOne(std::span<const Measurement> measurements, const LocateSettin
       g.keep_grid = settings.keep_grids;
       GridEstimate est = EstimateOnGrid(measurements, g);
       if (!est.ok) {
-        Fallback(r, measurements, est.failure);
+        Fallback(r, measurements, est.reason);
         break;
       }
       r.has_position = true;
       r.x_m = est.x_m;
       r.y_m = est.y_m;
-      r.method = MethodName(settings.method);
+      r.method = settings.method;
       r.a_m2 = est.a_m2;
       r.area95_m2 = est.area95_m2;
       r.r95_m = est.r95_m;
@@ -139,7 +139,7 @@ ApResult LocateOne(std::span<const Measurement> measurements, const LocateSettin
       if (!f.ok) break;
       r.x_m = f.x_m;
       r.y_m = f.y_m;
-      r.method = f.fallback ? "centroid10" : "field";
+      r.method = f.fallback ? Method::kTopCentroid : Method::kField;
       r.r95_m = f.r95_m;
       r.area95_m2 = f.area95_m2;
       r.c_dbm = f.c_dbm;

@@ -4,15 +4,16 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "apmap/core/measurement.h"
+#include "apmap/core/no_value.h"
 #include "apmap/locate/grid.h"
+#include "apmap/locate/method.h"
 
 namespace apmap::locate {
-
-inline constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
 
 struct ApResult {
   std::string bssid, ssid;
@@ -20,7 +21,7 @@ struct ApResult {
   bool has_floor = false;
   bool has_position = false;
   double x_m = kNoValue, y_m = kNoValue;
-  std::string method;  // the method that produced the position
+  std::optional<Method> method;  // the method that produced the position; none without one
   double a_m2 = kNoValue, area95_m2 = kNoValue, r95_m = kNoValue;
   double c_dbm = kNoValue, n = kNoValue;  // fitted (joint) path-loss parameters
   std::size_t n_meas = 0;                 // measurements used

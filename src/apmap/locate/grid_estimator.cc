@@ -183,7 +183,7 @@ GridEstimate SummariseSearch(const RingSet& rings, const GridSpec& spec,
   });
   for (std::size_t k = 0; k < centres; ++k) pieces[k].value = centre_values[k];
   if (leaves.empty()) {
-    est.failure = "search found no candidate cell (non-finite values)";
+    est.reason = "search found no candidate cell (non-finite values)";
     return est;
   }
   const Leaf* best = &leaves.front();
@@ -334,7 +334,7 @@ void GridEstimatorSettings::Validate() const {
 GridEstimate SummariseGrid(Grid grid, Fusion fusion, double a_fraction, double credible_mass) {
   GridEstimate est;
   if (grid.values.empty()) {
-    est.failure = "empty grid";
+    est.reason = "empty grid";
     return est;
   }
   std::size_t best = 0;
@@ -342,7 +342,7 @@ GridEstimate SummariseGrid(Grid grid, Fusion fusion, double a_fraction, double c
     if (grid.values[k] > grid.values[best]) best = k;
   }
   if (!std::isfinite(grid.values[best])) {
-    est.failure = "non-finite grid values";
+    est.reason = "non-finite grid values";
     return est;
   }
   const GridSpec& spec = grid.spec;
@@ -371,13 +371,13 @@ GridEstimate EstimateOnGrid(std::span<const Measurement> measurements,
                             const GridEstimatorSettings& settings) {
   GridEstimate est;
   if (measurements.empty()) {
-    est.failure = "no measurements";
+    est.reason = "no measurements";
     return est;
   }
   const GridSpec spec = MakeGridSpec(BoundingBox(measurements), settings.margin_m, settings.res_m,
                                      settings.max_cells);
   if (spec.empty()) {
-    est.failure = "grid larger than the cell limit (measurements spread too widely)";
+    est.reason = "grid larger than the cell limit (measurements spread too widely)";
     return est;
   }
   const RingSet rings = BuildRings(measurements, settings.rings, spec.x0_m, spec.y0_m);

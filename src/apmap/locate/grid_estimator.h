@@ -84,7 +84,7 @@ struct GridEstimatorSettings {
 
 struct GridEstimate {
   bool ok = false;
-  std::string failure;  // why not ok (no measurements, grid too large)
+  std::string reason;  // why not ok (no measurements, grid too large)
   double x_m = 0.0, y_m = 0.0;
   int i = 0, j = 0;                 // the cell
   double value_max = 0.0;           // G or L at the cell

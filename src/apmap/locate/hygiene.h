@@ -21,6 +21,7 @@
 #include <string>
 #include <string_view>
 
+#include "apmap/core/local_frame.h"
 #include "apmap/core/measurement.h"
 
 namespace apmap::locate {
@@ -45,11 +46,6 @@ struct HygieneSettings {
 bool IsNomapSsid(std::string_view ssid);
 // True for a BSSID "xx:…" whose first octet has the locally administered bit (0x02) set.
 bool IsLocallyAdministered(std::string_view bssid);
-// The extent of a site's local frame: |x|, |y| and e at most this, m. A local tangent plane
-// is a site's frame (thesis ch. 5); 100 km from its origin the plane departs from the
-// ellipsoid by ~8 m horizontally (d³/3R²) and no building is that large, so a larger
-// coordinate is a corrupt row (one x of 1e308 made the centroid print 300 digits or inf).
-inline constexpr double kMaxLocalCoordinateM = 1e5;
 // A measurement the estimators can use: finite values within the site extent, RSSI < 0 dBm.
 bool IsUsableMeasurement(const Measurement& m);
 // Flags of one AP from its (usable) measurements.

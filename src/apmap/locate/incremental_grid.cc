@@ -62,7 +62,7 @@ bool IncrementalGrid::Add(std::span<const Measurement> measurements) {
 GridEstimate IncrementalGrid::Estimate() const {
   if (kept_.empty()) {
     GridEstimate est;
-    est.failure = "no measurements";
+    est.reason = "no measurements";
     return est;
   }
   return SummariseGrid(grid_, settings_.rings.fusion, settings_.a_fraction,

@@ -356,8 +356,8 @@ JointEstimate EstimateJoint(std::span<const Measurement> measurements, const Joi
 JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettings& s,
                             bool keep_grid) {
   JointEstimate est;
-  est.group_c_dbm.assign(input.size(), kNoFit);
-  est.group_n.assign(input.size(), kNoFit);
+  est.group_c_dbm.assign(input.size(), kNoValue);
+  est.group_n.assign(input.size(), kNoValue);
   std::vector<Measurement> all;
   for (const JointGroup& g : input)
     all.insert(all.end(), g.measurements.begin(), g.measurements.end());

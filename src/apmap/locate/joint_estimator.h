@@ -39,6 +39,7 @@
 #include <vector>
 
 #include "apmap/core/measurement.h"
+#include "apmap/core/no_value.h"
 #include "apmap/locate/grid.h"
 #include "apmap/locate/joint_model.h"
 
@@ -83,8 +84,6 @@ struct JointSettings {
 
   void Validate() const;  // throws std::invalid_argument
 };
-
-inline constexpr double kNoFit = std::numeric_limits<double>::quiet_NaN();
 
 struct JointEstimate {
   bool ok = false;  // a position exists (grid or refined); not with fewer than min_points bins

@@ -39,6 +39,8 @@ Job MakeJob(std::string bssid, std::string ssid, std::vector<Measurement> usable
     if (m.freq_mhz > 0.0) freqs.push_back(m.freq_mhz);
   }
   if (!freqs.empty()) {
+    // The upper middle element, not core's interpolated Quantile: the job's frequency must be
+    // one of the channel frequencies heard (the mean of 2412 and 5180 MHz is no channel).
     std::nth_element(freqs.begin(), freqs.begin() + static_cast<std::ptrdiff_t>(freqs.size() / 2),
                      freqs.end());
     job.freq_mhz = freqs[freqs.size() / 2];

@@ -21,8 +21,8 @@ std::vector<EstimatedAp> Estimates(const LocateSummary& summary) {
   out.reserve(summary.aps.size());
   for (const ApResult& r : summary.aps) {
     // A row without a position stays NaN (EvaluateAps counts it missing).
-    out.push_back({r.bssid, r.has_position ? r.x_m : kNaN, r.has_position ? r.y_m : kNaN, r.a_m2,
-                   r.area95_m2, r.r95_m});
+    out.push_back({r.bssid, r.has_position ? r.x_m : kNoValue, r.has_position ? r.y_m : kNoValue,
+                   r.a_m2, r.area95_m2, r.r95_m});
   }
   return out;
 }
@@ -71,7 +71,7 @@ double MedianR95(const ApEvaluation& evaluation) {
 }
 
 double BetterBaselineMedian(const SetScores& set) {
-  double best = kNaN;
+  double best = kNoValue;
   for (const MethodScore& s : set.scores) {
     if (!IsBaseline(s.method) || !std::isfinite(s.evaluation.median_m)) continue;
     if (!std::isfinite(best) || s.evaluation.median_m < best) best = s.evaluation.median_m;

@@ -40,9 +40,9 @@ struct ComparisonSet {
 
 struct MethodScore {
   Method method = kDefaultMethod;
-  ApEvaluation evaluation;     // per-truth rows, median_m, p90_m, inside95_fraction, ...
-  double median_r95_m = kNaN;  // over rows with an r95; NaN when the method gives none
-  double time_s = 0.0;         // wall time of LocateAccessPoints, s
+  ApEvaluation evaluation;         // per-truth rows, median_m, p90_m, inside95_fraction, ...
+  double median_r95_m = kNoValue;  // over rows with an r95; NaN when the method gives none
+  double time_s = 0.0;             // wall time of LocateAccessPoints, s
 };
 
 struct SetScores {
@@ -79,13 +79,13 @@ struct PooledScore {
   std::size_t sets = 0;          // sets (not simulations) where the method was scored
   std::size_t transmitters = 0;  // truths scored over those sets
   std::size_t estimated = 0;     // of them with an estimate (the pooled errors)
-  double median_m = kNaN, p90_m = kNaN;
+  double median_m = kNoValue, p90_m = kNoValue;
   std::size_t with_r95 = 0, inside95 = 0;
-  double coverage = kNaN;          // inside95 / with_r95
-  double min_set_coverage = kNaN;  // smallest inside95_fraction of a set with r95 rows
-  double median_r95_m = kNaN;      // over all pooled rows with an r95
-  std::size_t sets_won = 0;        // WinsSet true
-  std::size_t sets_compared = 0;   // WinsSet has a value (0 for the baselines)
+  double coverage = kNoValue;          // inside95 / with_r95
+  double min_set_coverage = kNoValue;  // smallest inside95_fraction of a set with r95 rows
+  double median_r95_m = kNoValue;      // over all pooled rows with an r95
+  std::size_t sets_won = 0;            // WinsSet true
+  std::size_t sets_compared = 0;       // WinsSet has a value (0 for the baselines)
 };
 
 // One entry per method, in order of first appearance over the sets; simulations skipped.

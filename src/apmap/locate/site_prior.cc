@@ -14,7 +14,8 @@ std::map<int, double> SitePathLossPriors(std::span<const ApResult> results,
   std::map<int, std::vector<double>> c_by_band;
   for (std::size_t k = 0; k < results.size(); ++k) {
     const ApResult& r = results[k];
-    if (r.method != "joint" || (r.flags & kFlagFallback) != 0 || !std::isfinite(r.c_dbm)) continue;
+    if (r.method != Method::kJoint || (r.flags & kFlagFallback) != 0 || !std::isfinite(r.c_dbm))
+      continue;
     c_by_band[radio::RadioBand(freq_mhz[k])].push_back(r.c_dbm);
   }
   std::map<int, double> priors;

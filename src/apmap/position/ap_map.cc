@@ -46,7 +46,7 @@ ApMap::ApMap(std::vector<MapAp> aps, const ApMapSettings& settings) {
   std::map<std::tuple<double, double, bool, int>, std::size_t> site_of_place;
   for (MapAp& a : aps) {
     if (a.bssid.empty()) throw std::invalid_argument("ApMap: empty BSSID");
-    if (!(std::abs(a.x_m) <= kMaxMapCoordinateM && std::abs(a.y_m) <= kMaxMapCoordinateM)) {
+    if (!WithinLocalFrame(a.x_m, a.y_m)) {
       throw std::invalid_argument("ApMap: " + a.bssid + ": position beyond 100 km or not finite");
     }
     if (!std::isnan(a.r95_m) && !(a.r95_m > 0.0 && std::isfinite(a.r95_m))) {

@@ -24,24 +24,21 @@
 #include <unordered_map>
 #include <vector>
 
+#include "apmap/core/local_frame.h"
+#include "apmap/core/no_value.h"
+
 namespace apmap::position {
-
-inline constexpr double kNotGiven = std::numeric_limits<double>::quiet_NaN();
-
-// |x|, |y| bound of a map position, m: the local frame is a site's plane (thesis ch. 5), which
-// departs from the Earth's surface long before 100 km (as locate/hygiene.h's bound); it also
-// keeps the search boxes finite.
-inline constexpr double kMaxMapCoordinateM = 1e5;
 
 // One row of the map as read.
 struct MapAp {
-  std::string bssid;            // lower-case ':' form (the key scans are matched with)
-  double x_m = 0.0, y_m = 0.0;  // local frame, m; |x|, |y| ≤ kMaxMapCoordinateM
+  std::string bssid;  // lower-case ':' form (the key scans are matched with)
+  double x_m = 0.0,
+         y_m = 0.0;  // local frame, m; |x|, |y| ≤ kMaxLocalCoordinateM (core/local_frame.h)
   int floor = 0;
-  bool has_floor = false;    // false: on every floor (a map without floor numbers)
-  double r95_m = kNotGiven;  // 95 % position radius, m, > 0; NaN: unknown
-  double c_dbm = kNotGiven;  // fitted RSSI at 1 m, dBm; NaN: not fitted
-  double n = kNotGiven;      // fitted path-loss exponent; NaN: not fitted
+  bool has_floor = false;   // false: on every floor (a map without floor numbers)
+  double r95_m = kNoValue;  // 95 % position radius, m, > 0; NaN: unknown
+  double c_dbm = kNoValue;  // fitted RSSI at 1 m, dBm; NaN: not fitted
+  double n = kNoValue;      // fitted path-loss exponent; NaN: not fitted
 };
 
 struct ApMapSettings {
@@ -66,7 +63,7 @@ struct ResolvedAp {
 
 class ApMap {
  public:
-  // Throws std::invalid_argument for a position beyond kMaxMapCoordinateM (or non-finite), an
+  // Throws std::invalid_argument for a position beyond kMaxLocalCoordinateM (or non-finite), an
   // empty or duplicate BSSID, a non-positive r95 or invalid settings.
   explicit ApMap(std::vector<MapAp> aps, const ApMapSettings& settings = {});
 

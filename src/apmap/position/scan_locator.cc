@@ -66,7 +66,7 @@ RingTerm MakeTerm(const ResolvedAp& a, const Floor& floor, const LikelihoodSetti
                 (a.fitted ? 0.0 : s.sigma_c_unfitted_db * s.sigma_c_unfitted_db);
   // Beyond the map's own extent (2 × 100 km) a position uncertainty means "anywhere": capped
   // there so that a huge r95 or age cannot overflow to inf/inf.
-  constexpr double kMaxSigmaM = 2.0 * kMaxMapCoordinateM;
+  constexpr double kMaxSigmaM = 2.0 * kMaxLocalCoordinateM;
   const double sigma_pos_m = std::min(a.sigma_pos_m, kMaxSigmaM);
   const double walked_capped_m = std::min(walked_m, kMaxSigmaM);
   t.var_pos = sigma_pos_m * sigma_pos_m + walked_capped_m * walked_capped_m;
