@@ -119,6 +119,7 @@ ValueBounds Bound(const RingSet& rings, const GridSpec& spec, const Block& b) {
 
 // Block sides in cells: top-level blocks, and the largest blocks evaluated cell by cell.
 constexpr int kTopCells = 32, kLeafCells = 4;
+constexpr std::size_t kLeafCellCount = std::size_t{kLeafCells} * kLeafCells;
 // Undecided blocks a window may hold after its first leaf block, per thread (header).
 constexpr std::size_t kSpeculativeBlocksPerThread = 4;
 
@@ -127,7 +128,7 @@ enum class Step { kPiece, kLeaf, kSplit };
 // What a worker computed for an undecided block: its leaf cells (row-major within the block)
 // or its children with their bounds.
 struct Outcome {
-  std::array<double, kLeafCells * kLeafCells> cells;
+  std::array<double, kLeafCellCount> cells;
   std::array<Block, 4> children;
   int child_count;
 };
@@ -136,7 +137,7 @@ struct Outcome {
 // bounds.
 void Work(const RingSet& rings, const GridSpec& spec, const Block& b, Step step, Outcome& o) {
   if (step == Step::kLeaf) {
-    std::array<double, kLeafCells * kLeafCells> xs, ys;
+    std::array<double, kLeafCellCount> xs, ys;
     std::size_t c = 0;
     for (int j = b.j0; j < b.j0 + b.h; ++j) {
       for (int i = b.i0; i < b.i0 + b.w; ++i, ++c) {
@@ -283,8 +284,10 @@ GridEstimate CoarseToFine(const RingSet& rings, const GridSpec& spec,
         const Step step = decide(b, best_lower, in_threshold, in);
         if (step == Step::kPiece) {
           if (in) in_cells += static_cast<std::size_t>(b.w) * static_cast<std::size_t>(b.h);
-          centres_x.push_back(spec.res_m * (b.i0 + (b.w - 1) / 2));
-          centres_y.push_back(spec.res_m * (b.j0 + (b.h - 1) / 2));
+          const int centre_i = b.i0 + (b.w - 1) / 2;  // the block's middle cell (integers)
+          const int centre_j = b.j0 + (b.h - 1) / 2;
+          centres_x.push_back(spec.res_m * centre_i);
+          centres_y.push_back(spec.res_m * centre_j);
           pieces.push_back({0.0, spec.cell_area_m2() * b.w * b.h});
           continue;
         }
