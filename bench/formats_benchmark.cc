@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "apmap/formats/ipin.h"
-#include "apmap/formats/measurement_file.h"
-#include "apmap/formats/ms_ilc.h"
-#include "apmap/formats/native_csv.h"
-#include "apmap/formats/oxford_steps.h"
+#include "apmap/formats/logs/ipin.h"
+#include "apmap/formats/track/measurement_file.h"
+#include "apmap/formats/logs/ms_ilc.h"
+#include "apmap/formats/logs/native_csv.h"
+#include "apmap/formats/logs/oxford_steps.h"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "apmap/formats/imu_text.h"
+#include "apmap/formats/imu/imu_text.h"
 #include "apmap/imu/allan.h"
 #include "apmap/imu/imu_simulator.h"
 #include "apmap/imu/random.h"

@@ -1,6 +1,6 @@
-// Fuzzes the truth-file and aps.csv readers (formats/ap_files.h): any input either parses or
+// Fuzzes the truth-file and aps.csv readers (formats/aps/ap_files.h): any input either parses or
 // throws ParseError; anything else (crash, other exception, sanitizer report) is a bug. What
-// parses also becomes an AP map (formats/ap_map_file.h), which must be constructible, and a
+// parses also becomes an AP map (formats/aps/ap_map_file.h), which must be constructible, and a
 // scan of its first BSSIDs is positioned (position::LocateScan never throws for a valid map).
 #include <cmath>
 #include <cstddef>
@@ -8,9 +8,9 @@
 #include <sstream>
 #include <string>
 
-#include "apmap/formats/ap_files.h"
-#include "apmap/formats/ap_map_file.h"
-#include "apmap/formats/parse_error.h"
+#include "apmap/formats/aps/ap_files.h"
+#include "apmap/formats/aps/ap_map_file.h"
+#include "apmap/formats/text/parse_error.h"
 #include "apmap/position/scan_locator.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);

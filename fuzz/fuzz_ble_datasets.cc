@@ -1,4 +1,4 @@
-// Fuzzes the UJI BLE and Kołakowski BLE converters (formats/ble_datasets.h). The input is
+// Fuzzes the UJI BLE and Kołakowski BLE converters (formats/datasets/ble_datasets.h). The input is
 // split at '\x01' bytes into the converters' files: UJI rss, crd, tms, dep; Kołakowski df,
 // anchors (the first two parts). Any input either converts or throws ParseError.
 #include <cstddef>
@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "apmap/formats/ble_datasets.h"
-#include "apmap/formats/parse_error.h"
+#include "apmap/formats/datasets/ble_datasets.h"
+#include "apmap/formats/text/parse_error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
 

@@ -1,4 +1,4 @@
-// Fuzz target: the plain one-sample-per-line rate text of `apmap allan --rate` (formats/imu_text.h)
+// Fuzz target: the plain one-sample-per-line rate text of `apmap allan --rate` (formats/imu/imu_text.h)
 // followed by the Allan deviation of whatever parsed. ParseError and invalid_argument (a log
 // too short) are documented failures; anything else crashes.
 #include <cstddef>
@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "apmap/formats/imu_text.h"
-#include "apmap/formats/parse_error.h"
+#include "apmap/formats/imu/imu_text.h"
+#include "apmap/formats/text/parse_error.h"
 #include "apmap/imu/allan.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);

@@ -1,12 +1,12 @@
-// Fuzz target: the imu.yaml reader (formats/imu_yaml.h) and a write/read round trip.
+// Fuzz target: the imu.yaml reader (formats/imu/imu_yaml.h) and a write/read round trip.
 // ParseError is the documented failure; anything else crashes.
 #include <cstddef>
 #include <cstdint>
 #include <sstream>
 #include <string>
 
-#include "apmap/formats/imu_yaml.h"
-#include "apmap/formats/parse_error.h"
+#include "apmap/formats/imu/imu_yaml.h"
+#include "apmap/formats/text/parse_error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
 

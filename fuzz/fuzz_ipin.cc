@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "apmap/formats/ipin.h"
+#include "apmap/formats/logs/ipin.h"
 #include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "apmap/formats/measurement_file.h"
+#include "apmap/formats/track/measurement_file.h"
 #include "apmap/locate/ap_locator.h"
 #include "fuzz_common.h"
 

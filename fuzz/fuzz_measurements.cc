@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <sstream>
 
-#include "apmap/formats/measurement_file.h"
+#include "apmap/formats/track/measurement_file.h"
 #include "fuzz_common.h"
 
 namespace {

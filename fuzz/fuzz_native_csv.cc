@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <sstream>
 
-#include "apmap/formats/native_csv.h"
+#include "apmap/formats/logs/native_csv.h"
 #include "fuzz_common.h"
 
 namespace {

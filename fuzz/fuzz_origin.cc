@@ -1,11 +1,11 @@
-// Fuzz target: the `--origin LAT,LON[,H]` parser (formats/geodetic_origin_text.h). It never
+// Fuzz target: the `--origin LAT,LON[,H]` parser (formats/text/geodetic_origin_text.h). It never
 // throws; an accepted origin lies in the documented ranges, a refusal has a short printable
 // message.
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
 
-#include "apmap/formats/geodetic_origin_text.h"
+#include "apmap/formats/text/geodetic_origin_text.h"
 #include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

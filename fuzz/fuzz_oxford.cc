@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "apmap/formats/oxford_steps.h"
+#include "apmap/formats/logs/oxford_steps.h"
 #include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

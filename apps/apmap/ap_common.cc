@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <iterator>
 
-#include "apmap/formats/measurement_file.h"
+#include "apmap/formats/track/measurement_file.h"
 #include "cli_common.h"
 
 namespace apmap::cli {

@@ -9,7 +9,7 @@
 #include <iostream>
 #include <utility>
 
-#include "apmap/formats/file_io.h"
+#include "apmap/formats/text/file_io.h"
 
 namespace apmap::cli {
 namespace {

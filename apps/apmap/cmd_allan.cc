@@ -1,6 +1,6 @@
 // apmap allan: Allan deviation of a still log with noise read-outs (issue 3; docs/imu.md).
-// The input is read by formats/imu_rate_input.h, the curves computed by imu/allan.h and read by
-// imu/noise_readout.h, imu.yaml filled by formats/imu_yaml_mapping.h; here: options and output.
+// The input is read by formats/imu/imu_rate_input.h, the curves computed by imu/allan.h and read by
+// imu/noise_readout.h, imu.yaml filled by formats/imu/imu_yaml_mapping.h; here: options and output.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -10,12 +10,12 @@
 #include <string>
 #include <vector>
 
-#include "apmap/formats/imu_outputs.h"
-#include "apmap/formats/imu_rate_input.h"
-#include "apmap/formats/imu_yaml.h"
-#include "apmap/formats/imu_yaml_mapping.h"
-#include "apmap/formats/plot.h"
-#include "apmap/formats/text_fields.h"
+#include "apmap/formats/imu/imu_outputs.h"
+#include "apmap/formats/imu/imu_rate_input.h"
+#include "apmap/formats/imu/imu_yaml.h"
+#include "apmap/formats/imu/imu_yaml_mapping.h"
+#include "apmap/formats/plots/plot.h"
+#include "apmap/formats/text/text_fields.h"
 #include "apmap/imu/allan.h"
 #include "apmap/imu/noise_readout.h"
 #include "cli_common.h"

@@ -12,11 +12,11 @@
 #include <vector>
 
 #include "ap_common.h"
-#include "apmap/formats/ap_files.h"
-#include "apmap/formats/ap_result_files.h"
-#include "apmap/formats/ble_datasets.h"
-#include "apmap/formats/measurement_file.h"
-#include "apmap/formats/plot.h"
+#include "apmap/formats/aps/ap_files.h"
+#include "apmap/formats/aps/ap_result_files.h"
+#include "apmap/formats/datasets/ble_datasets.h"
+#include "apmap/formats/track/measurement_file.h"
+#include "apmap/formats/plots/plot.h"
 #include "apmap/locate/ap_evaluation.h"
 #include "apmap/locate/ap_locator.h"
 #include "apmap/locate/path_loss_pairs.h"

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "apmap/core/units.h"
-#include "apmap/formats/log_reader.h"
+#include "apmap/formats/logs/log_reader.h"
 #include "apmap/imu/calibration.h"
 #include "apmap/imu/still_window.h"
 #include "cli_common.h"

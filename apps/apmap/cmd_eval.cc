@@ -1,6 +1,6 @@
 // `apmap eval` (issue 8): every method on every available data set with known transmitter
 // positions, one report. Thin: find and read the sets (apmap::formats), compare the methods
-// (locate/method_comparison.h), write the report (formats/eval_report.h), print.
+// (locate/method_comparison.h), write the report (formats/aps/eval_report.h), print.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "apmap/formats/ap_files.h"
-#include "apmap/formats/ble_datasets.h"
-#include "apmap/formats/eval_report.h"
-#include "apmap/formats/measurement_file.h"
+#include "apmap/formats/aps/ap_files.h"
+#include "apmap/formats/datasets/ble_datasets.h"
+#include "apmap/formats/aps/eval_report.h"
+#include "apmap/formats/track/measurement_file.h"
 #include "apmap/locate/ap_locator.h"
 #include "apmap/locate/method_comparison.h"
 #include "apmap/locate/survey_simulator.h"

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "apmap/formats/plot.h"
+#include "apmap/formats/plots/plot.h"
 #include "apmap/nav/step_length_fit.h"
 #include "apmap/nav/walk_evaluation.h"
 #include "cli_common.h"

@@ -13,12 +13,12 @@
 #include <vector>
 
 #include "ap_common.h"
-#include "apmap/formats/ap_files.h"
-#include "apmap/formats/ap_geojson.h"
-#include "apmap/formats/ap_heatmap.h"
-#include "apmap/formats/ap_result_files.h"
-#include "apmap/formats/ap_result_heatmap.h"
-#include "apmap/formats/geodetic_origin_text.h"
+#include "apmap/formats/aps/ap_files.h"
+#include "apmap/formats/aps/ap_geojson.h"
+#include "apmap/formats/plots/ap_heatmap.h"
+#include "apmap/formats/aps/ap_result_files.h"
+#include "apmap/formats/plots/ap_result_heatmap.h"
+#include "apmap/formats/text/geodetic_origin_text.h"
 #include "apmap/locate/ap_locator.h"
 #include "apmap/locate/grid_normalisation.h"
 #include "cli_common.h"

@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "apmap/formats/ap_map_file.h"
-#include "apmap/formats/log_reader.h"
-#include "apmap/formats/plot.h"
+#include "apmap/formats/aps/ap_map_file.h"
+#include "apmap/formats/logs/log_reader.h"
+#include "apmap/formats/plots/plot.h"
 #include "apmap/position/scan_evaluation.h"
 #include "cli_common.h"
 #include "commands.h"

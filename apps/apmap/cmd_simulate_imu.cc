@@ -1,6 +1,6 @@
 // apmap simulate imu | ins: a simulated phone IMU log, and the Monte Carlo strapdown INS drift
 // of a still phone (issue 3; thesis §4.2; docs/imu.md). The work is in imu/imu_log_simulation.h,
-// imu/drift_experiment.h and formats/imu_yaml_mapping.h; here: options, budgets and output.
+// imu/drift_experiment.h and formats/imu/imu_yaml_mapping.h; here: options, budgets and output.
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "apmap/core/units.h"
-#include "apmap/formats/imu_outputs.h"
-#include "apmap/formats/imu_yaml.h"
-#include "apmap/formats/imu_yaml_mapping.h"
-#include "apmap/formats/native_csv.h"
-#include "apmap/formats/plot.h"
+#include "apmap/formats/imu/imu_outputs.h"
+#include "apmap/formats/imu/imu_yaml.h"
+#include "apmap/formats/imu/imu_yaml_mapping.h"
+#include "apmap/formats/logs/native_csv.h"
+#include "apmap/formats/plots/plot.h"
 #include "apmap/imu/drift_curve_at.h"
 #include "apmap/imu/drift_experiment.h"
 #include "apmap/imu/imu_log_simulation.h"

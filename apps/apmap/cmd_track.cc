@@ -11,10 +11,10 @@
 #include <vector>
 
 #include "apmap/core/units.h"
-#include "apmap/formats/geojson.h"
-#include "apmap/formats/measurement_file.h"
-#include "apmap/formats/step_events_csv.h"
-#include "apmap/formats/trajectory_csv.h"
+#include "apmap/formats/track/geojson.h"
+#include "apmap/formats/track/measurement_file.h"
+#include "apmap/formats/track/step_events_csv.h"
+#include "apmap/formats/track/trajectory_csv.h"
 #include "apmap/nav/replay.h"
 #include "cli_common.h"
 #include "cli_limits.h"

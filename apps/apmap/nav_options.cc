@@ -4,7 +4,7 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "apmap/formats/log_reader.h"
+#include "apmap/formats/logs/log_reader.h"
 #include "cli_common.h"
 #include "cli_limits.h"
 

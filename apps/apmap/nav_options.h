@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "apmap/formats/sensor_log.h"
+#include "apmap/formats/logs/sensor_log.h"
 #include "apmap/nav/navigator.h"
 
 namespace apmap::cli {

@@ -1,12 +1,12 @@
-#include "apmap/formats/ap_files.h"
+#include "apmap/formats/aps/ap_files.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <sstream>
 
-#include "apmap/formats/ap_geojson.h"
-#include "apmap/formats/parse_error.h"
+#include "apmap/formats/aps/ap_geojson.h"
+#include "apmap/formats/text/parse_error.h"
 
 namespace apmap::formats {
 namespace {

@@ -1,5 +1,5 @@
 // The AP map read from aps.csv, and scans grouped from a measurement file.
-#include "apmap/formats/ap_map_file.h"
+#include "apmap/formats/aps/ap_map_file.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "apmap/formats/scan_file.h"
+#include "apmap/formats/track/scan_file.h"
 
 namespace apmap::formats {
 namespace {

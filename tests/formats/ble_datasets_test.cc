@@ -1,4 +1,4 @@
-#include "apmap/formats/ble_datasets.h"
+#include "apmap/formats/datasets/ble_datasets.h"
 
 #include <gtest/gtest.h>
 

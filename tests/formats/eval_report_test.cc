@@ -1,5 +1,5 @@
-// report.md and the CDF plots of `apmap eval` (formats/eval_report.h) from hand-made scores.
-#include "apmap/formats/eval_report.h"
+// report.md and the CDF plots of `apmap eval` (formats/aps/eval_report.h) from hand-made scores.
+#include "apmap/formats/aps/eval_report.h"
 
 #include <gtest/gtest.h>
 

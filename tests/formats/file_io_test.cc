@@ -1,6 +1,6 @@
-// Input and output safety of formats/file_io.h: atomic writes, the output-is-an-input check,
+// Input and output safety of formats/text/file_io.h: atomic writes, the output-is-an-input check,
 // pipes replayed, and inputs that are not text refused before a parser reads them.
-#include "apmap/formats/file_io.h"
+#include "apmap/formats/text/file_io.h"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -14,7 +14,7 @@
 #include <string>
 #include <thread>
 
-#include "apmap/formats/parse_error.h"
+#include "apmap/formats/text/parse_error.h"
 #include "formats/parse_error_of.h"
 
 namespace apmap::formats {

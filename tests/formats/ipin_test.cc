@@ -1,4 +1,4 @@
-#include "apmap/formats/ipin.h"
+#include "apmap/formats/logs/ipin.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "apmap/formats/log_reader.h"
+#include "apmap/formats/logs/log_reader.h"
 
 #include <gtest/gtest.h>
 

@@ -1,11 +1,11 @@
-#include "apmap/formats/measurement_file.h"
+#include "apmap/formats/track/measurement_file.h"
 
 #include <gtest/gtest.h>
 
 #include <sstream>
 
-#include "apmap/formats/mac_address.h"
-#include "apmap/formats/text_fields.h"
+#include "apmap/formats/text/mac_address.h"
+#include "apmap/formats/text/text_fields.h"
 #include "formats/parse_error_of.h"
 
 namespace apmap::formats {

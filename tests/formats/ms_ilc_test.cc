@@ -1,4 +1,4 @@
-#include "apmap/formats/ms_ilc.h"
+#include "apmap/formats/logs/ms_ilc.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "apmap/formats/native_csv.h"
+#include "apmap/formats/logs/native_csv.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "apmap/formats/oxford_steps.h"
+#include "apmap/formats/logs/oxford_steps.h"
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "apmap/formats/parse_error.h"
+#include "apmap/formats/text/parse_error.h"
 
 namespace apmap::formats::testing {
 

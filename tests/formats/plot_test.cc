@@ -1,4 +1,4 @@
-#include "apmap/formats/plot.h"
+#include "apmap/formats/plots/plot.h"
 
 #include <gtest/gtest.h>
 

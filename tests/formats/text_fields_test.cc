@@ -1,4 +1,4 @@
-#include "apmap/formats/text_fields.h"
+#include "apmap/formats/text/text_fields.h"
 
 #include <gtest/gtest.h>
 

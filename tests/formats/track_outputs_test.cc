@@ -4,9 +4,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "apmap/formats/geojson.h"
-#include "apmap/formats/step_events_csv.h"
-#include "apmap/formats/trajectory_csv.h"
+#include "apmap/formats/track/geojson.h"
+#include "apmap/formats/track/step_events_csv.h"
+#include "apmap/formats/track/trajectory_csv.h"
 
 namespace apmap::formats {
 namespace {

@@ -5,10 +5,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "apmap/formats/imu_outputs.h"
-#include "apmap/formats/imu_text.h"
-#include "apmap/formats/imu_yaml.h"
-#include "apmap/formats/parse_error.h"
+#include "apmap/formats/imu/imu_outputs.h"
+#include "apmap/formats/imu/imu_text.h"
+#include "apmap/formats/imu/imu_yaml.h"
+#include "apmap/formats/text/parse_error.h"
 
 namespace apmap::formats {
 namespace {

@@ -1,5 +1,5 @@
-// formats/imu_rate_input.h on the committed fixtures: a phone log, plain text, and refusals.
-#include "apmap/formats/imu_rate_input.h"
+// formats/imu/imu_rate_input.h on the committed fixtures: a phone log, plain text, and refusals.
+#include "apmap/formats/imu/imu_rate_input.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <fstream>
 #include <string>
 
-#include "apmap/formats/parse_error.h"
+#include "apmap/formats/text/parse_error.h"
 #include "test_data.h"
 
 namespace apmap::formats {

@@ -1,4 +1,4 @@
-#include "apmap/formats/imu_yaml_mapping.h"
+#include "apmap/formats/imu/imu_yaml_mapping.h"
 
 #include <gtest/gtest.h>
 

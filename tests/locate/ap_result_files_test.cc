@@ -1,12 +1,12 @@
-// formats/ap_result_files.h and formats/ap_result_heatmap.h: locate's results as AP file rows
+// formats/aps/ap_result_files.h and formats/plots/ap_result_heatmap.h: locate's results as AP file rows
 // and heatmap figures (kept with the locate tests while tests/formats is being reorganised).
-#include "apmap/formats/ap_result_files.h"
+#include "apmap/formats/aps/ap_result_files.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "apmap/formats/ap_result_heatmap.h"
+#include "apmap/formats/plots/ap_result_heatmap.h"
 #include "apmap/locate/hygiene.h"
 
 namespace apmap::formats {

@@ -18,7 +18,7 @@
 #include <utility>
 #include <vector>
 
-#include "apmap/formats/ms_ilc.h"
+#include "apmap/formats/logs/ms_ilc.h"
 #include "apmap/locate/dual_band.h"
 #include "test_data.h"
 

@@ -9,8 +9,8 @@
 #include <random>
 #include <vector>
 
-#include "apmap/formats/ap_files.h"
-#include "apmap/formats/measurement_file.h"
+#include "apmap/formats/aps/ap_files.h"
+#include "apmap/formats/track/measurement_file.h"
 #include "apmap/locate/ap_locator.h"
 #include "apmap/locate/baselines.h"
 #include "apmap/locate/geometric_median.h"

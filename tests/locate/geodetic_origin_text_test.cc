@@ -1,6 +1,6 @@
-// formats/geodetic_origin_text.h (`apmap locate --origin`); kept with the locate tests while
+// formats/text/geodetic_origin_text.h (`apmap locate --origin`); kept with the locate tests while
 // tests/formats is being reorganised.
-#include "apmap/formats/geodetic_origin_text.h"
+#include "apmap/formats/text/geodetic_origin_text.h"
 
 #include <gtest/gtest.h>
 

@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "apmap/formats/ble_datasets.h"
+#include "apmap/formats/datasets/ble_datasets.h"
 #include "apmap/locate/ap_evaluation.h"
 #include "apmap/locate/ap_locator.h"
 #include "test_data.h"

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "apmap/core/statistics.h"
-#include "apmap/formats/log_reader.h"
+#include "apmap/formats/logs/log_reader.h"
 #include "apmap/nav/replay.h"
 #include "apmap/nav/trajectory_evaluation.h"
 #include "test_data.h"

@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "apmap/core/samples.h"
-#include "apmap/formats/log_reader.h"
-#include "apmap/formats/text_fields.h"
+#include "apmap/formats/logs/log_reader.h"
+#include "apmap/formats/text/text_fields.h"
 
 namespace apmap::testing {
 

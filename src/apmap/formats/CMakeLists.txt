@@ -1,54 +1,52 @@
+# formats: every byte apmap reads or writes, one folder per concept (docs/architecture.md).
 apmap_add_library(formats
   SOURCES
-    # --- shared text parsing -------------------------------------------------------------
-    parse_error.cc
-    text_fields.cc
-    plot.cc
+    # text/: the parsing kit every reader uses (line reader, fields, errors, safe file I/O)
+    text/parse_error.cc
+    text/text_fields.cc
+    text/file_io.cc
+    text/mac_address.cc
+    text/geodetic_origin_text.cc
 
-    # --- phone logs, native sensor CSV, measurement file (issue 2) ------------------------
-    file_io.cc
-    mac_address.cc
-    sensor_log.cc
-    native_csv.cc
-    measurement_file.cc
-    ms_ilc.cc
-    ipin.cc
-    oxford_steps.cc
-    log_reader.cc
-    trajectory_csv.cc
-    step_events_csv.cc
-    geojson.cc
+    # logs/: phone-log readers (MS ILC, IPIN, Oxford steps, native CSV) and format detection
+    logs/sensor_log.cc
+    logs/native_csv.cc
+    logs/ms_ilc.cc
+    logs/ipin.cc
+    logs/oxford_steps.cc
+    logs/log_reader.cc
 
-    # --- IMU characterisation outputs (issue 3) --------------------------------------------
-    imu_text.cc
-    imu_yaml.cc
-    imu_outputs.cc
-    imu_rate_input.cc
-    imu_yaml_mapping.cc
+    # track/: what `apmap track` writes and the scans read back from measurement files
+    track/measurement_file.cc
+    track/trajectory_csv.cc
+    track/step_events_csv.cc
+    track/geojson.cc
+    track/scan_file.cc
 
-    # --- radio / AP localisation inputs and outputs (issue 4) -----------------------------
-    ap_files.cc
-    ap_geojson.cc
-    ap_heatmap.cc
-    ble_datasets.cc
-    geodetic_origin_text.cc
-    ap_result_files.cc
-    ap_result_heatmap.cc
+    # imu/: IMU characterisation inputs and outputs (allan, imu.yaml, simulate)
+    imu/imu_text.cc
+    imu/imu_yaml.cc
+    imu/imu_outputs.cc
+    imu/imu_rate_input.cc
+    imu/imu_yaml_mapping.cc
 
-    # --- method comparison report of `apmap eval` (issue 8) --------------------------------
-    eval_report.cc
+    # aps/: AP files (truth, aps.csv, GeoJSON), the AP map for positioning, the eval report
+    aps/ap_files.cc
+    aps/ap_geojson.cc
+    aps/ap_result_files.cc
+    aps/ap_map_file.cc
+    aps/eval_report.cc
 
-    # --- AP map and scans for positioning (issue 10) ----------------------------------------
-    ap_map_file.cc
-    scan_file.cc
+    # plots/: gnuplot figures (line/scatter, AP heatmaps)
+    plots/plot.cc
+    plots/ap_heatmap.cc
+    plots/ap_result_heatmap.cc
+
+    # datasets/: converters from public data sets to measurement + truth files
+    datasets/ble_datasets.cc
 
   DEPS apmap::core nlohmann_json::nlohmann_json fmt::fmt GeographicLib::GeographicLib)
 
-# --- IMU characterisation outputs (issue 3): Allan/drift writers use apmap::imu types --------
-target_link_libraries(apmap_formats PUBLIC apmap::imu)
-
-# --- `apmap eval` report (issue 8): eval_report.h writes apmap::locate comparison results ----
-target_link_libraries(apmap_formats PUBLIC apmap::locate)
-
-# --- positioning inputs (issue 10): the AP map and scans are apmap::position types -----------
-target_link_libraries(apmap_formats PUBLIC apmap::position)
+# imu/ writes apmap::imu types; aps/eval_report apmap::locate results; aps/ap_map_file and
+# track/scan_file make apmap::position types.
+target_link_libraries(apmap_formats PUBLIC apmap::imu apmap::locate apmap::position)

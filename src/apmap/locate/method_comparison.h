@@ -14,7 +14,7 @@
 // inside / truths with r95, over all sets), the smallest per-set coverage, the pooled median
 // r95, and the number of sets won. Sets marked as simulations are left out of every pooled
 // number (a simulation follows the estimator's own model; it is reported, not pooled).
-// No I/O: the files are read by apmap::formats and written by formats/eval_report.h.
+// No I/O: the files are read by apmap::formats and written by formats/aps/eval_report.h.
 #pragma once
 
 #include <cstddef>

@@ -1,7 +1,7 @@
 // The AP map a phone is positioned with (issue 10): per BSSID the AP's estimated position, the
 // radius r95 of its 95 % position region and, where the estimator gave them, its fitted
 // log-distance parameters (C, n) of thesis §9.1.2, R = C − 10 n log10 d. It is what
-// `apmap locate` writes (aps.csv; formats/ap_map_file.h turns the file into an ApMap).
+// `apmap locate` writes (aps.csv; formats/aps/ap_map_file.h turns the file into an ApMap).
 //
 // Construction resolves what the file leaves open, once:
 // * (C, n) missing, non-finite or n outside [n_min, n_max] (a fit that ended on a bound): the
