@@ -23,6 +23,7 @@ set(APMAP_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Real data sets (optional; tests skip with a message when absent)")
 
 include(cmake/Warnings.cmake)
+include(cmake/Library.cmake)
 if(APMAP_FUZZ)
   # Coverage instrumentation for every library, so that libFuzzer sees inside the parsers (the
   # fuzz targets themselves add -fsanitize=fuzzer); sanitizers everywhere in the fuzz build.
@@ -36,6 +37,7 @@ foreach(layer IN ITEMS core nav imu radio locate formats capi)
   add_subdirectory(src/apmap/${layer})
 endforeach()
 add_subdirectory(apps/apmap)
+include(cmake/Install.cmake)
 
 if(APMAP_BUILD_TESTS)
   enable_testing()

@@ -14,14 +14,3 @@ if(APMAP_SANITIZE)
     -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(apmap_sanitize INTERFACE -fsanitize=address,undefined)
 endif()
-
-# apmap_add_library(<name> SOURCES ... DEPS ...): a layer library apmap_<name> with alias
-# apmap::<name>, headers under src/ (#include "apmap/<layer>/<file>.h").
-function(apmap_add_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
-  add_library(apmap_${name} STATIC ${ARG_SOURCES})
-  add_library(apmap::${name} ALIAS apmap_${name})
-  target_include_directories(apmap_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(apmap_${name} PUBLIC ${ARG_DEPS} apmap_sanitize PRIVATE apmap_warnings)
-  set_target_properties(apmap_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
-endfunction()

@@ -34,7 +34,7 @@ endfunction()
 # The layer rule of docs/architecture.md (includes point down only).
 add_test(NAME layers.includes COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers)
 
-# Test folders mirror src/apmap/<layer>, plus the CLI tests.
-foreach(dir IN ITEMS core nav imu radio locate formats capi cli)
+# Test folders mirror src/apmap/<layer>, plus the CLI tests and the install consumer test.
+foreach(dir IN ITEMS core nav imu radio locate formats capi cli consumer)
   add_subdirectory(${dir})
 endforeach()
