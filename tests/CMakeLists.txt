@@ -35,6 +35,6 @@ endfunction()
 add_test(NAME layers.includes COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers)
 
 # Test folders mirror src/apmap/<layer>, plus the CLI tests and the install consumer test.
-foreach(dir IN ITEMS core nav imu radio locate formats capi cli consumer)
+foreach(dir IN ITEMS core nav imu radio locate position formats capi cli consumer)
   add_subdirectory(${dir})
 endforeach()

@@ -124,7 +124,7 @@ apmap_add_cli_test(locate_default EXIT 0
   STDOUT "4 APs located with --method field.*"
   COMMAND locate ${LOC}/small_meas.csv -o locate_default_aps.csv)
 apmap_locate_cli_chain(locate_csv_header EXIT 0
-  STDOUT "^bssid,ssid,floor,x_m,y_m,method,a_m2,area95_m2,r95_m,n_meas,flags$"
+  STDOUT "^bssid,ssid,floor,x_m,y_m,method,a_m2,area95_m2,r95_m,n_meas,flags,c_dbm,n$"
   SCRIPT "$APMAP locate ${LOC}/small_meas.csv --method thesis -o locate_hdr.csv >/dev/null && head -1 locate_hdr.csv")
 apmap_add_cli_test(locate_flags_bad_rssi_single_nomap EXIT 0
   STDOUT "1 unusable.*1 _nomap AP\\(s\\) skipped"
@@ -280,3 +280,26 @@ foreach(cmd IN ITEMS track steps allan locate eval-track)
   apmap_add_cli_test(directory_input_${cmd} EXIT 1 STDERR "is a directory, not a file"
     COMMAND ${cmd} ${PROJECT_SOURCE_DIR}/tests/data)
 endforeach()
+apmap_add_cli_test(directory_input_eval-position EXIT 1 STDERR "is a directory, not a file"
+  COMMAND eval-position ${PROJECT_SOURCE_DIR}/tests/data --aps ${FIX}/position/small_aps.csv
+          --wifi-only)
+
+# --- positioning with the AP map: eval-position (issue 10) ------------------------------------
+# The map of the fixture walk from its own measurements (track → locate), then every scan of
+# the walk positioned alone against it.
+apmap_locate_cli_chain(eval_position_wifi_only EXIT 0
+  STDOUT "^all: [1-9][0-9]* scans, median [0-9.]+ m, p90 [0-9.]+ m, mean [0-9.]+ m, [0-9.]+ % inside r95$"
+  SCRIPT "$APMAP track ${WALK} -o pos_track >/dev/null && $APMAP locate pos_track/measurements.csv -o pos_aps.csv >/dev/null && $APMAP eval-position ${WALK} --aps pos_aps.csv --wifi-only")
+apmap_locate_cli_chain(eval_position_json EXIT 0
+  STDOUT "\"all\": \\{.*\"median_m\".*\"walks\": .*\"errors_m\": . *[0-9]"
+  SCRIPT "$APMAP track ${WALK} -o pos_track_json >/dev/null && $APMAP locate pos_track_json/measurements.csv -o pos_aps_json.csv >/dev/null && $APMAP eval-position ${WALK} --aps pos_aps_json.csv --wifi-only --json | tr -d '\\n'")
+apmap_add_cli_test(eval_position_needs_wifi_only EXIT 2 STDERR "only --wifi-only"
+  COMMAND eval-position ${WALK} --aps ${FIX}/position/bad_aps.csv)
+apmap_add_cli_test(eval_position_maps_per_log EXIT 2 STDERR "one map or one per log"
+  COMMAND eval-position ${WALK} ${WALK} --aps ${FIX}/position/bad_aps.csv
+          --aps ${FIX}/position/bad_aps.csv --aps ${FIX}/position/bad_aps.csv --wifi-only)
+apmap_add_cli_test(eval_position_bad_map EXIT 1 STDERR "bad_aps\\.csv:3: x_m"
+  COMMAND eval-position ${WALK} --aps ${FIX}/position/bad_aps.csv --wifi-only)
+apmap_add_cli_test(eval_position_no_truth EXIT 1 STDERR "no ground truth"
+  COMMAND eval-position ${FIX}/oxford/user1_hand_1506421989895_first600.csv
+          --aps ${FIX}/position/small_aps.csv --wifi-only)
