@@ -1,9 +1,10 @@
 # install.consumer: builds a C and a C++ program against an installed copy of this build
 # (run.sh; the programs are c_program/ and cxx_program/, each its own CMake project).
-if(APMAP_FUZZ)
-  # The fuzz build's libraries carry libFuzzer coverage instrumentation, which no ordinary
-  # consumer links; the default and the sanitizer builds run the test.
-  message(STATUS "install.consumer: not registered in the fuzz build (instrumented libraries)")
+if(APMAP_FUZZ OR APMAP_SANITIZE)
+  # The fuzz and sanitizer builds' libraries carry instrumentation (libFuzzer coverage,
+  # ASan/UBSan) whose runtime no ordinary consumer links; the default build (`make test`) runs
+  # the test, which is the build that gets installed.
+  message(STATUS "install.consumer: not registered in instrumented builds (fuzz, sanitize)")
   return()
 endif()
 add_test(NAME install.consumer
