@@ -38,6 +38,7 @@ foreach(layer IN ITEMS core nav imu radio locate position formats capi)
 endforeach()
 add_subdirectory(apps/apmap)
 include(cmake/Install.cmake)
+include(cmake/Package.cmake)
 
 if(APMAP_BUILD_TESTS)
   enable_testing()

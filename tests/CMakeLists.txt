@@ -34,7 +34,8 @@ endfunction()
 # The layer rule of docs/architecture.md (includes point down only).
 add_test(NAME layers.includes COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers)
 
-# Test folders mirror src/apmap/<layer>, plus the CLI tests and the install consumer test.
-foreach(dir IN ITEMS core nav imu radio locate position formats capi cli consumer)
+# Test folders mirror src/apmap/<layer>, plus the CLI tests, the install consumer test and
+# the Debian package test.
+foreach(dir IN ITEMS core nav imu radio locate position formats capi cli consumer package)
   add_subdirectory(${dir})
 endforeach()
