@@ -13,10 +13,10 @@
 #include <vector>
 
 #include "apmap/formats/logs/ipin.h"
-#include "apmap/formats/track/measurement_file.h"
 #include "apmap/formats/logs/ms_ilc.h"
 #include "apmap/formats/logs/native_csv.h"
 #include "apmap/formats/logs/oxford_steps.h"
+#include "apmap/formats/track/measurement_file.h"
 
 namespace {
 

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "apmap/formats/track/measurement_file.h"
 #include "apmap/formats/logs/sensor_log.h"
+#include "apmap/formats/track/measurement_file.h"
 
 // The libFuzzer entry point each target defines (declared for -Wmissing-declarations).
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);

@@ -1,6 +1,6 @@
-// Fuzz target: the plain one-sample-per-line rate text of `apmap allan --rate` (formats/imu/imu_text.h)
-// followed by the Allan deviation of whatever parsed. ParseError and invalid_argument (a log
-// too short) are documented failures; anything else crashes.
+// Fuzz target: the plain one-sample-per-line rate text of `apmap allan --rate`
+// (formats/imu/imu_text.h) followed by the Allan deviation of whatever parsed. ParseError and
+// invalid_argument (a log too short) are documented failures; anything else crashes.
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>

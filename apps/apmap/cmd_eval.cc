@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "apmap/formats/aps/ap_files.h"
-#include "apmap/formats/datasets/ble_datasets.h"
 #include "apmap/formats/aps/eval_report.h"
+#include "apmap/formats/datasets/ble_datasets.h"
 #include "apmap/formats/track/measurement_file.h"
 #include "apmap/locate/ap_locator.h"
 #include "apmap/locate/method_comparison.h"

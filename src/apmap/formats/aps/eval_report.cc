@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <system_error>
 
-#include "apmap/formats/text/file_io.h"
 #include "apmap/formats/plots/plot.h"
+#include "apmap/formats/text/file_io.h"
 
 namespace apmap::formats {
 namespace {

@@ -5,9 +5,9 @@
 #include <fstream>
 #include <string>
 
-#include "apmap/formats/text/file_io.h"
 #include "apmap/formats/imu/imu_text.h"
 #include "apmap/formats/logs/log_reader.h"
+#include "apmap/formats/text/file_io.h"
 #include "apmap/formats/text/parse_error.h"
 #include "apmap/formats/text/text_fields.h"
 

@@ -4,10 +4,10 @@
 #include <sstream>
 #include <vector>
 
-#include "apmap/formats/text/file_io.h"
 #include "apmap/formats/logs/ms_ilc.h"
 #include "apmap/formats/logs/native_csv.h"
 #include "apmap/formats/logs/oxford_steps.h"
+#include "apmap/formats/text/file_io.h"
 #include "apmap/formats/text/text_fields.h"
 
 namespace apmap::formats {
