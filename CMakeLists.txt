@@ -32,7 +32,7 @@ endif()
 include(cmake/Dependencies.cmake)
 
 # Layers in dependency order (docs/architecture.md).
-foreach(layer IN ITEMS core nav imu radio locate position formats capi)
+foreach(layer IN ITEMS core nav imu radio locate position formats capi storage server)
   add_subdirectory(src/apmap/${layer})
 endforeach()
 add_subdirectory(apps/apmap)

@@ -31,3 +31,9 @@ apmap_add_benchmark(joint_benchmark SOURCES joint_benchmark.cc DEPS apmap::locat
 
 # --- positioning with the AP map (issue 10) ---------------------------------------------------
 apmap_add_benchmark(position_benchmark SOURCES position_benchmark.cc DEPS apmap::position fmt::fmt)
+
+# --- the crowdsourcing server (issue 11): HTTP ingest vs raw SQLite, geolocate p99 -----------
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB_BENCH REQUIRED IMPORTED_TARGET cpp-httplib)
+apmap_add_benchmark(server_benchmark SOURCES server_benchmark.cc
+  DEPS apmap::server apmap::storage apmap::locate PkgConfig::HTTPLIB_BENCH SQLite::SQLite3)

@@ -37,4 +37,7 @@ void RegisterEvalCommand(CLI::App& app);
 // eval-position: positioning people with the AP map (issue 10).
 void RegisterPositionCommands(CLI::App& app);
 
+// serve, keys add: the crowdsourcing server (issue 11).
+void RegisterServeCommands(CLI::App& app);
+
 }  // namespace apmap::cli

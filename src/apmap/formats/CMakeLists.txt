@@ -52,3 +52,6 @@ target_link_libraries(apmap_formats PUBLIC apmap::locate)
 
 # --- positioning inputs (issue 10): the AP map and scans are apmap::position types -----------
 target_link_libraries(apmap_formats PUBLIC apmap::position)
+
+# --- the crowdsourcing server's request bodies (issue 11): measurement rows, ichnaea JSON -----
+target_sources(apmap_formats PRIVATE measurement_rows.cc ichnaea.cc)

@@ -1,0 +1,160 @@
+// apmap serve, apmap keys add: the crowdsourcing server (issue 11; docs/server.md). Thin: parse
+// the options, open the store, run apmap::server::Server until SIGTERM or SIGINT.
+#include <pthread.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "apmap/server/map_worker.h"
+#include "apmap/server/server.h"
+#include "apmap/storage/key_hash.h"
+#include "apmap/storage/sqlite_store.h"
+#include "cli_common.h"
+#include "cli_limits.h"
+#include "commands.h"
+
+namespace apmap::cli {
+namespace {
+
+struct ServeOptions {
+  std::string db, listen = "127.0.0.1:8080", web_root;
+  server::ServerOptions server;
+  double max_body_mib = 8.0;
+};
+
+void ParseListen(const std::string& listen, server::ServerOptions& o) {
+  const std::size_t colon = listen.rfind(':');
+  if (colon == std::string::npos || colon + 1 == listen.size()) {
+    throw CommandError("--listen: HOST:PORT expected, got '" + listen + "'", 2);
+  }
+  std::string host = listen.substr(0, colon);
+  if (host.size() >= 2 && host.front() == '[' && host.back() == ']') {
+    host = host.substr(1, host.size() - 2);
+  }
+  int port = -1;
+  try {
+    std::size_t used = 0;
+    port = std::stoi(listen.substr(colon + 1), &used);
+    if (used != listen.size() - colon - 1) port = -1;
+  } catch (const std::exception&) {
+    port = -1;
+  }
+  if (host.empty() || port < 0 || port > 65535) {
+    throw CommandError("--listen: HOST:PORT with PORT in [0, 65535] expected, got '" + listen + "'",
+                       2);
+  }
+  o.host = host;
+  o.port = port;
+}
+
+std::string HostName() {
+  char name[256] = {};
+  if (gethostname(name, sizeof name - 1) != 0) return "localhost";
+  return name;
+}
+
+void RunServe(ServeOptions o) {
+  ParseListen(o.listen, o.server);
+  o.server.max_body_bytes = static_cast<std::size_t>(o.max_body_mib * 1024.0 * 1024.0);
+  o.server.web_root = o.web_root;
+  // One worker per SQLite file: its lease owner is the host's serve process, so a restart
+  // after a crash takes the old leases back at once (Server::Bind releases them).
+  o.server.worker.owner = "serve@" + HostName();
+  std::unique_ptr<storage::Store> store = storage::OpenSqliteStore(o.db);
+  // Signals are taken by one thread with sigwait (blocked everywhere else; the server's
+  // threads inherit the mask), which stops the server: no work in a signal handler.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGUSR1);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  std::unique_ptr<server::Server> srv;
+  try {
+    srv = std::make_unique<server::Server>(*store, o.server);
+  } catch (const std::invalid_argument& e) {
+    throw CommandError(e.what(), 2);
+  }
+  const int port = srv->Bind();
+  std::thread watcher([&srv, &signals] {
+    int sig = 0;
+    sigwait(&signals, &sig);
+    srv->Stop();
+  });
+  std::cerr << "apmap serve: " << o.db << " (schema version " << storage::KnownSchemaVersion()
+            << ")\n";
+  const bool v6 = o.server.host.find(':') != std::string::npos;
+  std::cout << "listening on http://" << (v6 ? "[" : "") << o.server.host << (v6 ? "]" : "") << ":"
+            << port << std::endl;
+  srv->Run();
+  pthread_kill(watcher.native_handle(), SIGUSR1);  // wakes the watcher if Run ended by itself
+  watcher.join();
+  srv->Stop();
+  std::cerr << "apmap serve: stopped\n";
+}
+
+struct KeyOptions {
+  std::string db, name, role;
+};
+
+void RunKeysAdd(const KeyOptions& o) {
+  const std::optional<storage::Role> role = storage::RoleFromName(o.role);
+  if (!role) throw CommandError("--role: contributor, reader or admin", 2);
+  if (o.name.empty() || o.name.size() > 200) throw CommandError("--name: 1 to 200 characters", 2);
+  std::unique_ptr<storage::Store> store = storage::OpenSqliteStore(o.db);
+  const std::string key = storage::NewApiKey();
+  const storage::KeyInfo info =
+      store->AddKey(storage::Sha256Hex(key), o.name, *role, server::UnixNowS());
+  std::cerr << "apmap keys: key " << info.key_id << " for contributor " << info.contributor_id
+            << " (" << o.name << ", " << o.role << "); shown once, store it now\n";
+  std::cout << key << '\n';
+}
+
+}  // namespace
+
+void RegisterServeCommands(CLI::App& app) {
+  auto o = std::make_shared<ServeOptions>();
+  CLI::App* serve = app.add_subcommand("serve", "Run the crowdsourcing server (docs/server.md)");
+  serve->add_option("--db", o->db, "SQLite database file (created when absent)")->required();
+  serve->add_option("--listen", o->listen, "HOST:PORT to listen on; port 0 = any free port")
+      ->capture_default_str();
+  serve->add_option("--threads", o->server.threads, "HTTP worker threads")
+      ->check(InRange(1, 256))
+      ->capture_default_str();
+  serve->add_option("--max-body-mib", o->max_body_mib, "request body limit after inflation, MiB")
+      ->check(InRange(0.001, 1024.0, "MiB"))
+      ->capture_default_str();
+  serve->add_option("--rate", o->server.rate_limit.rate_per_s, "requests per second per key")
+      ->check(InRange(0.001, 1e6))
+      ->capture_default_str();
+  serve->add_option("--burst", o->server.rate_limit.burst, "rate-limit bucket size, requests")
+      ->check(InRange(1.0, 1e6))
+      ->capture_default_str();
+  serve
+      ->add_option("--locate-threads", o->server.worker.locate_threads,
+                   "re-estimation threads (0: all cores)")
+      ->check(InRange(0, 1024));
+  serve->add_option("--lease", o->server.worker.lease_s, "job lease, s")
+      ->check(InRange(1.0, 86400.0, "s"))
+      ->capture_default_str();
+  serve->add_option("--web-root", o->web_root, "folder served under /map/ (the web map)")
+      ->check(CLI::ExistingDirectory);
+  serve->callback([o]() { RunServe(*o); });
+
+  auto k = std::make_shared<KeyOptions>();
+  CLI::App* keys = app.add_subcommand("keys", "API keys of the server");
+  keys->require_subcommand(1);
+  CLI::App* add = keys->add_subcommand("add", "Create a contributor and print its new key");
+  add->add_option("--db", k->db, "SQLite database file")->required();
+  add->add_option("--name", k->name, "who the key is for")->required();
+  add->add_option("--role", k->role, "contributor | reader | admin")
+      ->required()
+      ->check(CLI::IsMember({"contributor", "reader", "admin"}));
+  add->callback([k]() { RunKeysAdd(*k); });
+}
+
+}  // namespace apmap::cli
