@@ -4,7 +4,6 @@
 // Results and machine: docs/performance.md. Loopback only; the server runs in-process on a
 // free port with a temp database (removed at exit).
 #include <benchmark/benchmark.h>
-#include <httplib.h>
 #include <sqlite3.h>
 #include <unistd.h>
 
@@ -22,6 +21,9 @@
 #include "apmap/server/server.h"
 #include "apmap/storage/key_hash.h"
 #include "apmap/storage/sqlite_store.h"
+
+// Last: <httplib.h> pulls in <resolv.h>, whose _res macro breaks Eigen headers included after it.
+#include <httplib.h>
 
 namespace {
 

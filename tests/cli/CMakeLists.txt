@@ -303,3 +303,14 @@ apmap_add_cli_test(eval_position_bad_map EXIT 1 STDERR "bad_aps\\.csv:3: x_m"
 apmap_add_cli_test(eval_position_no_truth EXIT 1 STDERR "no ground truth"
   COMMAND eval-position ${FIX}/oxford/user1_hand_1506421989895_first600.csv
           --aps ${FIX}/position/small_aps.csv --wifi-only)
+
+# --- serve, keys add (issue 11; the server itself: tests/server) ------------------------------
+apmap_add_cli_test(serve_needs_db EXIT 2 STDERR "--db is required" COMMAND serve)
+apmap_add_cli_test(serve_bad_listen EXIT 2 STDERR "--listen: HOST:PORT"
+  COMMAND serve --db serve_bad_listen.db --listen localhost)
+apmap_add_cli_test(serve_bad_port EXIT 2 STDERR "PORT in \\[0, 65535\\]"
+  COMMAND serve --db serve_bad_listen.db --listen 127.0.0.1:70000)
+apmap_add_cli_test(keys_bad_role EXIT 2 STDERR "role"
+  COMMAND keys add --db keys_bad_role.db --name x --role root)
+apmap_add_cli_test(keys_add EXIT 0 STDOUT "^[0-9a-f]{64}$"
+  COMMAND keys add --db keys_add.db --name phone --role contributor)

@@ -4,7 +4,6 @@
 #include "apmap/server/server.h"
 
 #include <gtest/gtest.h>
-#include <httplib.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -26,6 +25,9 @@
 #include "apmap/storage/key_hash.h"
 #include "apmap/storage/sqlite_store.h"
 #include "test_data.h"
+
+// Last: <httplib.h> pulls in <resolv.h>, whose _res macro breaks Eigen headers included after it.
+#include <httplib.h>
 
 namespace apmap::server {
 namespace {
@@ -274,7 +276,8 @@ TEST_F(ServerTest, CorpusOfBadBodiesGetsTheDocumentedStatus) {
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
     std::ifstream in(entry.path(), std::ios::binary);
-    const std::string body((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string body(static_cast<std::size_t>(std::filesystem::file_size(entry.path())), '\0');
+    in.read(body.data(), static_cast<std::streamsize>(body.size()));
     const int expected = std::stoi(name.substr(0, 3));
     std::string route = "/v1/sites/office/measurements";
     std::string type = entry.path().extension() == ".csv" ? "text/csv" : "application/json";
@@ -292,6 +295,10 @@ TEST_F(ServerTest, CorpusOfBadBodiesGetsTheDocumentedStatus) {
 }
 
 TEST_F(ServerTest, FuzzedBodiesNeverCrashIt) {
+  Stop();
+  ServerOptions o;
+  o.rate_limit = {.rate_per_s = 1e6, .burst = 1e6};  // 150 requests at once
+  Start(o);
   CreateSite("office");
   const std::string csv = Csv(FewRows());
   const std::string geo =

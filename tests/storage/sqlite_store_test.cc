@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "apmap/storage/key_hash.h"
@@ -102,6 +103,14 @@ TEST_F(TempDb, NewerSchemaIsRefused) {
   ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
   ASSERT_EQ(sqlite3_exec(db, "PRAGMA user_version = 99", nullptr, nullptr, nullptr), SQLITE_OK);
   sqlite3_close(db);
+  EXPECT_THROW(OpenSqliteStore(path_), StoreError);
+}
+
+TEST_F(TempDb, NotADatabaseIsRefused) {
+  {
+    std::ofstream text(path_);
+    text << "t_s,bssid\n1,00:11:22:33:44:55\n";
+  }
   EXPECT_THROW(OpenSqliteStore(path_), StoreError);
 }
 

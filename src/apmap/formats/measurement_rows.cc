@@ -15,7 +15,7 @@ namespace {
 
 using nlohmann::json;
 
-void Reject(MeasurementRows& rows, std::size_t line, std::string reason) {
+void Reject(MeasurementRows& rows, std::size_t line, const std::string& reason) {
   ++rows.rejected;
   if (rows.errors.size() < MeasurementRows::kMaxRowErrors) {
     rows.errors.push_back({line, EscapeForMessage(reason)});
@@ -122,7 +122,7 @@ MeasurementRows ReadMeasurementCsvRows(std::string_view body, const std::string&
     }
     Measurement m;
     if (std::string problem = ParseCsvRow(fields, c, m); !problem.empty()) {
-      Reject(rows, n, std::move(problem));
+      Reject(rows, n, problem);
       continue;
     }
     rows.accepted.push_back(std::move(m));
@@ -203,7 +203,7 @@ MeasurementRows ReadMeasurementJsonRows(std::string_view body, const std::string
     ++index;
     Measurement m;
     if (std::string problem = ParseJsonRow(row, m); !problem.empty()) {
-      Reject(rows, index, std::move(problem));
+      Reject(rows, index, problem);
       continue;
     }
     rows.accepted.push_back(std::move(m));

@@ -1,7 +1,5 @@
 #include "apmap/server/server.h"
 
-#include <httplib.h>
-
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -23,6 +21,9 @@
 #include "apmap/server/metrics.h"
 #include "apmap/server/site_frame.h"
 #include "apmap/storage/key_hash.h"
+
+// Last: <httplib.h> pulls in <resolv.h>, whose _res macro breaks Eigen headers included after it.
+#include <httplib.h>
 
 namespace apmap::server {
 namespace {
@@ -300,7 +301,7 @@ void Server::Impl::Routes() {
     SendError(res, res.status, res.status == 404 ? "no such route" : "request refused");
     return httplib::Server::HandlerResponse::Handled;
   }));
-  http.set_exception_handler([](const Request&, Response& res, std::exception_ptr) {
+  http.set_exception_handler([](const Request&, Response& res, const std::exception_ptr&) {
     SendError(res, 500, "internal error");
   });
   const int threads = o.threads;
@@ -593,7 +594,11 @@ void Server::Impl::PostGeosubmit(const Request& req, Response& res, const Conten
     batch.site_id = site_id;
     batch.contributor_id = key->contributor_id;
     // One batch per site; the key is made per site so that a retry replays each of them.
-    if (!idempotency_key.empty()) batch.idempotency_key = idempotency_key + "#" + site_id;
+    if (!idempotency_key.empty()) {
+      batch.idempotency_key = idempotency_key;
+      batch.idempotency_key += '#';
+      batch.idempotency_key += site_id;
+    }
     batch.body_sha256 = storage::Sha256Hex(body);
     batch.accepted = std::move(rows);
     batch.errors_json = "[]";
