@@ -45,3 +45,7 @@ apmap_add_fuzzer(fuzz_locate SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_locate.cc
 # --- command-line values parsed by formats (issue 9) -----------------------------------------
 apmap_add_fuzzer(fuzz_origin SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_origin.cc
   DEPS apmap::formats CORPUS fuzz_origin)
+
+# --- the crowdsourcing server's request bodies (issue 11) ------------------------------------
+apmap_add_fuzzer(fuzz_server_bodies SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_server_bodies.cc
+  DEPS apmap::formats CORPUS fuzz_server_bodies)
