@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -551,6 +552,47 @@ TEST_F(ServerTest, GeosubmitThenGeolocateRoundTrip) {
   EXPECT_EQ(e["error"]["errors"][0]["reason"], "parseError");
   EXPECT_EQ(e["error"]["errors"][0]["location"], "items[1].position.latitude");
   EXPECT_EQ(e["error"]["code"], 400);
+}
+
+// An AP heard 1 km apart is flagged `spread` in the served map and blocked from positioning:
+// one real AP plus the moved one is below the two known APs geolocate needs.
+TEST_F(ServerTest, MovedApIsFlaggedAndBlocked) {
+  CreateSite("office");
+  std::vector<Measurement> rows;
+  const auto add = [&rows](const std::string& bssid, double ap_x, double ap_y, double x0_m) {
+    for (int i = 0; i < 20; ++i) {
+      Measurement m;
+      m.t_s = 100.0 + i;
+      m.bssid = bssid;
+      m.x_m = x0_m + 0.5 * i;
+      m.y_m = 0.3 * i;
+      m.rssi_dbm = -40.0 - 30.0 * std::log10(1.0 + std::hypot(m.x_m - ap_x, m.y_m - ap_y));
+      m.e_m = 0.5;
+      m.device =
+          std::array<const char*, 4>{"p0", "p1", "p2", "p3"}[static_cast<std::size_t>(i % 4)];
+      rows.push_back(m);
+    }
+  };
+  add("00:1a:1e:00:20:01", 2.0, 3.0, 0.0);
+  add("00:1a:1e:00:20:02", 8.0, 1.0, 0.0);
+  add("00:1a:1e:00:20:03", 5.0, 5.0, 0.0);
+  add("00:1a:1e:00:20:03", 1005.0, 5.0, 1000.0);  // the same BSSID 1 km away: moved
+  ASSERT_EQ(PostCsv(alice_, Csv(rows))->status, 202);
+  WaitForMap();
+  bool flagged = false;
+  for (const formats::ApRecord& r : store_->Map("office")) {
+    if (r.bssid == "00:1a:1e:00:20:03") flagged = r.flags.find("spread") != std::string::npos;
+  }
+  EXPECT_TRUE(flagged);
+  auto c = Client();
+  const auto query = [&](const char* a, const char* b) {
+    const json q = {{"wifiAccessPoints",
+                     {{{"macAddress", a}, {"signalStrength", -55}},
+                      {{"macAddress", b}, {"signalStrength", -60}}}}};
+    return c.Post(("/v1/geolocate?key=" + reader_).c_str(), q.dump(), "application/json")->status;
+  };
+  EXPECT_EQ(query("00:1a:1e:00:20:01", "00:1a:1e:00:20:02"), 200);
+  EXPECT_EQ(query("00:1a:1e:00:20:01", "00:1a:1e:00:20:03"), 404);
 }
 
 }  // namespace

@@ -60,6 +60,17 @@ bool ValidSiteId(const std::string& id) {
   return std::regex_match(id, re);
 }
 
+// Whether the '|'-separated flag names hold "spread" (locate/hygiene.h).
+bool IsMoved(std::string_view flags) {
+  while (!flags.empty()) {
+    const std::size_t bar = flags.find('|');
+    if (flags.substr(0, bar) == "spread") return true;
+    if (bar == std::string_view::npos) break;
+    flags.remove_prefix(bar + 1);
+  }
+  return false;
+}
+
 position::Scan ToScan(const std::vector<formats::IchnaeaWifi>& wifi) {
   position::Scan scan;
   for (const formats::IchnaeaWifi& w : wifi) {
@@ -112,7 +123,12 @@ struct Server::Impl {
       std::lock_guard lock(cache_mutex);
       if (auto it = maps.find(site); it != maps.end()) return it->second;
     }
-    auto map = std::make_shared<const position::ApMap>(formats::ApMapRows(store.Map(site)));
+    // Moved APs are blocked (ichnaea's rule, with locate's threshold): an AP flagged `spread`
+    // was heard at places further apart than one fixed transmitter reaches (hygiene.h), so it
+    // stays in the served map with its flag but is not used to position anyone.
+    std::vector<formats::ApRecord> records = store.Map(site);
+    std::erase_if(records, [](const formats::ApRecord& r) { return IsMoved(r.flags); });
+    auto map = std::make_shared<const position::ApMap>(formats::ApMapRows(records));
     std::lock_guard lock(cache_mutex);
     maps[site] = map;
     return map;
