@@ -51,6 +51,7 @@ class ServerTest : public ::testing::Test {
     dir_ = std::filesystem::temp_directory_path() /
            ("apmap_server_test_" + std::to_string(getpid()) + "_" +
             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    store_.reset();
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
     store_ = storage::OpenSqliteStore(dir_ / "apmap.db");
@@ -593,6 +594,25 @@ TEST_F(ServerTest, MovedApIsFlaggedAndBlocked) {
   };
   EXPECT_EQ(query("00:1a:1e:00:20:01", "00:1a:1e:00:20:02"), 200);
   EXPECT_EQ(query("00:1a:1e:00:20:01", "00:1a:1e:00:20:03"), 404);
+}
+
+// The web map's hook: --web-root is served under /map/ (nothing else from disk).
+TEST_F(ServerTest, WebRootIsServedUnderMap) {
+  const std::filesystem::path web = std::filesystem::temp_directory_path() /
+                                    ("apmap_server_test_web_" + std::to_string(getpid()));
+  std::filesystem::create_directories(web);
+  std::ofstream(web / "index.html") << "<html>apmap map</html>\n";
+  Stop();
+  ServerOptions o;
+  o.web_root = web.string();
+  Start(o);
+  auto c = Client();
+  auto r = c.Get("/map/index.html");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+  EXPECT_EQ(r->body, "<html>apmap map</html>\n");
+  EXPECT_EQ(c.Get("/map/../apmap.db")->status, 404);
+  std::filesystem::remove_all(web);
 }
 
 }  // namespace
