@@ -3,6 +3,8 @@
 #include <pthread.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <csignal>
 #include <iostream>
 #include <memory>
@@ -64,7 +66,6 @@ void RunServe(ServeOptions o) {
   // One worker per SQLite file: its lease owner is the host's serve process, so a restart
   // after a crash takes the old leases back at once (Server::Bind releases them).
   o.server.worker.owner = "serve@" + HostName();
-  std::unique_ptr<storage::Store> store = storage::OpenSqliteStore(o.db);
   // Signals are taken by one thread with sigwait (blocked everywhere else; the server's
   // threads inherit the mask), which stops the server: no work in a signal handler.
   sigset_t signals;
@@ -73,6 +74,7 @@ void RunServe(ServeOptions o) {
   sigaddset(&signals, SIGTERM);
   sigaddset(&signals, SIGUSR1);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  std::unique_ptr<storage::Store> store = storage::OpenSqliteStore(o.db);
   std::unique_ptr<server::Server> srv;
   try {
     srv = std::make_unique<server::Server>(*store, o.server);
@@ -80,10 +82,16 @@ void RunServe(ServeOptions o) {
     throw CommandError(e.what(), 2);
   }
   const int port = srv->Bind();
-  std::thread watcher([&srv, &signals] {
+  // A signal may come before Run() is listening, when Stop() has nothing to stop yet: the
+  // watcher repeats Stop() until Run() has returned.
+  std::atomic<bool> run_returned{false};
+  std::thread watcher([&srv, &signals, &run_returned] {
     int sig = 0;
     sigwait(&signals, &sig);
-    srv->Stop();
+    while (!run_returned) {
+      srv->Stop();
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
   });
   std::cerr << "apmap serve: " << o.db << " (schema version " << storage::KnownSchemaVersion()
             << ")\n";
@@ -91,6 +99,7 @@ void RunServe(ServeOptions o) {
   std::cout << "listening on http://" << (v6 ? "[" : "") << o.server.host << (v6 ? "]" : "") << ":"
             << port << std::endl;
   srv->Run();
+  run_returned = true;
   pthread_kill(watcher.native_handle(), SIGUSR1);  // wakes the watcher if Run ended by itself
   watcher.join();
   srv->Stop();
