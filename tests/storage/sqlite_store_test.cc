@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "apmap/storage/key_hash.h"
 #include "apmap/storage/migrations.h"
@@ -203,6 +205,28 @@ TEST_F(TempDb, EraseContributorRemovesRowsAndDirtiesTheirAps) {
   EXPECT_EQ(store->Status("office").pending_jobs, 1u);  // a's BSSID is re-estimated
   EXPECT_FALSE(store->FindBatch("office", batch_a.batch_id));
   EXPECT_TRUE(store->ContributorExists(a.contributor_id));
+}
+
+TEST_F(TempDb, RacingRetriesWithOneKeyStoreOnce) {
+  auto store = OpenSqliteStore(path_);
+  store->CreateSite({.id = "office"});
+  const KeyInfo k = store->AddKey(Sha256Hex("k"), "a", Role::kContributor, 1.0);
+  std::vector<std::thread> threads;
+  std::vector<BatchOutcome> outcomes(8);
+  for (std::size_t t = 0; t < outcomes.size(); ++t) {
+    threads.emplace_back([&, t] {
+      outcomes[t] = store->AddBatch(
+          Batch(k.contributor_id, {Row("00:11:22:33:44:55", -50, 1.0)}, "same-key"));
+    });
+  }
+  for (auto& t : threads) t.join();
+  int fresh = 0;
+  for (const BatchOutcome& o : outcomes) {
+    fresh += o.replayed ? 0 : 1;
+    EXPECT_EQ(o.batch_id, outcomes[0].batch_id);
+  }
+  EXPECT_EQ(fresh, 1);
+  EXPECT_EQ(store->Status("office").measurements, 1u);
 }
 
 }  // namespace
