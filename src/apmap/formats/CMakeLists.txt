@@ -42,6 +42,11 @@ apmap_add_library(formats
     plots/ap_heatmap.cc
     plots/ap_result_heatmap.cc
 
+    # api/: request bodies of the server (measurement rows as CSV/JSON, ichnaea geosubmit and
+    # geolocate JSON)
+    api/measurement_rows.cc
+    api/ichnaea.cc
+
     # datasets/: converters from public data sets to measurement + truth files
     datasets/ble_datasets.cc
 
