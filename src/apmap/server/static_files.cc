@@ -72,7 +72,17 @@ void ServeFile(const httplib::Request& req, httplib::Response& res, const std::s
 
 }  // namespace
 
-std::string DefaultWebRoot() { return APMAP_DEFAULT_WEB_ROOT; }
+std::string DefaultWebRoot() {
+  // An installed apmap (bin/apmap) finds its page in ../share/apmap/map; a build tree uses the
+  // source tree's web/map (APMAP_WEB_ROOT at configure time).
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / APMAP_INSTALL_WEB_ROOT_REL;
+    if (fs::is_regular_file(installed / "index.html", ec)) return installed.string();
+  }
+  return APMAP_DEFAULT_WEB_ROOT;
+}
 std::string DefaultLeafletDir() { return APMAP_DEFAULT_LEAFLET_DIR; }
 
 std::optional<std::string> ResolveUnder(const std::string& root, const std::string& relative) {

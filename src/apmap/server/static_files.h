@@ -32,7 +32,10 @@ struct StaticFilesOptions {
   std::uint64_t max_file_bytes = 64u << 20;  // a larger file is 404 (floor images are < this)
 };
 
-// The build's defaults (CMake cache variables APMAP_WEB_ROOT and APMAP_LEAFLET_DIR).
+// The defaults: the web root of an installed apmap (<prefix>/share/apmap/map beside
+// <prefix>/bin/apmap) when it exists, else the build's APMAP_WEB_ROOT (CMake cache variable,
+// default the source tree's web/map); Leaflet: APMAP_LEAFLET_DIR (default Debian's
+// /usr/share/javascript/leaflet).
 std::string DefaultWebRoot();
 std::string DefaultLeafletDir();
 
