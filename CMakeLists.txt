@@ -36,6 +36,7 @@ foreach(layer IN ITEMS core nav imu radio locate position formats capi storage s
   add_subdirectory(src/apmap/${layer})
 endforeach()
 add_subdirectory(apps/apmap)
+add_subdirectory(web)
 
 if(APMAP_BUILD_TESTS)
   enable_testing()

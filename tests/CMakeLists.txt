@@ -35,6 +35,6 @@ endfunction()
 add_test(NAME layers.includes COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers)
 
 # Test folders mirror src/apmap/<layer>, plus the CLI tests.
-foreach(dir IN ITEMS core nav imu radio locate position formats capi storage server cli)
+foreach(dir IN ITEMS core nav imu radio locate position formats capi storage server web cli)
   add_subdirectory(${dir})
 endforeach()

@@ -21,7 +21,7 @@ namespace apmap::cli {
 namespace {
 
 struct ServeOptions {
-  std::string db, listen = "127.0.0.1:8080", web_root;
+  std::string db, listen = "127.0.0.1:8080";
   server::ServerOptions server;
   double max_body_mib = 8.0;
 };
@@ -60,7 +60,6 @@ std::string HostName() {
 void RunServe(ServeOptions o) {
   ParseListen(o.listen, o.server);
   o.server.max_body_bytes = static_cast<std::size_t>(o.max_body_mib * 1024.0 * 1024.0);
-  o.server.web_root = o.web_root;
   // One worker per SQLite file: its lease owner is the host's serve process, so a restart
   // after a crash takes the old leases back at once (Server::Bind releases them).
   o.server.worker.owner = "serve@" + HostName();
@@ -141,7 +140,19 @@ void RegisterServeCommands(CLI::App& app) {
   serve->add_option("--lease", o->server.worker.lease_s, "job lease, s")
       ->check(InRange(1.0, 86400.0, "s"))
       ->capture_default_str();
-  serve->add_option("--web-root", o->web_root, "folder served under /map/ (the web map)")
+  o->server.web_map.web_root = server::DefaultWebRoot();
+  o->server.web_map.leaflet_dir = server::DefaultLeafletDir();
+  serve->add_option("--web-root", o->server.web_map.web_root, "the web map's folder (/map/)")
+      ->check(CLI::ExistingDirectory)
+      ->capture_default_str();
+  serve
+      ->add_option("--leaflet-dir", o->server.web_map.leaflet_dir,
+                   "Leaflet's folder (/map/leaflet/)")
+      ->check(CLI::ExistingDirectory)
+      ->capture_default_str();
+  serve
+      ->add_option("--floor-dir", o->server.web_map.floor_dir,
+                   "floor images: DIR/SITE/floors.json and its images (/map/sites/)")
       ->check(CLI::ExistingDirectory);
   serve->callback([o]() { RunServe(*o); });
 

@@ -47,7 +47,7 @@ class StaticFilesTest : public ::testing::Test {
     fs::remove_all(dir_);
   }
 
-  httplib::Client Serve(StaticFilesOptions o) {
+  httplib::Client Serve(const StaticFilesOptions& o) {
     http_ = std::make_unique<httplib::Server>();
     RegisterStaticFiles(*http_, o, [](const std::string&, StaticHandler h) { return h; });
     const int port = http_->bind_to_any_port("127.0.0.1");

@@ -1,7 +1,5 @@
 #include "apmap/server/server.h"
 
-#include <httplib.h>
-
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -23,6 +21,9 @@
 #include "apmap/server/metrics.h"
 #include "apmap/server/site_frame.h"
 #include "apmap/storage/key_hash.h"
+
+// Last: <httplib.h> pulls in <resolv.h>, whose _res macro breaks Eigen headers included after it.
+#include <httplib.h>
 
 namespace apmap::server {
 namespace {
@@ -281,9 +282,9 @@ void Server::Impl::Routes() {
              res.set_content("ok\n", "text/plain");
            }));
   http.Get("/metrics", Wrap("GET /metrics", std::bind(&Impl::GetMetrics, this, _1, _2)));
-  if (!o.web_root.empty() && !http.set_mount_point("/map", o.web_root)) {
-    throw std::invalid_argument("web root " + o.web_root + " is not a directory");
-  }
+  RegisterStaticFiles(http, o.web_map, [this](const std::string& route, StaticHandler f) {
+    return StaticHandler(Wrap(route, std::move(f)));
+  });
 
   http.set_pre_routing_handler([](const Request&, Response&) {
     t_start = std::chrono::steady_clock::now();

@@ -27,6 +27,7 @@
 
 #include "apmap/server/map_worker.h"
 #include "apmap/server/rate_limiter.h"
+#include "apmap/server/static_files.h"
 #include "apmap/storage/store.h"
 
 namespace apmap::server {
@@ -43,9 +44,8 @@ struct ServerOptions {
   double default_accuracy_m = 10.0;  // geosubmit position without accuracy: e_m, m
   bool run_worker = true;            // re-estimate inside this process
   WorkerSettings worker;
-  // Static files served under /map/ when not empty (the web map's hook: a folder with
-  // index.html; nothing else is served from disk).
-  std::string web_root;
+  // The web map under /map/ (static_files.h): its page, Leaflet, optional floor images.
+  StaticFilesOptions web_map;
 };
 
 class Server {

@@ -7,7 +7,6 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <sstream>
 #include <utility>
 
@@ -15,6 +14,23 @@ namespace apmap::server {
 namespace {
 
 namespace fs = std::filesystem;
+
+// By extension, lower case; what the page, Leaflet and floor images use.
+constexpr std::pair<const char*, const char*> kContentTypes[] = {
+    {".html", "text/html; charset=utf-8"},
+    {".js", "text/javascript; charset=utf-8"},
+    {".css", "text/css; charset=utf-8"},
+    {".json", "application/json"},
+    {".map", "application/json"},
+    {".png", "image/png"},
+    {".jpg", "image/jpeg"},
+    {".jpeg", "image/jpeg"},
+    {".gif", "image/gif"},
+    {".webp", "image/webp"},
+    {".svg", "image/svg+xml"},
+    {".ico", "image/x-icon"},
+    {".txt", "text/plain; charset=utf-8"},
+};
 
 // Segments that name a plain file or folder: no traversal, no hidden files, nothing a
 // platform could read as a separator or terminator.
@@ -64,10 +80,14 @@ void ServeFile(const httplib::Request& req, httplib::Response& res, const std::s
     return;
   }
   std::ifstream in(*path, std::ios::binary);
-  std::string body((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (!in.good() && !in.eof()) return NotFound(res, req.path);
+  std::string body(static_cast<std::size_t>(st.st_size), '\0');
+  in.read(body.data(), static_cast<std::streamsize>(body.size()));
+  if (!in || in.gcount() != static_cast<std::streamsize>(body.size())) {
+    return NotFound(res, req.path);  // shrank or vanished since stat: as if missing
+  }
   res.status = 200;
-  res.set_content(std::move(body), type.c_str());
+  res.set_header("Content-Type", type);
+  res.body = std::move(body);
 }
 
 }  // namespace
@@ -108,25 +128,10 @@ std::optional<std::string> ResolveUnder(const std::string& root, const std::stri
 }
 
 std::string ContentTypeFor(const std::string& path) {
-  static const std::pair<const char*, const char*> kTypes[] = {
-      {".html", "text/html; charset=utf-8"},
-      {".js", "text/javascript; charset=utf-8"},
-      {".css", "text/css; charset=utf-8"},
-      {".json", "application/json"},
-      {".map", "application/json"},
-      {".png", "image/png"},
-      {".jpg", "image/jpeg"},
-      {".jpeg", "image/jpeg"},
-      {".gif", "image/gif"},
-      {".webp", "image/webp"},
-      {".svg", "image/svg+xml"},
-      {".ico", "image/x-icon"},
-      {".txt", "text/plain; charset=utf-8"},
-  };
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  for (const auto& [e, type] : kTypes) {
+  for (const auto& [e, type] : kContentTypes) {
     if (ext == e) return type;
   }
   return "application/octet-stream";
