@@ -14,14 +14,12 @@ apmap=$1
 web_root=$2
 leaflet_dir=$3
 out_dir=${4:-$PWD}
-chromium=${CHROMIUM:-/usr/bin/chromium}
-chromedriver=${CHROMEDRIVER:-/usr/bin/chromedriver}
-for tool in "$chromium" "$chromedriver"; do
-  if [ ! -x "$tool" ]; then
-    echo "SKIP: $tool is not installed (Debian packages chromium, chromium-driver)"
-    exit 77
-  fi
-done
+# shellcheck source=../../scripts/webdriver.sh
+source "$(dirname "$0")/../../scripts/webdriver.sh"
+if ! wd_available; then
+  echo "SKIP: $WD_CHROMIUM or $WD_CHROMEDRIVER is not installed (Debian chromium, chromium-driver)"
+  exit 77
+fi
 for tool in curl jq base64; do
   command -v "$tool" >/dev/null || { echo "FAIL: $tool is needed (scripts/bootstrap)"; exit 1; }
 done
@@ -32,16 +30,12 @@ fi
 
 work=$(mktemp -d)
 server_pid=
-driver_pid=
-session=
 cleanup() {
-  if [ -n "$session" ] && [ -n "${driver:-}" ]; then
-    curl -s -m 10 -X DELETE "$driver/session/$session" >/dev/null || true
+  wd_stop
+  if [ -n "$server_pid" ]; then
+    kill "$server_pid" 2>/dev/null || true
+    wait "$server_pid" 2>/dev/null || true
   fi
-  [ -n "$driver_pid" ] && kill "$driver_pid" 2>/dev/null || true
-  [ -n "$server_pid" ] && kill "$server_pid" 2>/dev/null || true
-  [ -n "$driver_pid" ] && wait "$driver_pid" 2>/dev/null || true
-  [ -n "$server_pid" ] && wait "$server_pid" 2>/dev/null || true
   rm -rf "$work"
 }
 trap cleanup EXIT
@@ -147,78 +141,9 @@ for bad in '/map/../CMakeLists.txt' '/map/%2e%2e/%2e%2e/etc/passwd' '/map/leafle
 done
 
 # --- the browser ---------------------------------------------------------------------------
-"$chromedriver" --port=0 >"$work/driver.out" 2>&1 &
-driver_pid=$!
-driver=
-for _ in $(seq 1 200); do
-  port=$(sed -n 's/.*was started successfully on port \([0-9]*\).*/\1/p' "$work/driver.out")
-  [ -n "$port" ] && { driver=http://127.0.0.1:$port; break; }
-  sleep 0.05
-done
-[ -n "$driver" ] || fail "chromedriver did not start: $(cat "$work/driver.out")"
-
-wd() {  # wd METHOD PATH [JSON] → the response's JSON; fails on a WebDriver error
-  local out
-  out=$(curl -sS -m 60 -X "$1" -H 'Content-Type: application/json' ${3:+-d "$3"} "$driver$2")
-  if [ "$(jq -r '.value | type == "object" and has("error")' <<<"$out")" = true ]; then
-    fail "WebDriver $1 $2: $(jq -c .value <<<"$out" | cut -c1-400)"
-  fi
-  printf '%s' "$out"
-}
-js() {  # js 'return …;' → the value as JSON
-  wd POST "/session/$session/execute/sync" "$(jq -nc --arg s "$1" '{script: $s, args: []}')" |
-    jq -c .value
-}
-find_el() {
-  wd POST "/session/$session/element" "$(jq -nc --arg s "$1" '{using: "css selector", value: $s}')" |
-    jq -r '.value | to_entries[0].value'
-}
-wait_js() {  # wait_js 'return condition;' WHAT: poll ≤ 30 s
-  for _ in $(seq 1 150); do
-    [ "$(js "$1")" = true ] && return 0
-    sleep 0.2
-  done
-  fail "timed out waiting for $2"
-}
-type_into() {  # type_into CSS TEXT
-  local el
-  el=$(find_el "$1")
-  wd POST "/session/$session/element/$el/clear" '{}' >/dev/null
-  wd POST "/session/$session/element/$el/value" "$(jq -nc --arg t "$2" '{text: $t}')" >/dev/null
-}
-click() { wd POST "/session/$session/element/$(find_el "$1")/click" '{}' >/dev/null; }
-screenshot() {
-  wd GET "/session/$session/screenshot" | jq -r .value | base64 -d >"$1"
-  [ -s "$1" ] || fail "empty screenshot $1"
-  echo "screenshot: $1"
-}
-
-profile=$work/chromium-profile
-mkdir -p "$profile"
-caps=$(jq -nc --arg bin "$chromium" --arg profile "$profile" '{capabilities: {alwaysMatch: {
-  browserName: "chrome", "goog:chromeOptions": {binary: $bin, args: [
-    "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-    "--disable-background-networking", "--disable-component-update", "--disable-sync",
-    "--disable-dev-shm-usage", "--window-size=1280,900", ("--user-data-dir=" + $profile)]}}}}')
-session=$(wd POST /session "$caps" | jq -r .value.sessionId)
-[ -n "$session" ] && [ "$session" != null ] || fail "no WebDriver session"
-wd POST "/session/$session/timeouts" '{"script": 30000, "pageLoad": 30000, "implicit": 5000}' \
-  >/dev/null
-
-wd POST "/session/$session/url" "$(jq -nc --arg u "$url/map/" '{url: $u}')" >/dev/null
-# (Debian's libjs-leaflet 1.7.1~dfsg-7 says L.version "1.6.0": its build's version string.)
-wait_js 'return typeof L === "object" && typeof L.CRS.Simple === "object";' "Leaflet to load"
+wd_start "$work"
+map_open "$url" "$admin" office
 echo "Leaflet $(js 'return L.version;')"
-type_into '#key' "$admin"
-click '#key-save'
-# No site list route: the page asks for the site id (typed, Enter commits it).
-wait_js 'return !document.getElementById("site-input").hidden || !document.getElementById("site-select").hidden;' "the site control"
-if [ "$(js 'return document.getElementById("site-select").hidden;')" = true ]; then
-  type_into '#site-input' $'office\uE007'
-else
-  js 'const s = document.getElementById("site-select"); s.value = "office"; s.dispatchEvent(new Event("change")); return true;' >/dev/null
-fi
-wait_js 'return document.body.dataset.state === "ready";' "the site to load"
 
 markers=$(js 'return document.querySelectorAll("path.ap-marker").length;')
 circles=$(js 'return document.querySelectorAll("path.ap-r95").length;')
