@@ -166,7 +166,7 @@ heat=$(js 'return document.querySelectorAll("path.heat-point").length;')
 expected_heat=$(awk -F, -v b="$bssid" '$2 == b' "$work/floor0.csv" | wc -l)
 echo "heatmap: $heat measured points ($expected_heat rows of $bssid)"
 [ "$heat" = "$expected_heat" ] || fail "$heat heat points, $expected_heat measurements"
-image_all=$(js 'const i = document.querySelector("img.floor-image"); return i ? i.src : "";')
+image_all=$(js 'const i = document.querySelector("img.floor-image"); return i ? i.src : "";' | jq -r .)
 mkdir -p "$out_dir"
 screenshot "$out_dir/web_map.png"
 
@@ -178,6 +178,8 @@ image1=$(js 'const i = document.querySelector("img.floor-image"); return i ? i.s
 case $image1 in */sites/office/floor1.svg) ;; *) fail "floor 1 image: '$image1'" ;; esac
 [ "$(js 'const i = document.querySelector("img.floor-image"); return i.complete && i.naturalWidth > 0;')" = true ] ||
   fail "floor 1 image did not load"
+[ "$(js 'return document.getElementById("legend").hidden && !document.body.dataset.heat;')" = true ] ||
+  fail "the floor-0 AP's heatmap legend is still shown on floor 1"
 echo "floor 1: $located1 markers, image $image1 (all floors: ${image_all:-none})"
 screenshot "$out_dir/web_map_floor1.png"
 

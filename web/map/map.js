@@ -294,6 +294,10 @@
       const ap = state.aps.find((a) => a.bssid === state.selected && onFloor(a.floor));
       if (ap) showHeat(ap); else state.selected = null;
     }
+    if (!state.selected) {
+      $('legend').hidden = true;
+      delete document.body.dataset.heat;
+    }
     const fitKey = state.site + '|' + state.floor;
     if (bounds.isValid() && state.fitted !== fitKey) {
       map.fitBounds(bounds.pad(0.05));
