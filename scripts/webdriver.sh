@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # Headless Debian chromium through chromedriver's W3C WebDriver HTTP API, with curl and jq:
 # sourced by tests/web/map_browser.sh (the web map's browser test) and scripts/map_screenshot.
 # Loopback only; chromium runs with a new empty profile and every background network feature
@@ -37,7 +38,7 @@ wd_start() {
       "--disable-background-networking", "--disable-component-update", "--disable-sync",
       "--disable-dev-shm-usage", "--window-size=1280,900", ("--user-data-dir=" + $profile)]}}}}')
   wd_session=$(wd POST /session "$caps" | jq -r .value.sessionId)
-  [ -n "$wd_session" ] && [ "$wd_session" != null ] || fail "no WebDriver session"
+  if [ -z "$wd_session" ] || [ "$wd_session" = null ]; then fail "no WebDriver session"; fi
   wd POST "/session/$wd_session/timeouts" '{"script": 30000, "pageLoad": 30000, "implicit": 5000}' \
     >/dev/null
 }

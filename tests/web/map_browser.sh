@@ -14,7 +14,7 @@ apmap=$1
 web_root=$2
 leaflet_dir=$3
 out_dir=${4:-$PWD}
-# shellcheck source=../../scripts/webdriver.sh
+# shellcheck source-path=SCRIPTDIR source=../../scripts/webdriver.sh
 source "$(dirname "$0")/../../scripts/webdriver.sh"
 if ! wd_available; then
   echo "SKIP: $WD_CHROMIUM or $WD_CHROMEDRIVER is not installed (Debian chromium, chromium-driver)"
@@ -128,7 +128,11 @@ bssid=$(jq -r '[.aps[] | select(.x_m != null and .floor == 0 and (.bssid | test(
   "$work/aps.json")
 method=$(jq -r "[.aps[] | select(.bssid == \"$bssid\" and .floor == 0)][0].method" "$work/aps.json")
 echo "map: $located located APs ($located1 on floor 1); clicking $bssid ($method)"
-[ "$located" -ge 7 ] && [ "$located1" -ge 1 ] || fail "unexpected map: $(cat "$work/aps.json")"
+# the survey's 6 APs are all located (`apmap simulate survey`: "6 estimated, 0 missing"), so are
+# their 3 floor-1 copies
+if [ "$located" != 9 ] || [ "$located1" != 3 ]; then
+  fail "expected 9 located APs, 3 on floor 1: $(cat "$work/aps.json")"
+fi
 
 # The static routes themselves: types, cache headers, traversal refused.
 head_of() { curl -sS -m 10 -o /dev/null -D - "$url$1" | tr -d '\r'; }
