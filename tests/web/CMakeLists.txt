@@ -12,3 +12,9 @@ add_test(NAME web.map
           ${APMAP_LEAFLET_DIR} ${CMAKE_CURRENT_BINARY_DIR}/web_map_out
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(web.map PROPERTIES TIMEOUT 400 SKIP_RETURN_CODE 77)
+
+# The web map's folders are checked on the command line (exit 2 before anything starts).
+apmap_add_cli_test(serve_floor_dir_missing EXIT 2 STDERR "--floor-dir: Directory does not exist"
+  COMMAND serve --db ${CMAKE_CURRENT_BINARY_DIR}/unused.db --floor-dir /nonexistent/floors)
+apmap_add_cli_test(serve_leaflet_dir_missing EXIT 2 STDERR "--leaflet-dir: Directory does not exist"
+  COMMAND serve --db ${CMAKE_CURRENT_BINARY_DIR}/unused.db --leaflet-dir /nonexistent/leaflet)
