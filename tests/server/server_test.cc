@@ -604,7 +604,7 @@ TEST_F(ServerTest, WebRootIsServedUnderMap) {
   std::ofstream(web / "index.html") << "<html>apmap map</html>\n";
   Stop();
   ServerOptions o;
-  o.web_root = web.string();
+  o.web_map.web_root = web.string();  // the web map's options (static_files.h)
   Start(o);
   auto c = Client();
   auto r = c.Get("/map/index.html");
