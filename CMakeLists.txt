@@ -37,6 +37,7 @@ foreach(layer IN ITEMS core nav imu radio locate position formats capi storage s
   add_subdirectory(src/apmap/${layer})
 endforeach()
 add_subdirectory(apps/apmap)
+add_subdirectory(web)
 include(cmake/Install.cmake)
 include(cmake/Package.cmake)
 

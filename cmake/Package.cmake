@@ -5,7 +5,8 @@
 #   /usr/lib/systemd/system/apmap.service   runs `apmap serve` as user apmap
 #   /etc/default/apmap                      its settings (a conffile)
 #   postinst / prerm / postrm               the apmap user, /var/lib/apmap (kept on purge)
-# Depends is computed by dpkg-shlibdeps from the binary, plus adduser for postinst.
+# Depends is computed by dpkg-shlibdeps from the binary, plus adduser for postinst and
+# libjs-leaflet for the web map.
 # tests/package/run.sh (ctest package.deb) builds the package and checks it.
 install(FILES packaging/apmap.service DESTINATION lib/systemd/system
   COMPONENT service EXCLUDE_FROM_ALL)
@@ -28,7 +29,8 @@ set(CPACK_COMPONENTS_ALL Unspecified service)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS adduser)
+# libjs-leaflet: the web map (/map/) loads Leaflet from /usr/share/javascript/leaflet.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser, libjs-leaflet")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
   ${PROJECT_SOURCE_DIR}/packaging/postinst ${PROJECT_SOURCE_DIR}/packaging/prerm
   ${PROJECT_SOURCE_DIR}/packaging/postrm)

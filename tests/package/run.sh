@@ -25,7 +25,7 @@ deb=${debs[0]}
 
 dpkg-deb --field "$deb" Package | grep -qx apmap || fail "Package is not apmap"
 depends=$(dpkg-deb --field "$deb" Depends)
-for dep in adduser libc6 libsqlite3-0; do
+for dep in adduser libjs-leaflet libc6 libsqlite3-0; do
   grep -q "$dep" <<<"$depends" || fail "Depends lacks $dep: $depends"
 done
 
@@ -33,7 +33,7 @@ root=$work/root
 dpkg-deb -x "$deb" "$root"
 dpkg-deb -e "$deb" "$root/DEBIAN"
 for f in usr/bin/apmap usr/lib/systemd/system/apmap.service etc/default/apmap \
-         usr/include/apmap/capi/apmap_nav.h usr/share/doc/apmap/README.md \
+         usr/include/apmap/capi/apmap_nav.h usr/share/doc/apmap/README.md usr/share/apmap/map/index.html \
          DEBIAN/postinst DEBIAN/prerm DEBIAN/postrm DEBIAN/conffiles; do
   [ -e "$root/$f" ] || fail "not in the package: /$f"
 done

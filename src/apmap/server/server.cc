@@ -298,9 +298,9 @@ void Server::Impl::Routes() {
              res.set_content("ok\n", "text/plain");
            }));
   http.Get("/metrics", Wrap("GET /metrics", std::bind(&Impl::GetMetrics, this, _1, _2)));
-  if (!o.web_root.empty() && !http.set_mount_point("/map", o.web_root)) {
-    throw std::invalid_argument("web root " + o.web_root + " is not a directory");
-  }
+  RegisterStaticFiles(http, o.web_map, [this](const std::string& route, StaticHandler f) {
+    return StaticHandler(Wrap(route, std::move(f)));
+  });
 
   http.set_pre_routing_handler([](const Request&, Response&) {
     t_start = std::chrono::steady_clock::now();
