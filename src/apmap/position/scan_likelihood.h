@@ -30,6 +30,8 @@
 
 #include <cmath>
 
+#include "apmap/position/ap_map.h"
+
 namespace apmap::position {
 
 struct LikelihoodSettings {
@@ -99,6 +101,12 @@ inline double MissLogLikelihood(const RingTerm& t, double x_m, double y_m, doubl
   if (u > 6.0) return std::log(q);  // erfc(6) = 2e-17: audible for sure
   return std::log(q + (1.0 - q) * 0.5 * std::erfc(u));
 }
+
+// The term of map AP a seen from a candidate floor floors_apart (≥ 0) floors away, for a reading
+// age_s (≥ 0; NaN or negative: 0) seconds old: everything above but the position and the
+// reading (rssi_dbm = 0, weight = 1). Shared by LocateScan and the particle filter.
+RingTerm MakeRingTerm(const ResolvedAp& a, int floors_apart, const LikelihoodSettings& settings,
+                      double age_s);
 
 // Throws std::invalid_argument naming the rule when a value is outside its range.
 void Validate(const LikelihoodSettings& settings);

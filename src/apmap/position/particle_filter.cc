@@ -1,0 +1,390 @@
+#include "apmap/position/particle_filter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace apmap::position {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kR95PerSigma = 2.4477468306808161;  // 2-D Gaussian: √(−2 ln 0.05)
+
+double WrapAngle(double a) {
+  if (a > kPi || a <= -kPi) a = std::remainder(a, 2.0 * kPi);
+  return a;
+}
+
+}  // namespace
+
+void ParticleFilterSettings::Validate() const {
+  const auto nonneg = [](double v) { return v >= 0.0 && std::isfinite(v); };
+  const bool ok =
+      particles >= 1 && particles <= 1000000 && nonneg(step_length_sigma) &&
+      nonneg(step_heading_sigma_rad) && nonneg(heading_drift_sigma_rad) &&
+      nonneg(scale_drift_sigma) && scale_min > 0.0 && scale_min <= 1.0 && scale_max >= 1.0 &&
+      std::isfinite(scale_max) && floor_change_probability >= 0.0 &&
+      floor_change_probability <= 1.0 && wall_crossing_weight > 0.0 &&
+      wall_crossing_weight <= 1.0 && nonneg(start_position_sigma_m) &&
+      nonneg(start_heading_sigma_rad) && nonneg(start_scale_sigma) && global_r95_factor >= 1.0 &&
+      std::isfinite(global_r95_factor) && global_min_sigma_m > 0.0 &&
+      std::isfinite(global_min_sigma_m) && scan_exponent > 0.0 && scan_exponent <= 1.0 &&
+      resample_fraction > 0.0 && resample_fraction <= 1.0;
+  if (!ok) {
+    throw std::invalid_argument(
+        "ParticleFilterSettings: need 1 <= particles <= 10^6, finite noise sigmas >= 0, "
+        "0 < scale_min <= 1 <= scale_max, floor_change_probability in [0, 1], "
+        "wall_crossing_weight in (0, 1], global_r95_factor >= 1, global_min_sigma_m > 0, "
+        "scan_exponent in (0, 1], resample_fraction in (0, 1]");
+  }
+  position::Validate(scan);
+}
+
+ParticleFilter::ParticleFilter(const ApMap& map, const ParticleFilterSettings& settings,
+                               const WallMap* walls)
+    : map_(map), settings_(settings), walls_(walls), rng_(settings.seed) {
+  settings_.Validate();
+  map_floors_ = map.floors();
+  const std::size_t n = settings_.particles;
+  const std::size_t floors = std::max<std::size_t>(1, map_floors_.size());
+  for (auto* v : {&x_, &y_, &offset_, &scale_, &log_w_, &tmp_x_, &tmp_y_, &tmp_offset_,
+                  &tmp_scale_, &weight_}) {
+    v->assign(n, 0.0);
+  }
+  floor_.assign(n, 0);
+  tmp_floor_.assign(n, 0);
+  distance_weight_.reserve(n);
+  floor_votes_.assign(floors, 0.0);
+  readings_.reserve(map.size());
+  ap_stamp_.assign(map.size(), 0);
+  ap_slot_.assign(map.size(), 0);
+  site_stamp_.assign(map.site_count(), 0);
+  heard_per_site_.assign(map.site_count(), 0);
+  heard_terms_.resize(floors);
+  unheard_terms_.resize(floors);
+  for (std::size_t f = 0; f < floors; ++f) {
+    heard_terms_[f].reserve(map.size());
+    unheard_terms_[f].reserve(settings_.scan.max_unheard_sites);
+  }
+  candidates_.reserve(map.site_count());
+  const LikelihoodSettings& ls = settings_.scan.likelihood;
+  log_inlier_ = std::log1p(-ls.outlier_fraction);
+  log_outlier_ = std::log(ls.outlier_fraction / ls.rssi_span_db);
+  StartUnknown();
+}
+
+int ParticleFilter::FloorNumber(std::size_t floor_index) const {
+  return map_floors_.empty() ? 0 : map_floors_[floor_index];
+}
+
+void ParticleFilter::StartKnown(const KnownStart& start) {
+  std::uint16_t floor_index = 0;
+  for (std::size_t f = 0; f < map_floors_.size(); ++f) {  // the map floor nearest the start's
+    if (std::abs(map_floors_[f] - start.floor) < std::abs(map_floors_[floor_index] - start.floor)) {
+      floor_index = static_cast<std::uint16_t>(f);
+    }
+  }
+  const ParticleFilterSettings& s = settings_;
+  for (std::size_t j = 0; j < x_.size(); ++j) {
+    x_[j] = start.x_m + s.start_position_sigma_m * normal_(rng_);
+    y_[j] = start.y_m + s.start_position_sigma_m * normal_(rng_);
+    offset_[j] = WrapAngle(start.heading_offset_rad + s.start_heading_sigma_rad * normal_(rng_));
+    scale_[j] = std::clamp(1.0 + s.start_scale_sigma * normal_(rng_), s.scale_min, s.scale_max);
+    floor_[j] = floor_index;
+    log_w_[j] = 0.0;
+  }
+  initialised_ = true;
+  estimate_ = FilterEstimate{};
+  ComputeEstimate();
+}
+
+void ParticleFilter::StartUnknown() {
+  initialised_ = false;
+  estimate_ = FilterEstimate{};
+}
+
+void ParticleFilter::Predict(const PdrStep& step) {
+  ++estimate_.steps;
+  estimate_.t_s = step.t_s;
+  if (!initialised_) return;
+  const ParticleFilterSettings& s = settings_;
+  const bool moves = std::isfinite(step.length_m) && step.length_m > 0.0 &&
+                     std::isfinite(step.heading_rad) && step.length_m < 1e3;
+  const double length_m = moves ? step.length_m : 0.0;
+  const double heading_rad = moves ? step.heading_rad : 0.0;
+  const double log_wall = std::log(s.wall_crossing_weight);
+  const auto last_floor = static_cast<std::uint16_t>(floor_votes_.size() - 1);
+  bool hit = false;
+  for (std::size_t j = 0; j < x_.size(); ++j) {
+    offset_[j] = WrapAngle(offset_[j] + s.heading_drift_sigma_rad * normal_(rng_));
+    scale_[j] = std::clamp(scale_[j] + s.scale_drift_sigma * normal_(rng_), s.scale_min,
+                           s.scale_max);
+    const double l = std::max(0.0, length_m * scale_[j] * (1.0 + s.step_length_sigma * normal_(rng_)));
+    const double a = heading_rad + offset_[j] + s.step_heading_sigma_rad * normal_(rng_);
+    const double nx = x_[j] - l * std::sin(a), ny = y_[j] + l * std::cos(a);
+    if (walls_ != nullptr && l > 0.0 && walls_->Crosses(x_[j], y_[j], nx, ny)) {
+      log_w_[j] += log_wall;
+      hit = true;
+    }
+    x_[j] = nx;
+    y_[j] = ny;
+    if (s.floor_change_probability > 0.0 && last_floor > 0 &&
+        uniform_(rng_) < s.floor_change_probability) {
+      const bool up = uniform_(rng_) < 0.5;
+      if (up && floor_[j] < last_floor) ++floor_[j];
+      if (!up && floor_[j] > 0) --floor_[j];
+    }
+  }
+  if (hit) NormaliseAndMaybeResample();
+  ComputeEstimate();
+}
+
+bool ParticleFilter::SelectReadings(const Scan& scan) {
+  ++stamp_;
+  readings_.clear();
+  for (const WifiObservation& o : scan.observations) {
+    if (!std::isfinite(o.rssi_dbm) || o.rssi_dbm >= 0.0) continue;
+    const auto index = map_.Find(o.bssid);
+    if (!index) continue;
+    const double age_s = std::isfinite(o.age_s) ? o.age_s : 0.0;
+    if (ap_stamp_[*index] != stamp_) {  // one reading per AP: the strongest
+      ap_stamp_[*index] = stamp_;
+      ap_slot_[*index] = readings_.size();
+      readings_.push_back({*index, o.rssi_dbm, age_s});
+    } else if (o.rssi_dbm > readings_[ap_slot_[*index]].rssi_dbm) {
+      readings_[ap_slot_[*index]] = {*index, o.rssi_dbm, age_s};
+    }
+  }
+  if (readings_.empty()) return false;
+  // As LocateScan: strongest first (ties: map order), the max_heard_sites strongest sites with
+  // all their BSSIDs; every heard site counts as heard (never as negative information).
+  std::sort(readings_.begin(), readings_.end(), [](const Reading& a, const Reading& b) {
+    return a.rssi_dbm != b.rssi_dbm ? a.rssi_dbm > b.rssi_dbm : a.ap < b.ap;
+  });
+  std::size_t used_sites = 0, keep = 0;
+  for (std::size_t k = 0; k < readings_.size(); ++k) {
+    const Reading r = readings_[k];
+    const std::size_t site = map_.ap(r.ap).site;
+    if (site_stamp_[site] != stamp_) {
+      site_stamp_[site] = stamp_;
+      heard_per_site_[site] = 0;
+      if (used_sites < settings_.scan.max_heard_sites) ++used_sites, heard_per_site_[site] = -1;
+    }
+    if (heard_per_site_[site] != 0) {
+      heard_per_site_[site] = heard_per_site_[site] < 0 ? 1 : heard_per_site_[site] + 1;
+      readings_[keep++] = r;
+    }
+  }
+  readings_.resize(keep);
+  return true;
+}
+
+void ParticleFilter::BuildTerms(double box_x0, double box_y0, double box_x1, double box_y1) {
+  const LikelihoodSettings& ls = settings_.scan.likelihood;
+  const auto box_distance = [&](double x, double y) {
+    const double dx = std::max({box_x0 - x, 0.0, x - box_x1});
+    const double dy = std::max({box_y0 - y, 0.0, y - box_y1});
+    return std::hypot(dx, dy);
+  };
+  for (std::size_t f = 0; f < heard_terms_.size(); ++f) {
+    const bool known = !map_floors_.empty();
+    const int number = FloorNumber(f);
+    const auto separation = [&](const ResolvedAp& a) {
+      return known && a.has_floor ? std::abs(a.floor - number) : 0;
+    };
+    std::vector<RingTerm>& heard = heard_terms_[f];
+    heard.clear();
+    for (const Reading& r : readings_) {
+      const ResolvedAp& a = map_.ap(r.ap);
+      RingTerm t = MakeRingTerm(a, separation(a), ls, r.age_s);
+      t.rssi_dbm = r.rssi_dbm;
+      t.weight = 1.0 / heard_per_site_[a.site];
+      heard.push_back(t);
+    }
+    std::vector<RingTerm>& unheard = unheard_terms_[f];
+    unheard.clear();
+    if (!settings_.scan.negative_information) continue;
+    // As LocateScan: unheard sites whose loudest BSSID could reach the cloud's box above the
+    // threshold (μ + 2σ at the box's nearest point), the loudest first.
+    candidates_.clear();
+    for (std::size_t site = 0; site < map_.site_count(); ++site) {
+      if (site_stamp_[site] == stamp_) continue;
+      RingTerm best;
+      double best_mu = -std::numeric_limits<double>::infinity();
+      for (std::size_t member : map_.site_members(site)) {
+        const ResolvedAp& a = map_.ap(member);
+        const RingTerm t = MakeRingTerm(a, separation(a), ls, 0.0);
+        const double d_m = box_distance(t.x_m, t.y_m);
+        double mu = 0.0, var = 0.0;
+        RingMeanAndVariance(t, t.x_m + d_m, t.y_m, mu, var);
+        mu += 2.0 * std::sqrt(var);
+        if (mu > best_mu) best_mu = mu, best = t;
+      }
+      if (best_mu > ls.detection_threshold_dbm) candidates_.emplace_back(best_mu, best);
+    }
+    const std::size_t keep = std::min(candidates_.size(), settings_.scan.max_unheard_sites);
+    std::partial_sort(candidates_.begin(), candidates_.begin() + static_cast<std::ptrdiff_t>(keep),
+                      candidates_.end(),
+                      [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (std::size_t k = 0; k < keep; ++k) unheard.push_back(candidates_[k].second);
+  }
+}
+
+double ParticleFilter::LogLikelihood(std::size_t floor_index, double x_m, double y_m) const {
+  const LikelihoodSettings& ls = settings_.scan.likelihood;
+  double ll = 0.0;
+  for (const RingTerm& t : heard_terms_[floor_index]) {
+    ll += HeardLogLikelihood(t, x_m, y_m, log_inlier_, log_outlier_);
+  }
+  for (const RingTerm& t : unheard_terms_[floor_index]) {
+    ll += MissLogLikelihood(t, x_m, y_m, ls.detection_threshold_dbm, ls.miss_probability);
+  }
+  return ll;
+}
+
+bool ParticleFilter::Update(const Scan& scan) {
+  estimate_.t_s = std::max(estimate_.t_s, scan.t_s);
+  if (!SelectReadings(scan)) return false;
+  if (!initialised_) return InitialiseFromScan(scan);
+  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+  for (std::size_t j = 0; j < x_.size(); ++j) {
+    x0 = std::min(x0, x_[j]);
+    x1 = std::max(x1, x_[j]);
+    y0 = std::min(y0, y_[j]);
+    y1 = std::max(y1, y_[j]);
+  }
+  BuildTerms(x0, y0, x1, y1);
+  const double beta = settings_.scan_exponent;
+  for (std::size_t j = 0; j < x_.size(); ++j) {
+    log_w_[j] += beta * LogLikelihood(floor_[j], x_[j], y_[j]);
+  }
+  ++estimate_.scans;
+  NormaliseAndMaybeResample();
+  ComputeEstimate();
+  return true;
+}
+
+bool ParticleFilter::InitialiseFromScan(const Scan& scan) {
+  const Fix fix = LocateScan(map_, scan, settings_.scan);
+  if (!fix.ok) return false;
+  // LocateScan selected its readings the same way; SelectReadings' buffers still hold them.
+  const ParticleFilterSettings& s = settings_;
+  const double sigma_m =
+      std::max(s.global_min_sigma_m, s.global_r95_factor * fix.r95_m / kR95PerSigma);
+  std::uint16_t floor_index = 0;
+  for (std::size_t f = 0; f < map_floors_.size(); ++f) {
+    if (fix.has_floor && map_floors_[f] == fix.floor) floor_index = static_cast<std::uint16_t>(f);
+  }
+  BuildTerms(fix.x_m - 3.0 * sigma_m, fix.y_m - 3.0 * sigma_m, fix.x_m + 3.0 * sigma_m,
+             fix.y_m + 3.0 * sigma_m);
+  for (std::size_t j = 0; j < x_.size(); ++j) {
+    const double ux = normal_(rng_), uy = normal_(rng_);
+    x_[j] = fix.x_m + sigma_m * ux;
+    y_[j] = fix.y_m + sigma_m * uy;
+    offset_[j] = kPi * (1.0 - 2.0 * uniform_(rng_));
+    scale_[j] = std::clamp(1.0 + s.start_scale_sigma * normal_(rng_), s.scale_min, s.scale_max);
+    floor_[j] = floor_index;
+    // L^β / q: −log q = (ux² + uy²) / 2 + const.
+    log_w_[j] = s.scan_exponent * LogLikelihood(floor_index, x_[j], y_[j]) +
+                0.5 * (ux * ux + uy * uy);
+  }
+  initialised_ = true;
+  ++estimate_.scans;
+  NormaliseAndMaybeResample();
+  ComputeEstimate();
+  return true;
+}
+
+void ParticleFilter::NormaliseAndMaybeResample() {
+  double max_lw = -std::numeric_limits<double>::infinity();
+  for (double lw : log_w_) max_lw = std::max(max_lw, lw);
+  if (!std::isfinite(max_lw)) {  // every weight lost (cannot happen with finite terms): reset
+    std::fill(log_w_.begin(), log_w_.end(), 0.0);
+    return;
+  }
+  double sum = 0.0, sum2 = 0.0;
+  for (std::size_t j = 0; j < log_w_.size(); ++j) {
+    log_w_[j] -= max_lw;
+    weight_[j] = std::exp(log_w_[j]);
+    sum += weight_[j];
+  }
+  for (std::size_t j = 0; j < log_w_.size(); ++j) {
+    weight_[j] /= sum;
+    sum2 += weight_[j] * weight_[j];
+  }
+  const double n = static_cast<double>(log_w_.size());
+  if (1.0 / sum2 < settings_.resample_fraction * n) Resample();
+}
+
+void ParticleFilter::Resample() {
+  // Systematic: one uniform u0 in [0, 1/N), points u0 + k/N through the cumulative weights.
+  const std::size_t n = x_.size();
+  const double step = 1.0 / static_cast<double>(n);
+  double u = step * uniform_(rng_), cumulative = weight_[0];
+  std::size_t j = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    while (u > cumulative && j + 1 < n) cumulative += weight_[++j];
+    tmp_x_[k] = x_[j];
+    tmp_y_[k] = y_[j];
+    tmp_offset_[k] = offset_[j];
+    tmp_scale_[k] = scale_[j];
+    tmp_floor_[k] = floor_[j];
+    u += step;
+  }
+  x_.swap(tmp_x_);
+  y_.swap(tmp_y_);
+  offset_.swap(tmp_offset_);
+  scale_.swap(tmp_scale_);
+  floor_.swap(tmp_floor_);
+  std::fill(log_w_.begin(), log_w_.end(), 0.0);
+  ++estimate_.resamples;
+}
+
+void ParticleFilter::ComputeEstimate() {
+  estimate_.initialised = initialised_;
+  if (!initialised_) return;
+  double max_lw = -std::numeric_limits<double>::infinity();
+  for (double lw : log_w_) max_lw = std::max(max_lw, lw);
+  double sum = 0.0;
+  for (std::size_t j = 0; j < log_w_.size(); ++j) {
+    weight_[j] = std::exp(log_w_[j] - max_lw);
+    sum += weight_[j];
+  }
+  double mx = 0.0, my = 0.0, ms = 0.0, sin_sum = 0.0, cos_sum = 0.0, sum2 = 0.0;
+  std::fill(floor_votes_.begin(), floor_votes_.end(), 0.0);
+  for (std::size_t j = 0; j < x_.size(); ++j) {
+    const double w = weight_[j] / sum;
+    weight_[j] = w;
+    mx += w * x_[j];
+    my += w * y_[j];
+    ms += w * scale_[j];
+    sin_sum += w * std::sin(offset_[j]);
+    cos_sum += w * std::cos(offset_[j]);
+    sum2 += w * w;
+    floor_votes_[floor_[j]] += w;
+  }
+  distance_weight_.clear();
+  for (std::size_t j = 0; j < x_.size(); ++j) {
+    distance_weight_.emplace_back(std::hypot(x_[j] - mx, y_[j] - my), weight_[j]);
+  }
+  std::sort(distance_weight_.begin(), distance_weight_.end());
+  double acc = 0.0, r95 = 0.0;
+  for (const auto& [d, w] : distance_weight_) {
+    acc += w;
+    r95 = d;
+    if (acc >= 0.95) break;
+  }
+  const auto best_floor = static_cast<std::size_t>(
+      std::max_element(floor_votes_.begin(), floor_votes_.end()) - floor_votes_.begin());
+  estimate_.x_m = mx;
+  estimate_.y_m = my;
+  estimate_.r95_m = r95;
+  estimate_.floor = FloorNumber(best_floor);
+  estimate_.has_floor = !map_floors_.empty();
+  estimate_.heading_offset_rad = std::atan2(sin_sum, cos_sum);
+  estimate_.step_scale = ms;
+  estimate_.effective_fraction = 1.0 / (sum2 * static_cast<double>(x_.size()));
+}
+
+}  // namespace apmap::position

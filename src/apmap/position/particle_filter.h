@@ -1,0 +1,191 @@
+// PDR + WiFi fusion: a particle filter over the walker's pose, moved by dead-reckoned steps
+// and weighted by each WiFi scan's likelihood against the AP map (issue 10, part 3; thesis
+// §11.2 proposes exactly this combination of its PDR and its AP map).
+//
+// State of particle j: position p_j (local frame, m), heading offset δ_j (rad: the PDR frame's
+// heading error, gyro drift and the unknown start heading), step-length scale s_j (the step
+// model's error for this walker) and, when the map has floor numbers, a floor index.
+//
+// Predict, on every PDR step (length l, heading α in the navigator's frame, counter-clockwise
+// from north as nav/dead_reckoning.h):
+//   δ_j ← δ_j + N(0, σ_δw²)            heading drift: a random walk per step
+//   s_j ← clamp(s_j + N(0, σ_sw²))     step-length drift (pace changes)
+//   l'  = l · s_j · (1 + N(0, σ_l²)),  α' = α + δ_j + N(0, σ_α²)   per-step white noise
+//   p_j ← p_j + l' · (−sin α', cos α')
+// The noise comes from the PDR error model: the thesis' fitted e(t, d) ≈ 0.11 d (§8.4) is what
+// a constant heading error of ~0.1 rad or a step-scale error of ~10 % gives, so these are the
+// spreads of δ and s at a known start (the start heading from two waypoints is itself that
+// uncertain, issue 10: one 2.9 m first segment gave 44°); the random walks are small
+// (0.5° and 0.5 % per step: ~10° and 10 % over a 400-step walk, the drift of the gyro after
+// bias removal in docs/navigation.md); the white parts (15 % per step length, 0.08 rad per step
+// heading: the spread of single steps) keep duplicated particles apart after resampling.
+// A move that crosses a wall of the floor plan (wall_map.h) multiplies the weight by
+// wall_crossing_weight (1e-3: all but kills it, but a cloud that must cross a wall missing from
+// the plan, e.g. a door, survives; log weights, so nothing underflows). A floor change happens
+// with floor_change_probability per step (to an adjacent floor of the map).
+//
+// Update, on every WiFi scan: log w_j += β · log L(scan | p_j, floor_j), with L the scan
+// likelihood of position/scan_likelihood.h exactly as LocateScan uses it (same reading
+// selection: one reading per BSSID, the max_heard_sites strongest sites, a site's BSSIDs
+// averaged; negative information from the loudest unheard sites that could reach the cloud's
+// box). β ≤ 1 tempers the product over scans: consecutive scans 2–4 s apart see the same map
+// errors, so they are not independent evidence (β = 1 treats them as if they were).
+// Resampling: systematic (Kitagawa 1996; Arulampalam et al. 2002), when the effective sample
+// size 1 / Σ w_j² falls below resample_fraction · N.
+//
+// Start: known (position, heading offset 0 with σ_δ0, scale 1 with σ_s0, position with σ_p0), or
+// unknown (global localisation): at the first scan with a map AP, positions are drawn from
+// q(p) = N(fix, σ_g² I) around LocateScan's fix, σ_g = max(σ_g,min, k · r95 / 2.448) with
+// k = 2 (the single-scan r95 held the truth only 41 % of the time on the MS ILC walks,
+// docs/position.md), and weighted by L(scan | p) / q(p) — importance sampling of the single-
+// scan posterior, so the widened proposal costs particles, not correctness. The heading offset
+// is uniform on (−π, π]: one scan says nothing about the walking direction and the navigator's
+// frame is arbitrary without a start heading; the steps and scans that follow (and the walls)
+// select it. Steps before that first scan move nothing (there is no cloud yet).
+//
+// Output after every step and scan: the weighted mean position, r95 = the weighted 95 %
+// quantile of the particles' distances from that mean, the weighted-majority floor, the
+// circular mean heading offset and the mean scale.
+//
+// Deterministic: one std::mt19937_64 seeded from settings.seed; the same inputs and seed give
+// bit-identical output (on one build). After construction Predict allocates nothing; Update's
+// buffers are reserved for the map's size at construction, so its only allocation is the
+// temporary key of ApMap::Find per reading (and LocateScan's, once, at an unknown start).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "apmap/position/ap_map.h"
+#include "apmap/position/scan_locator.h"
+#include "apmap/position/wall_map.h"
+
+namespace apmap::position {
+
+struct ParticleFilterSettings {
+  std::size_t particles = 2000;  // N, in [1, 10^6]
+  std::uint64_t seed = 1;
+  ScanSettings scan;  // likelihood, reading selection and the unknown start's LocateScan
+
+  // Prediction (see above). Relative or rad per step; all ≥ 0.
+  double step_length_sigma = 0.15;
+  double step_heading_sigma_rad = 0.08;
+  double heading_drift_sigma_rad = 0.0087;  // 0.5° per step
+  double scale_drift_sigma = 0.005;
+  double scale_min = 0.5, scale_max = 1.6;  // 0 < min ≤ 1 ≤ max: a step model off by > 2× is
+                                            // not a scale error but a wrong step count
+  double floor_change_probability = 0.0;    // per step, [0, 1]; 0: floors fixed at the start
+  double wall_crossing_weight = 1e-3;       // (0, 1]
+
+  // Known start.
+  double start_position_sigma_m = 0.5;     // per axis, ≥ 0 (a surveyed waypoint)
+  double start_heading_sigma_rad = 0.17;   // ≥ 0 (10°)
+  double start_scale_sigma = 0.10;         // ≥ 0 (also for the unknown start)
+
+  // Unknown start.
+  double global_r95_factor = 2.0;    // k, ≥ 1
+  double global_min_sigma_m = 5.0;   // σ_g,min, m, > 0
+
+  // Update.
+  double scan_exponent = 1.0;      // β in (0, 1]
+  double resample_fraction = 0.5;  // in (0, 1]
+
+  void Validate() const;  // throws std::invalid_argument naming the rule
+};
+
+// One dead-reckoned step as the navigator reports it.
+struct PdrStep {
+  double t_s = 0.0;
+  double length_m = 0.0;    // l, m (non-finite or ≤ 0: no move, the noise still applies)
+  double heading_rad = 0.0;  // α, navigator frame, counter-clockwise from north
+};
+
+struct KnownStart {
+  double x_m = 0.0, y_m = 0.0;
+  int floor = 0;                 // used when the map has floors (else ignored)
+  double heading_offset_rad = 0.0;  // mean δ: 0 when the navigator was started with the heading
+};
+
+struct FilterEstimate {
+  bool initialised = false;  // false: unknown start, no scan with a map AP yet
+  double t_s = 0.0;          // time of the latest step or scan
+  double x_m = 0.0, y_m = 0.0;
+  int floor = 0;
+  bool has_floor = false;
+  double r95_m = 0.0;
+  double heading_offset_rad = 0.0;
+  double step_scale = 1.0;
+  double effective_fraction = 0.0;  // ESS / N
+  std::int64_t steps = 0, scans = 0, resamples = 0;
+};
+
+class ParticleFilter {
+ public:
+  // The map (and walls, may be null) must outlive the filter. Throws std::invalid_argument for
+  // invalid settings.
+  ParticleFilter(const ApMap& map, const ParticleFilterSettings& settings,
+                 const WallMap* walls = nullptr);
+
+  // Restart from a known start (position spread σ_p0, heading offset spread σ_δ0).
+  void StartKnown(const KnownStart& start);
+  // Restart with an unknown start: the next scan with a map AP initialises the cloud.
+  void StartUnknown();
+
+  void Predict(const PdrStep& step);  // never throws
+  // Returns true when the scan was used (initialised or weighted the cloud). Never throws.
+  bool Update(const Scan& scan);
+
+  const FilterEstimate& estimate() const { return estimate_; }
+  std::size_t size() const { return x_.size(); }
+  const ParticleFilterSettings& settings() const { return settings_; }
+  // Particle access (tests, plots).
+  double particle_x_m(std::size_t j) const { return x_[j]; }
+  double particle_y_m(std::size_t j) const { return y_[j]; }
+
+ private:
+  struct Reading {
+    std::size_t ap = 0;
+    double rssi_dbm = 0.0, age_s = 0.0;
+  };
+  bool SelectReadings(const Scan& scan);
+  void BuildTerms(double box_x0, double box_y0, double box_x1, double box_y1);
+  double LogLikelihood(std::size_t floor_index, double x_m, double y_m) const;
+  bool InitialiseFromScan(const Scan& scan);
+  void NormaliseAndMaybeResample();
+  void Resample();
+  void ComputeEstimate();
+  int FloorNumber(std::size_t floor_index) const;
+
+  const ApMap& map_;
+  ParticleFilterSettings settings_;
+  const WallMap* walls_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+  bool initialised_ = false;
+  std::vector<int> map_floors_;  // the map's floors (empty: none)
+
+  // Particles, structure of arrays.
+  std::vector<double> x_, y_, offset_, scale_, log_w_;
+  std::vector<std::uint16_t> floor_;
+  // Resampling and estimate buffers.
+  std::vector<double> tmp_x_, tmp_y_, tmp_offset_, tmp_scale_, weight_;
+  std::vector<std::uint16_t> tmp_floor_;
+  std::vector<std::pair<double, double>> distance_weight_;
+  std::vector<double> floor_votes_;
+  // Per-scan buffers: the readings used and the terms per candidate floor.
+  std::vector<Reading> readings_;
+  std::vector<std::int64_t> ap_stamp_;  // per map AP: stamp_ when heard in this scan
+  std::vector<std::size_t> ap_slot_;    // its index in readings_
+  std::vector<std::int64_t> site_stamp_;
+  std::vector<int> heard_per_site_;
+  std::int64_t stamp_ = 0;
+  std::vector<std::vector<RingTerm>> heard_terms_, unheard_terms_;  // per floor index
+  std::vector<std::pair<double, RingTerm>> candidates_;
+  double log_inlier_ = 0.0, log_outlier_ = 0.0;
+  FilterEstimate estimate_;
+};
+
+}  // namespace apmap::position
