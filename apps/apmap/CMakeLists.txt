@@ -12,7 +12,9 @@ add_executable(apmap
   cmd_locate.cc
   cmd_aps.cc
   cmd_eval.cc
-  cmd_position.cc)
+  cmd_position.cc
+  cmd_position_walk.cc
+  position_fusion.cc)
 target_include_directories(apmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(apmap PRIVATE apmap::formats apmap::nav apmap::imu apmap::locate apmap::position
   CLI11::CLI11 nlohmann_json::nlohmann_json

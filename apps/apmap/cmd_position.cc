@@ -1,6 +1,8 @@
 // apmap eval-position: position people with the AP map (issue 10). `--wifi-only` positions
 // every WiFi scan of each log alone (position::LocateScan) and scores it against the log's
-// ground truth interpolated in time (position/scan_evaluation.h); docs/position.md.
+// ground truth interpolated in time (position/scan_evaluation.h); without it, each log runs
+// through the PDR + WiFi particle filter (position_fusion.h) and every ground-truth point but
+// the first is scored (position/fused_walk.h); docs/position.md.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -11,11 +13,14 @@
 #include <vector>
 
 #include "apmap/formats/ap_map_file.h"
+#include "apmap/formats/floor_plan_file.h"
 #include "apmap/formats/log_reader.h"
 #include "apmap/formats/plot.h"
 #include "apmap/position/scan_evaluation.h"
 #include "cli_common.h"
 #include "commands.h"
+#include "nav_options.h"
+#include "position_fusion.h"
 
 namespace apmap::cli {
 namespace {
@@ -26,6 +31,11 @@ struct EvalPositionOptions {
   std::vector<std::string> logs;
   std::vector<std::string> aps;  // one map for all logs, or one per log (leave-one-walk-out)
   bool wifi_only = false;
+  bool known_start = false;
+  std::string floor_map;
+  std::size_t particles = position::ParticleFilterSettings{}.particles;
+  std::uint64_t seed = 1;
+  NavOptions nav;
   bool json = false;
   bool no_negative_info = false;
   std::string plot_dir;
@@ -33,9 +43,29 @@ struct EvalPositionOptions {
 
 struct WalkScore {
   std::string file;
-  position::WalkScanEvaluation evaluation;
+  std::vector<position::ScoredFix> fixes;
+  std::size_t no_fix = 0, outside_truth = 0;  // --wifi-only; fused: truth before the first point
   position::ErrorSummary summary;
 };
+
+// One log through the particle filter, scored at its truth points (all but the first).
+WalkScore FuseAndScore(const EvalPositionOptions& o, const std::string& path,
+                       const position::ApMap& map, const position::WallMap* walls) {
+  const formats::SensorLog log = LoadLog(path);
+  if (log.truth.size() < 2) throw CommandError(path + ": the log has fewer than two truth points");
+  std::optional<FusionStart> start;
+  if (o.known_start) {
+    start = StartFromTruth(log);
+    if (!start) throw CommandError(path + ": no two distinct truth points for a known start");
+  }
+  position::ParticleFilterSettings settings;
+  settings.particles = o.particles;
+  settings.seed = o.seed;
+  settings.scan.negative_information = !o.no_negative_info;
+  const auto trajectory = FuseLog(log, map, walls, start, o.nav.Settings(), settings);
+  const position::WalkFusionEvaluation e = position::EvaluateFusedWalk(trajectory, log.truth);
+  return {path, e.points, 0, e.before_first_point, position::Summarise(e.points)};
+}
 
 nlohmann::json SummaryJson(const position::ErrorSummary& s) {
   return {{"points", s.points},
@@ -45,16 +75,17 @@ nlohmann::json SummaryJson(const position::ErrorSummary& s) {
           {"coverage_95", s.coverage}};
 }
 
-void PlotCdf(const std::vector<position::ScoredFix>& fixes, const std::string& dir) {
+void PlotCdf(const std::vector<position::ScoredFix>& fixes, const std::string& dir,
+             const std::string& what) {
   std::vector<double> errors;
   for (const auto& f : fixes) errors.push_back(f.error_m);
   std::sort(errors.begin(), errors.end());
-  formats::PlotSeries cdf{"single-scan WiFi fixes", errors, {}, "lines lw 2"};
+  formats::PlotSeries cdf{what, errors, {}, "lines lw 2"};
   for (std::size_t k = 0; k < errors.size(); ++k) {
     cdf.y.push_back(static_cast<double>(k + 1) / static_cast<double>(errors.size()));
   }
   formats::PlotSpec spec;
-  spec.title = "Position error CDF (eval-position --wifi-only)";
+  spec.title = "Position error CDF (eval-position)";
   spec.x_label = "error (m)";
   spec.y_label = "fraction of scans";
   spec.series.push_back(std::move(cdf));
@@ -65,8 +96,9 @@ void PlotCdf(const std::vector<position::ScoredFix>& fixes, const std::string& d
 }
 
 void RunEvalPosition(const EvalPositionOptions& o) {
-  if (!o.wifi_only) {
-    throw CommandError("eval-position: only --wifi-only is implemented so far (issue 10)", 2);
+  if (o.wifi_only && (o.known_start || !o.floor_map.empty())) {
+    throw CommandError("--known-start and --floor-map are for the particle filter, not --wifi-only",
+                       2);
   }
   if (o.aps.size() != 1 && o.aps.size() != o.logs.size()) {
     throw CommandError(fmt::format("--aps: give one map or one per log ({} logs, {} maps)",
@@ -77,58 +109,79 @@ void RunEvalPosition(const EvalPositionOptions& o) {
   settings.negative_information = !o.no_negative_info;
   RequireInputFiles(o.logs);
   RequireInputFiles(o.aps);
+  if (!o.floor_map.empty()) RequireInputFile(o.floor_map);
   std::vector<std::string> inputs = o.logs;
   inputs.insert(inputs.end(), o.aps.begin(), o.aps.end());
+  inputs.push_back(o.floor_map);
   RefuseToOverwriteInputs(
       {.inputs = inputs,
        .plots = {o.plot_dir.empty() ? std::string()
                                     : (std::filesystem::path(o.plot_dir) / kCdfName).string()}});
   std::vector<position::ApMap> maps;
   for (const std::string& path : o.aps) maps.push_back(formats::ReadApMap(path));
+  std::optional<position::WallMap> walls;
+  if (!o.floor_map.empty()) walls.emplace(formats::ReadFloorPlanWalls(o.floor_map));
   std::vector<WalkScore> walks;
   std::vector<position::ScoredFix> all;
   ProgressBar progress("eval-position", static_cast<double>(o.logs.size()));
   for (std::size_t k = 0; k < o.logs.size(); ++k) {
     progress.Update(static_cast<double>(k));
-    const formats::SensorLog log = formats::ReadSensorLog(std::filesystem::path(o.logs[k]));
-    if (log.truth.empty()) throw CommandError(o.logs[k] + ": the log has no ground truth");
+    const position::ApMap& map = maps[maps.size() == 1 ? 0 : k];
     WalkScore w;
-    w.file = o.logs[k];
-    w.evaluation =
-        position::EvaluateScans(maps[maps.size() == 1 ? 0 : k], log.wifi, log.truth, settings);
-    w.summary = position::Summarise(w.evaluation.fixes);
-    all.insert(all.end(), w.evaluation.fixes.begin(), w.evaluation.fixes.end());
+    if (o.wifi_only) {
+      const formats::SensorLog log = formats::ReadSensorLog(std::filesystem::path(o.logs[k]));
+      if (log.truth.empty()) throw CommandError(o.logs[k] + ": the log has no ground truth");
+      const position::WalkScanEvaluation e =
+          position::EvaluateScans(map, log.wifi, log.truth, settings);
+      w = {o.logs[k], e.fixes, e.no_fix, e.outside_truth, position::Summarise(e.fixes)};
+    } else {
+      w = FuseAndScore(o, o.logs[k], map, walls ? &*walls : nullptr);
+    }
+    all.insert(all.end(), w.fixes.begin(), w.fixes.end());
     walks.push_back(std::move(w));
   }
   progress.Finish();
   const position::ErrorSummary pooled = position::Summarise(all);
-  if (!o.plot_dir.empty()) PlotCdf(all, o.plot_dir);
+  const std::string mode =
+      o.wifi_only ? "wifi-only" : (o.known_start ? "filter-known-start" : "filter-unknown-start");
+  if (!o.plot_dir.empty()) {
+    PlotCdf(all, o.plot_dir, o.wifi_only ? "single-scan WiFi fixes" : "PDR + WiFi particle filter");
+  }
   if (o.json) {
     nlohmann::json walks_json = nlohmann::json::array();
     for (const WalkScore& w : walks) {
       nlohmann::json errors = nlohmann::json::array();
-      for (const auto& f : w.evaluation.fixes) errors.push_back(f.error_m);
+      for (const auto& f : w.fixes) errors.push_back(f.error_m);
       nlohmann::json j = SummaryJson(w.summary);
       j.erase("mean_m");
       j["file"] = w.file;
       j["errors_m"] = errors;
-      j["no_fix"] = w.evaluation.no_fix;
-      j["outside_truth"] = w.evaluation.outside_truth;
+      if (o.wifi_only) {
+        j["no_fix"] = w.no_fix;
+        j["outside_truth"] = w.outside_truth;
+      } else {
+        j["before_first_point"] = w.outside_truth;
+      }
       walks_json.push_back(j);
     }
-    PrintJson({{"mode", "wifi-only"}, {"all", SummaryJson(pooled)}, {"walks", walks_json}});
+    PrintJson({{"mode", mode}, {"all", SummaryJson(pooled)}, {"walks", walks_json}});
     return;
   }
+  const char* unit = o.wifi_only ? "scans" : "truth points";
   for (const WalkScore& w : walks) {
-    std::cout << fmt::format(
-        "{}: {} scans scored, median {:.2f} m, p90 {:.2f} m, {:.0f} % inside r95 ({} without a "
-        "map AP, {} outside the truth's time span)\n",
-        w.file, w.summary.points, w.summary.median_m, w.summary.p90_m, 100.0 * w.summary.coverage,
-        w.evaluation.no_fix, w.evaluation.outside_truth);
+    std::cout << fmt::format("{}: {} {} scored, median {:.2f} m, p90 {:.2f} m, {:.0f} % inside r95",
+                             w.file, w.summary.points, unit, w.summary.median_m, w.summary.p90_m,
+                             100.0 * w.summary.coverage);
+    std::cout << (o.wifi_only ? fmt::format(" ({} without a map AP, {} outside the truth's time "
+                                            "span)\n",
+                                            w.no_fix, w.outside_truth)
+                              : fmt::format(" ({} before the first fused point)\n",
+                                            w.outside_truth));
   }
   std::cout << fmt::format(
-      "all: {} scans, median {:.2f} m, p90 {:.2f} m, mean {:.2f} m, {:.1f} % inside r95\n",
-      pooled.points, pooled.median_m, pooled.p90_m, pooled.mean_m, 100.0 * pooled.coverage);
+      "{}: {} {}, median {:.2f} m, p90 {:.2f} m, mean {:.2f} m, {:.1f} % inside r95\n",
+      o.wifi_only ? std::string("all") : "all (" + mode + ")", pooled.points, unit, pooled.median_m, pooled.p90_m, pooled.mean_m,
+      100.0 * pooled.coverage);
 }
 
 }  // namespace
@@ -147,6 +200,16 @@ void RegisterPositionCommands(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingPath);
   cmd->add_flag("--wifi-only", o->wifi_only, "position every scan alone (single-scan fixes)");
+  cmd->add_flag("--known-start", o->known_start,
+                "particle filter: start at the first truth point, heading to the second "
+                "(default: unknown start)");
+  cmd->add_option("--floor-map", o->floor_map,
+                  "particle filter: floor plan GeoJSON whose walls the walker does not cross")
+      ->check(CLI::ExistingPath);
+  cmd->add_option("--particles", o->particles, "particle filter: number of particles")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}));
+  cmd->add_option("--seed", o->seed, "particle filter: random seed");
+  o->nav.Add(*cmd);
   cmd->add_flag("--no-negative-info", o->no_negative_info,
                 "do not use the map's unheard APs (negative information)");
   cmd->add_flag("--json", o->json, "print one JSON document");

@@ -37,4 +37,7 @@ void RegisterEvalCommand(CLI::App& app);
 // eval-position: positioning people with the AP map (issue 10).
 void RegisterPositionCommands(CLI::App& app);
 
+// position: one log through the PDR + WiFi particle filter (issue 10).
+void RegisterPositionWalkCommand(CLI::App& app);
+
 }  // namespace apmap::cli

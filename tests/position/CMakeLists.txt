@@ -4,4 +4,5 @@ apmap_add_test(apmap_position_tests
     scan_locator_test.cc
     scan_grouping_test.cc
     scan_evaluation_test.cc
+    particle_filter_test.cc
   DEPS apmap::position)

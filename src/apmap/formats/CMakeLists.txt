@@ -41,6 +41,8 @@ apmap_add_library(formats
     # --- AP map and scans for positioning (issue 10) ----------------------------------------
     ap_map_file.cc
     scan_file.cc
+    floor_plan_file.cc
+    fused_trajectory_file.cc
 
   DEPS apmap::core nlohmann_json::nlohmann_json fmt::fmt GeographicLib::GeographicLib)
 

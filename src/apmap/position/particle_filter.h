@@ -143,6 +143,7 @@ class ParticleFilter {
   // Particle access (tests, plots).
   double particle_x_m(std::size_t j) const { return x_[j]; }
   double particle_y_m(std::size_t j) const { return y_[j]; }
+  double particle_log_weight(std::size_t j) const { return log_w_[j]; }  // unnormalised
 
  private:
   struct Reading {

@@ -1,0 +1,26 @@
+// The walls of a floor plan from a GeoJSON file (RFC 7946), for the particle filter's map
+// constraint (position/wall_map.h; issue 10). Every edge of every Polygon and MultiPolygon ring
+// and every LineString / MultiLineString piece is a wall (the MS ILC geojson_map.json: the
+// floor's outline and each shop's outline; corridors are what lies between them).
+//
+// Coordinates: a plan in planar metres is taken as the AP map's local frame. A plan in degrees
+// (all coordinates within |lon| ≤ 180, |lat| ≤ 90, as the MS ILC files) needs the floor's size
+// in metres: floor_info.json beside the file ({"map_info": {"width", "height"}}, MS ILC); the
+// bounding box of all coordinates is then mapped linearly onto [0, width] × [0, height] — the
+// MS ILC convention (the waypoints are metres from the plan's lower-left corner; checked on
+// site 2 F4: the box spans 236.7 × 218.3 m by the local Earth radius against 236.7 × 219.7 m
+// given, and none of the 131 waypoints of the 18 walks lies inside a shop).
+#pragma once
+
+#include <filesystem>
+#include <vector>
+
+#include "apmap/position/wall_map.h"
+
+namespace apmap::formats {
+
+// Throws ParseError ("file:0: reason") for unreadable JSON, no walls, or degrees without a
+// usable floor_info.json.
+std::vector<position::WallSegment> ReadFloorPlanWalls(const std::filesystem::path& path);
+
+}  // namespace apmap::formats
