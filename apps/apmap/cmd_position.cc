@@ -35,6 +35,7 @@ struct EvalPositionOptions {
   std::string floor_map;
   std::size_t particles = position::ParticleFilterSettings{}.particles;
   std::uint64_t seed = 1;
+  double scan_exponent = position::ParticleFilterSettings{}.scan_exponent;
   NavOptions nav;
   bool json = false;
   bool no_negative_info = false;
@@ -61,6 +62,7 @@ WalkScore FuseAndScore(const EvalPositionOptions& o, const std::string& path,
   position::ParticleFilterSettings settings;
   settings.particles = o.particles;
   settings.seed = o.seed;
+  settings.scan_exponent = o.scan_exponent;
   settings.scan.negative_information = !o.no_negative_info;
   const auto trajectory = FuseLog(log, map, walls, start, o.nav.Settings(), settings);
   const position::WalkFusionEvaluation e = position::EvaluateFusedWalk(trajectory, log.truth);
@@ -209,6 +211,9 @@ void RegisterPositionCommands(CLI::App& app) {
   cmd->add_option("--particles", o->particles, "particle filter: number of particles")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}));
   cmd->add_option("--seed", o->seed, "particle filter: random seed");
+  cmd->add_option("--scan-exponent", o->scan_exponent,
+                  "particle filter: each scan's likelihood to this power, (0, 1]")
+      ->check(CLI::Range(1e-3, 1.0));
   o->nav.Add(*cmd);
   cmd->add_flag("--no-negative-info", o->no_negative_info,
                 "do not use the map's unheard APs (negative information)");

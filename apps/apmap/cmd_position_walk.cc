@@ -36,6 +36,7 @@ struct PositionOptions {
   std::size_t particles = position::ParticleFilterSettings{}.particles;
   std::uint64_t seed = 1;
   bool json = false;
+  bool no_negative_info = false;
   NavOptions nav;
 };
 
@@ -94,6 +95,7 @@ void RunPosition(const PositionOptions& o) {
   position::ParticleFilterSettings settings;
   settings.particles = o.particles;
   settings.seed = o.seed;
+  settings.scan.negative_information = !o.no_negative_info;
   const std::vector<position::FusedPoint> points =
       FuseLog(log, map, walls ? &*walls : nullptr, start, nav_settings, settings);
   std::filesystem::create_directories(dir);
@@ -155,6 +157,8 @@ void RegisterPositionWalkCommand(CLI::App& app) {
   cmd->add_option("--particles", o->particles, "Number of particles")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}));
   cmd->add_option("--seed", o->seed, "Random seed (the same seed gives the same output)");
+  cmd->add_flag("--no-negative-info", o->no_negative_info,
+                "do not use the map's unheard APs (negative information)");
   cmd->add_flag("--json", o->json, "Print one JSON document instead of the summary");
   o->nav.Add(*cmd);
   cmd->callback([o] { RunPosition(*o); });

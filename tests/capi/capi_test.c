@@ -180,9 +180,119 @@ static void TestErrors(void) {
   apmap_nav_destroy(nav);
 }
 
+/* Fusion: a 3 × 3 grid of APs (15 m apart) around a walk 24 steps north from (100, 200);
+ * scans every 2 steps with the log-distance model at the true position (C = −35 dBm, n = 3).
+ * The navigator is started 0.3 rad (17°) off, so dead reckoning ends ~6 m west of the truth;
+ * the fused position must not. */
+static double FusionWalk(int known_start, double* pdr_error_m, size_t* fused_points,
+                         apmap_fused_position* final_fix) {
+  static const char* kBssids[9] = {"02:00:00:00:00:01", "02:00:00:00:00:02", "02:00:00:00:00:03",
+                                   "02:00:00:00:00:04", "02:00:00:00:00:05", "02:00:00:00:00:06",
+                                   "02:00:00:00:00:07", "02:00:00:00:00:08", "02:00:00:00:00:09"};
+  apmap_map_ap aps[9];
+  for (int k = 0; k < 9; ++k) {
+    aps[k].bssid = kBssids[k];
+    aps[k].x_m = 85.0 + 15.0 * (k % 3);
+    aps[k].y_m = 195.0 + 15.0 * (k / 3);
+    aps[k].floor = 0;
+    aps[k].has_floor = 0;
+    aps[k].r95_m = 2.0;
+    aps[k].c_dbm = -35.0;
+    aps[k].n = 3.0;
+  }
+  apmap_nav_options options;
+  apmap_nav_options_default(&options);
+  options.start_x_m = 100.0;
+  options.start_y_m = 200.0;
+  options.start_heading_rad = 0.3;
+  options.step_length_model = APMAP_STEP_LENGTH_CONSTANT;
+  options.step_length_m = 0.9;
+  apmap_nav* nav = NULL;
+  CHECK(apmap_nav_create(&options, &nav) == APMAP_OK);
+  if (nav == NULL) return 1e9;
+  apmap_fusion_options fusion;
+  apmap_fusion_options_default(&fusion);
+  fusion.known_start = known_start;
+  fusion.particles = 3000;
+  CHECK(apmap_nav_set_ap_map(nav, aps, 9, &fusion) == APMAP_OK);
+  double t = 0.0;
+  Stand(nav, &t, 2.0, 0.0);
+  apmap_nav_state state;
+  for (int chunk = 0; chunk < 12; ++chunk) {
+    Walk(nav, &t, 2);
+    CHECK(apmap_nav_get_state(nav, &state) == APMAP_OK);
+    const double true_y = 200.0 + 0.9 * (double)state.steps;
+    double rssi[9];
+    for (int k = 0; k < 9; ++k) {
+      const double dx = 100.0 - aps[k].x_m, dy = true_y - aps[k].y_m;
+      rssi[k] = floor(-35.0 - 15.0 * log10(dx * dx + dy * dy + 1.0) + 0.5);
+    }
+    CHECK(apmap_nav_push_wifi_scan(nav, t, 9, kBssids, NULL, rssi, NULL) == APMAP_OK);
+  }
+  CHECK(apmap_nav_get_state(nav, &state) == APMAP_OK);
+  const double true_y = 200.0 + 0.9 * (double)state.steps;
+  *pdr_error_m = hypot(state.x_m - 100.0, state.y_m - true_y);
+  CHECK(apmap_nav_get_fused_position(nav, final_fix) == APMAP_OK);
+  *fused_points = apmap_nav_fused_count(nav);
+  apmap_fused_position queued[64];
+  size_t got = 0;
+  CHECK(apmap_nav_read_fused(nav, queued, 64, &got) == APMAP_OK && got == *fused_points);
+  CHECK(apmap_nav_fused_count(nav) == 0);
+  if (got > 0) CHECK(queued[got - 1].x_m == final_fix->x_m || queued[got - 1].t_s < final_fix->t_s);
+  /* Removing the map stops the fusion. */
+  CHECK(apmap_nav_set_ap_map(nav, NULL, 0, NULL) == APMAP_OK);
+  apmap_fused_position none;
+  CHECK(apmap_nav_get_fused_position(nav, &none) == APMAP_ERROR_INVALID_ARGUMENT);
+  const double error = hypot(final_fix->x_m - 100.0, final_fix->y_m - true_y);
+  apmap_nav_destroy(nav);
+  return error;
+}
+
+static void TestFusion(void) {
+  double pdr_error = 0.0;
+  size_t points = 0;
+  apmap_fused_position fix;
+  const double known = FusionWalk(1, &pdr_error, &points, &fix);
+  printf("fusion, known start: error %.2f m (dead reckoning %.2f m), r95 %.2f m, %zu points\n",
+         known, pdr_error, fix.r95_m, points);
+  CHECK(pdr_error > 5.0);
+  CHECK(known < 0.5 * pdr_error); /* 12 scans at β = 0.2 against a 17° heading error */
+  CHECK(fix.initialised == 1 && fix.r95_m > 0.0 && fix.r95_m < 10.0);
+  CHECK(points >= 20 && points <= 28); /* one per step */
+  CHECK(fabs(fix.heading_offset_rad + 0.3) < 0.15);
+  const double unknown = FusionWalk(0, &pdr_error, &points, &fix);
+  printf("fusion, unknown start: error %.2f m, r95 %.2f m, %zu points\n", unknown, fix.r95_m,
+         points);
+  CHECK(unknown < 3.0);
+  CHECK(fix.initialised == 1);
+
+  apmap_nav* nav = NULL;
+  CHECK(apmap_nav_create(NULL, &nav) == APMAP_ERROR_NULL_ARGUMENT);
+  apmap_nav_options options;
+  apmap_nav_options_default(&options);
+  CHECK(apmap_nav_create(&options, &nav) == APMAP_OK);
+  apmap_map_ap bad = {NULL, 0.0, 0.0, 0, 0, NAN, NAN, NAN};
+  CHECK(apmap_nav_set_ap_map(nav, &bad, 1, NULL) == APMAP_ERROR_NULL_ARGUMENT);
+  bad.bssid = "02:00:00:00:00:01";
+  bad.x_m = 1e9;
+  CHECK(apmap_nav_set_ap_map(nav, &bad, 1, NULL) == APMAP_ERROR_INVALID_ARGUMENT);
+  bad.x_m = 0.0;
+  apmap_fusion_options fusion;
+  apmap_fusion_options_default(&fusion);
+  fusion.particles = 0;
+  CHECK(apmap_nav_set_ap_map(nav, &bad, 1, &fusion) == APMAP_ERROR_INVALID_OPTIONS);
+  CHECK(apmap_nav_set_ap_map(NULL, &bad, 1, NULL) == APMAP_ERROR_NULL_ARGUMENT);
+  apmap_fused_position none;
+  CHECK(apmap_nav_get_fused_position(nav, &none) == APMAP_ERROR_INVALID_ARGUMENT);
+  CHECK(apmap_nav_set_ap_map(nav, &bad, 1, NULL) == APMAP_OK);
+  CHECK(apmap_nav_get_fused_position(nav, &none) == APMAP_OK && none.initialised == 0);
+  apmap_nav_destroy(nav);
+}
+
 int main(void) {
   TestWalk();
   TestErrors();
+  TestFusion();
   if (failures != 0) fprintf(stderr, "%d checks failed\n", failures);
   return failures == 0 ? 0 : 1;
 }

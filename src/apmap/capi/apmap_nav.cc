@@ -3,7 +3,9 @@
 #include "apmap/capi/apmap_nav.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <memory>
 #include <cstring>
 #include <deque>
 #include <new>
@@ -12,6 +14,30 @@
 #include <vector>
 
 #include "apmap/nav/navigator.h"
+#include "apmap/position/particle_filter.h"
+
+namespace {
+
+apmap_fused_position ToFused(const apmap::position::FilterEstimate& e) {
+  apmap_fused_position out{};
+  out.t_s = e.t_s;
+  out.x_m = e.x_m;
+  out.y_m = e.y_m;
+  out.floor = e.floor;
+  out.has_floor = e.has_floor ? 1 : 0;
+  out.r95_m = e.r95_m;
+  out.heading_offset_rad = e.heading_offset_rad;
+  out.step_scale = e.step_scale;
+  out.initialised = e.initialised ? 1 : 0;
+  return out;
+}
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+}  // namespace
 
 struct apmap_nav {
   explicit apmap_nav(const apmap::nav::NavigatorSettings& settings) : navigator(settings) {
@@ -25,12 +51,20 @@ struct apmap_nav {
       out.error_m = p.error_m;
       out.step_index = p.step_index;
       points.push_back(out);
+      if (filter) {
+        filter->Predict({p.t_s, p.step_length_m, p.heading_rad});
+        if (filter->estimate().initialised) fused.push_back(ToFused(filter->estimate()));
+      }
     });
   }
   apmap::nav::Navigator navigator;
   std::deque<apmap_measurement> measurements;
   std::deque<apmap_track_point> points;
   std::vector<apmap::Measurement> scratch;
+  // Fusion (apmap_nav_set_ap_map): the filter refers to the map, so it is declared after it.
+  std::unique_ptr<apmap::position::ApMap> map;
+  std::unique_ptr<apmap::position::ParticleFilter> filter;
+  std::deque<apmap_fused_position> fused;
 };
 
 namespace {
@@ -285,6 +319,10 @@ apmap_status apmap_nav_push_wifi_scan_aged(apmap_nav* nav, double t_s, size_t co
       out.e_m = m.e_m;
       nav->measurements.push_back(out);
     }
+    if (nav->filter) {
+      for (apmap::WifiObservation& o : scan.observations) o.bssid = Lower(std::move(o.bssid));
+      nav->filter->Update(scan);
+    }
     return APMAP_OK;
   });
 }
@@ -323,6 +361,88 @@ apmap_status apmap_nav_read_track_points(apmap_nav* nav, apmap_track_point* out,
                                          size_t* written) {
   if (nav == nullptr) return APMAP_ERROR_NULL_ARGUMENT;
   return Guard([&] { return Drain(nav->points, out, capacity, written); });
+}
+
+void apmap_fusion_options_default(apmap_fusion_options* options) {
+  if (options == nullptr) return;
+  const apmap::position::ParticleFilterSettings s;
+  *options = apmap_fusion_options{};
+  options->particles = s.particles;
+  options->seed = s.seed;
+  options->known_start = 0;
+  options->start_floor = 0;
+  options->negative_information = s.scan.negative_information ? 1 : 0;
+  options->scan_exponent = s.scan_exponent;
+}
+
+apmap_status apmap_nav_set_ap_map(apmap_nav* nav, const apmap_map_ap* aps, size_t count,
+                                  const apmap_fusion_options* options) {
+  if (nav == nullptr || (count > 0 && aps == nullptr)) return APMAP_ERROR_NULL_ARGUMENT;
+  return Guard([&]() -> apmap_status {
+    apmap_fusion_options o;
+    apmap_fusion_options_default(&o);
+    if (options != nullptr) o = *options;
+    apmap::position::ParticleFilterSettings settings;
+    settings.particles = o.particles;
+    settings.seed = o.seed;
+    settings.scan_exponent = o.scan_exponent;
+    settings.scan.negative_information = o.negative_information != 0;
+    try {
+      settings.Validate();
+    } catch (const std::invalid_argument&) {
+      return APMAP_ERROR_INVALID_OPTIONS;
+    }
+    if (count == 0) {
+      nav->filter.reset();
+      nav->map.reset();
+      nav->fused.clear();
+      return APMAP_OK;
+    }
+    std::vector<apmap::position::MapAp> rows;
+    rows.reserve(count);
+    for (size_t i = 0; i < count; ++i) {
+      if (aps[i].bssid == nullptr) return APMAP_ERROR_NULL_ARGUMENT;
+      apmap::position::MapAp a;
+      a.bssid = Lower(aps[i].bssid);
+      if (a.bssid.size() > 31) return APMAP_ERROR_INVALID_ARGUMENT;
+      a.x_m = aps[i].x_m;
+      a.y_m = aps[i].y_m;
+      a.floor = aps[i].floor;
+      a.has_floor = aps[i].has_floor != 0;
+      a.r95_m = aps[i].r95_m;
+      a.c_dbm = aps[i].c_dbm;
+      a.n = aps[i].n;
+      rows.push_back(std::move(a));
+    }
+    auto map = std::make_unique<apmap::position::ApMap>(std::move(rows));  // invalid: throws
+    auto filter = std::make_unique<apmap::position::ParticleFilter>(*map, settings);
+    if (o.known_start != 0) {
+      const Eigen::Vector2d& p = nav->navigator.position_m();
+      // The navigator's heading is the frame the steps come in: the offset starts at 0.
+      filter->StartKnown({p.x(), p.y(), o.start_floor, 0.0});
+    }
+    nav->filter = std::move(filter);  // the old filter (referring to the old map) goes first
+    nav->map = std::move(map);
+    nav->fused.clear();
+    return APMAP_OK;
+  });
+}
+
+apmap_status apmap_nav_get_fused_position(const apmap_nav* nav, apmap_fused_position* out) {
+  if (nav == nullptr || out == nullptr) return APMAP_ERROR_NULL_ARGUMENT;
+  if (!nav->filter) return APMAP_ERROR_INVALID_ARGUMENT;
+  *out = ToFused(nav->filter->estimate());
+  return APMAP_OK;
+}
+
+size_t apmap_nav_fused_count(const apmap_nav* nav) {
+  return nav == nullptr ? 0 : nav->fused.size();
+}
+
+apmap_status apmap_nav_read_fused(apmap_nav* nav, apmap_fused_position* out, size_t capacity,
+                                  size_t* written) {
+  if (nav == nullptr) return APMAP_ERROR_NULL_ARGUMENT;
+  return Guard([&] { return Drain(nav->fused, out, capacity, written); });
 }
 
 }  // extern "C"

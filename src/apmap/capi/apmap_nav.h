@@ -164,6 +164,64 @@ size_t apmap_nav_track_point_count(const apmap_nav* nav);
 apmap_status apmap_nav_read_track_points(apmap_nav* nav, apmap_track_point* out, size_t capacity,
                                          size_t* written);
 
+/* ---- PDR + WiFi fusion with an AP map (issue 10; apmap::position::ParticleFilter) --------
+ * After apmap_nav_set_ap_map the handle runs a particle filter (docs/position.md): every step
+ * of the navigator moves it, every WiFi scan pushed weights it by the scan's likelihood
+ * against the map, and one fused position per step is queued for apmap_nav_read_fused. */
+
+/* One AP of the map, as `apmap locate` writes it (aps.csv). */
+typedef struct apmap_map_ap {
+  const char* bssid; /* required, ≤ 31 chars, the form the scans use (ASCII case ignored) */
+  double x_m;        /* local frame, m, |x|, |y| ≤ 1e5 */
+  double y_m;
+  int floor;
+  int has_floor; /* 0: the AP is on every floor (a map without floor numbers) */
+  double r95_m;  /* 95 % position radius, m, > 0; NaN: unknown (15 m) */
+  double c_dbm;  /* fitted RSSI at 1 m, dBm; NaN: not fitted (the map's median) */
+  double n;      /* fitted path-loss exponent; NaN: not fitted */
+} apmap_map_ap;
+
+typedef struct apmap_fusion_options {
+  size_t particles;    /* [1, 1e6]; default 2000 */
+  uint64_t seed;       /* the same seed and inputs give the same output */
+  int known_start;     /* 1: start at the navigator's current position and heading (before the
+                          first step: the start of apmap_nav_create's options) with a small
+                          spread; 0: unknown start, localised from the first scan with a map
+                          AP */
+  int start_floor;     /* floor of a known start (maps with floor numbers) */
+  int negative_information; /* 1: unheard map APs count as evidence (default 1) */
+  double scan_exponent;     /* each scan's likelihood to this power, (0, 1]; default 0.2 */
+} apmap_fusion_options;
+
+/* Defaults (unknown start). NULL is ignored. */
+void apmap_fusion_options_default(apmap_fusion_options* options);
+
+/* Hands the map to the handle (copied) and (re)starts the filter; steps and scans from now on
+ * are fused. options NULL: defaults. APMAP_ERROR_INVALID_ARGUMENT for a NULL/long/duplicate
+ * bssid or a position out of range, APMAP_ERROR_INVALID_OPTIONS for options out of range; the
+ * handle then keeps its previous map (or none). count = 0 removes the map (no fusion). */
+apmap_status apmap_nav_set_ap_map(apmap_nav* nav, const apmap_map_ap* aps, size_t count,
+                                  const apmap_fusion_options* options);
+
+typedef struct apmap_fused_position {
+  double t_s;
+  double x_m; /* weighted mean of the particles, local frame */
+  double y_m;
+  int floor;
+  int has_floor;
+  double r95_m;              /* 95 % quantile of the particles' distances from (x, y) */
+  double heading_offset_rad; /* estimated error of the navigator's heading (added to it) */
+  double step_scale;         /* estimated step-length scale */
+  int initialised;           /* 0: unknown start, no scan with a map AP yet (x, y meaningless) */
+} apmap_fused_position;
+
+/* The filter's current estimate. APMAP_ERROR_INVALID_ARGUMENT when no map is set. */
+apmap_status apmap_nav_get_fused_position(const apmap_nav* nav, apmap_fused_position* out);
+/* Queued fused positions, one per step once the filter is initialised. */
+size_t apmap_nav_fused_count(const apmap_nav* nav);
+apmap_status apmap_nav_read_fused(apmap_nav* nav, apmap_fused_position* out, size_t capacity,
+                                  size_t* written);
+
 #ifdef __cplusplus
 } /* extern "C" */
 #endif

@@ -88,8 +88,11 @@ struct ParticleFilterSettings {
   double global_r95_factor = 2.0;    // k, ≥ 1
   double global_min_sigma_m = 5.0;   // σ_g,min, m, > 0
 
-  // Update.
-  double scan_exponent = 1.0;      // β in (0, 1]
+  // Update. β: scans come every 2–4 s (Android throttling; MS ILC logs), the map's errors
+  // near a place are shared by every scan made there, and they decorrelate over the ~10–20 m
+  // an AP misplaced by a dead-reckoned survey is off (docs/position.md), i.e. 7–15 s of
+  // walking at 1.4 m/s: 3–5 scans carry the evidence of one, so β ≈ 1/5.
+  double scan_exponent = 0.2;      // β in (0, 1]
   double resample_fraction = 0.5;  // in (0, 1]
 
   void Validate() const;  // throws std::invalid_argument naming the rule
