@@ -31,3 +31,5 @@ apmap_add_benchmark(joint_benchmark SOURCES joint_benchmark.cc DEPS apmap::locat
 
 # --- positioning with the AP map (issue 10) ---------------------------------------------------
 apmap_add_benchmark(position_benchmark SOURCES position_benchmark.cc DEPS apmap::position fmt::fmt)
+apmap_add_benchmark(particle_filter_benchmark SOURCES particle_filter_benchmark.cc
+  DEPS apmap::position fmt::fmt)

@@ -293,8 +293,29 @@ apmap_locate_cli_chain(eval_position_wifi_only EXIT 0
 apmap_locate_cli_chain(eval_position_json EXIT 0
   STDOUT "\"all\": \\{.*\"median_m\".*\"walks\": .*\"errors_m\": . *[0-9]"
   SCRIPT "$APMAP track ${WALK} -o pos_track_json >/dev/null && $APMAP locate pos_track_json/measurements.csv -o pos_aps_json.csv >/dev/null && $APMAP eval-position ${WALK} --aps pos_aps_json.csv --wifi-only --json | tr -d '\\n'")
-apmap_add_cli_test(eval_position_needs_wifi_only EXIT 2 STDERR "only --wifi-only"
-  COMMAND eval-position ${WALK} --aps ${FIX}/position/bad_aps.csv)
+apmap_add_cli_test(eval_position_wifi_only_is_not_the_filter EXIT 2 STDERR "for the particle filter"
+  COMMAND eval-position ${WALK} --aps ${FIX}/position/small_aps.csv --wifi-only --known-start)
+# The PDR + WiFi particle filter (apmap position, eval-position without --wifi-only).
+apmap_locate_cli_chain(eval_position_known_start EXIT 0
+  STDOUT "^all \\(filter-known-start\\): [1-9][0-9]* truth points, median [0-9.]+ m, p90 [0-9.]+ m, mean [0-9.]+ m, [0-9.]+ % inside r95$"
+  SCRIPT "$APMAP track ${WALK} -o pf_track >/dev/null && $APMAP locate pf_track/measurements.csv -o pf_aps.csv >/dev/null && $APMAP eval-position ${WALK} --aps pf_aps.csv --known-start --particles 500 | tail -1")
+apmap_locate_cli_chain(position_trajectory_columns EXIT 0
+  STDOUT "^t_s,x_m,y_m,floor,r95_m [0-9.]+,-?[0-9.]+,-?[0-9.]+,,[0-9.]+ $"
+  SCRIPT "$APMAP track ${WALK} -o pf_track2 >/dev/null && $APMAP locate pf_track2/measurements.csv -o pf_aps2.csv >/dev/null && $APMAP position ${WALK} --aps pf_aps2.csv --start 194.5,132.45 --heading 90 -o pf_out --particles 500 >/dev/null && head -2 pf_out/trajectory.csv | tr '\\n' ' '")
+apmap_locate_cli_chain(position_json_unknown_start EXIT 0
+  STDOUT "\"start\": \"unknown\".*\"trajectory\": \"pf_out_json/trajectory.csv\""
+  SCRIPT "$APMAP position ${WALK} --aps ${FIX}/position/small_aps.csv -o pf_out_json --particles 200 --json | tr -d '\\n'")
+apmap_add_cli_test(position_heading_needs_start EXIT 2 STDERR "--heading needs --start"
+  COMMAND position ${WALK} --aps ${FIX}/position/small_aps.csv --heading 30 -o pf_bad)
+apmap_add_cli_test(position_bad_map EXIT 1 STDERR "bad_aps\\.csv:3: x_m"
+  COMMAND position ${WALK} --aps ${FIX}/position/bad_aps.csv -o pf_bad)
+apmap_add_cli_test(position_bad_floor_map EXIT 1 STDERR "bad_floor\\.geojson: not valid JSON"
+  COMMAND position ${WALK} --aps ${FIX}/position/small_aps.csv --floor-map
+          ${FIX}/position/bad_floor.geojson -o pf_bad)
+apmap_add_cli_test(position_no_aps EXIT 2 STDERR "--aps is required"
+  COMMAND position ${WALK} -o pf_bad)
+apmap_locate_cli_chain(position_refuses_to_overwrite_its_map EXIT 2 STDERR "refusing to overwrite"
+  SCRIPT "mkdir -p pf_ow && cp ${FIX}/position/small_aps.csv pf_ow/trajectory.csv && $APMAP position ${WALK} --aps pf_ow/trajectory.csv -o pf_ow")
 apmap_add_cli_test(eval_position_maps_per_log EXIT 2 STDERR "one map or one per log"
   COMMAND eval-position ${WALK} ${WALK} --aps ${FIX}/position/bad_aps.csv
           --aps ${FIX}/position/bad_aps.csv --aps ${FIX}/position/bad_aps.csv --wifi-only)

@@ -57,8 +57,10 @@ ParticleFilter::ParticleFilter(const ApMap& map, const ParticleFilterSettings& s
   distance_weight_.reserve(n);
   floor_votes_.assign(floors, 0.0);
   readings_.reserve(map.size());
+  repeated_aps_.reserve(map.size());
   ap_stamp_.assign(map.size(), 0);
   ap_slot_.assign(map.size(), 0);
+  last_sighting_s_.assign(map.size(), -std::numeric_limits<double>::infinity());
   site_stamp_.assign(map.site_count(), 0);
   heard_per_site_.assign(map.site_count(), 0);
   heard_terms_.resize(floors);
@@ -95,12 +97,16 @@ void ParticleFilter::StartKnown(const KnownStart& start) {
     log_w_[j] = 0.0;
   }
   initialised_ = true;
+  std::fill(last_sighting_s_.begin(), last_sighting_s_.end(),
+            -std::numeric_limits<double>::infinity());
   estimate_ = FilterEstimate{};
   ComputeEstimate();
 }
 
 void ParticleFilter::StartUnknown() {
   initialised_ = false;
+  std::fill(last_sighting_s_.begin(), last_sighting_s_.end(),
+            -std::numeric_limits<double>::infinity());
   estimate_ = FilterEstimate{};
 }
 
@@ -156,6 +162,21 @@ bool ParticleFilter::SelectReadings(const Scan& scan) {
       readings_[ap_slot_[*index]] = {*index, o.rssi_dbm, age_s};
     }
   }
+  // Cached repeats of a sighting already used: heard (no negative information), not reused.
+  // 1 ms: the logs' time resolution.
+  std::size_t fresh = 0;
+  repeated_aps_.clear();
+  for (std::size_t k = 0; k < readings_.size(); ++k) {
+    const Reading r = readings_[k];
+    const double sighting_s = scan.t_s - r.age_s;
+    if (std::abs(sighting_s - last_sighting_s_[r.ap]) < 1e-3) {
+      repeated_aps_.push_back(r.ap);
+      continue;
+    }
+    last_sighting_s_[r.ap] = sighting_s;
+    readings_[fresh++] = r;
+  }
+  readings_.resize(fresh);
   if (readings_.empty()) return false;
   // As LocateScan: strongest first (ties: map order), the max_heard_sites strongest sites with
   // all their BSSIDs; every heard site counts as heard (never as negative information).
@@ -177,6 +198,10 @@ bool ParticleFilter::SelectReadings(const Scan& scan) {
     }
   }
   readings_.resize(keep);
+  for (std::size_t ap : repeated_aps_) {
+    const std::size_t site = map_.ap(ap).site;
+    if (site_stamp_[site] != stamp_) site_stamp_[site] = stamp_, heard_per_site_[site] = 0;
+  }
   return true;
 }
 

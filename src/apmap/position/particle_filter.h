@@ -28,7 +28,9 @@
 // likelihood of position/scan_likelihood.h exactly as LocateScan uses it (same reading
 // selection: one reading per BSSID, the max_heard_sites strongest sites, a site's BSSIDs
 // averaged; negative information from the loudest unheard sites that could reach the cloud's
-// box). β ≤ 1 tempers the product over scans: consecutive scans 2–4 s apart see the same map
+// box). A cached reading (Android repeats a sighting in later scans with its age; over half the
+// MS ILC rows are such repeats) whose sighting time t − age was already used is skipped: the
+// same measurement must not weight the cloud twice. Its AP still counts as heard. β ≤ 1 tempers the product over scans: consecutive scans 2–4 s apart see the same map
 // errors, so they are not independent evidence (β = 1 treats them as if they were).
 // Resampling: systematic (Kitagawa 1996; Arulampalam et al. 2002), when the effective sample
 // size 1 / Σ w_j² falls below resample_fraction · N.
@@ -183,6 +185,8 @@ class ParticleFilter {
   std::vector<Reading> readings_;
   std::vector<std::int64_t> ap_stamp_;  // per map AP: stamp_ when heard in this scan
   std::vector<std::size_t> ap_slot_;    // its index in readings_
+  std::vector<std::size_t> repeated_aps_;
+  std::vector<double> last_sighting_s_;  // per map AP: sighting time (t − age) last used
   std::vector<std::int64_t> site_stamp_;
   std::vector<int> heard_per_site_;
   std::int64_t stamp_ = 0;
