@@ -174,16 +174,16 @@ void RunEvalPosition(const EvalPositionOptions& o) {
     std::cout << fmt::format("{}: {} {} scored, median {:.2f} m, p90 {:.2f} m, {:.0f} % inside r95",
                              w.file, w.summary.points, unit, w.summary.median_m, w.summary.p90_m,
                              100.0 * w.summary.coverage);
-    std::cout << (o.wifi_only ? fmt::format(" ({} without a map AP, {} outside the truth's time "
-                                            "span)\n",
-                                            w.no_fix, w.outside_truth)
-                              : fmt::format(" ({} before the first fused point)\n",
-                                            w.outside_truth));
+    std::cout << (o.wifi_only
+                      ? fmt::format(" ({} without a map AP, {} outside the truth's time "
+                                    "span)\n",
+                                    w.no_fix, w.outside_truth)
+                      : fmt::format(" ({} before the first fused point)\n", w.outside_truth));
   }
   std::cout << fmt::format(
       "{}: {} {}, median {:.2f} m, p90 {:.2f} m, mean {:.2f} m, {:.1f} % inside r95\n",
-      o.wifi_only ? std::string("all") : "all (" + mode + ")", pooled.points, unit, pooled.median_m, pooled.p90_m, pooled.mean_m,
-      100.0 * pooled.coverage);
+      o.wifi_only ? std::string("all") : "all (" + mode + ")", pooled.points, unit, pooled.median_m,
+      pooled.p90_m, pooled.mean_m, 100.0 * pooled.coverage);
 }
 
 }  // namespace

@@ -122,8 +122,7 @@ void RunPosition(const PositionOptions& o) {
                            walls ? fmt::format(", {} walls", walls->size()) : "", csv.string());
   if (!points.empty()) {
     std::cout << fmt::format("final: t {:.1f} s, ({:.2f}, {:.2f}) m, r95 {:.1f} m\n",
-                             points.back().t_s, points.back().x_m, points.back().y_m,
-                             final_r95_m);
+                             points.back().t_s, points.back().x_m, points.back().y_m, final_r95_m);
   }
 }
 

@@ -4,8 +4,7 @@
 
 namespace apmap::cli {
 
-std::vector<position::FusedPoint> FuseLog(const formats::SensorLog& log,
-                                          const position::ApMap& map,
+std::vector<position::FusedPoint> FuseLog(const formats::SensorLog& log, const position::ApMap& map,
                                           const position::WallMap* walls,
                                           const std::optional<FusionStart>& start,
                                           const nav::NavigatorSettings& nav_settings,

@@ -20,8 +20,7 @@ struct FusionStart {
 
 // start: known start (the navigator starts there with that heading; the filter's heading
 // offset is 0 ± its spread); nullopt: unknown start (global localisation from the first scan).
-std::vector<position::FusedPoint> FuseLog(const formats::SensorLog& log,
-                                          const position::ApMap& map,
+std::vector<position::FusedPoint> FuseLog(const formats::SensorLog& log, const position::ApMap& map,
                                           const position::WallMap* walls,
                                           const std::optional<FusionStart>& start,
                                           const nav::NavigatorSettings& nav_settings,

@@ -79,7 +79,8 @@ TEST(ParticleFilter, KnownStartStaysOnTheWalkWhereDeadReckoningDrifts) {
   const auto traj = FuseWalk(f, w.steps, w.scans, 0.0);
   // Dead reckoning alone: 112 m walked, 10 % long and 7° off: ~17 m from the truth at the end.
   double dr_x = 10.0, dr_y = 2.0;
-  for (const PdrStep& st : w.steps) dr_x -= st.length_m * std::sin(st.heading_rad), dr_y += st.length_m * std::cos(st.heading_rad);
+  for (const PdrStep& st : w.steps)
+    dr_x -= st.length_m * std::sin(st.heading_rad), dr_y += st.length_m * std::cos(st.heading_rad);
   const double dr_error = std::hypot(dr_x - w.truth.back().x_m, dr_y - w.truth.back().y_m);
   EXPECT_GT(dr_error, 12.0);
   double worst = 0.0;

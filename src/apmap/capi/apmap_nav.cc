@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <memory>
 #include <cstring>
 #include <deque>
+#include <memory>
 #include <new>
 #include <stdexcept>
 #include <string>

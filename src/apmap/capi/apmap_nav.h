@@ -182,13 +182,13 @@ typedef struct apmap_map_ap {
 } apmap_map_ap;
 
 typedef struct apmap_fusion_options {
-  size_t particles;    /* [1, 1e6]; default 2000 */
-  uint64_t seed;       /* the same seed and inputs give the same output */
-  int known_start;     /* 1: start at the navigator's current position and heading (before the
-                          first step: the start of apmap_nav_create's options) with a small
-                          spread; 0: unknown start, localised from the first scan with a map
-                          AP */
-  int start_floor;     /* floor of a known start (maps with floor numbers) */
+  size_t particles;         /* [1, 1e6]; default 2000 */
+  uint64_t seed;            /* the same seed and inputs give the same output */
+  int known_start;          /* 1: start at the navigator's current position and heading (before the
+                               first step: the start of apmap_nav_create's options) with a small
+                               spread; 0: unknown start, localised from the first scan with a map
+                               AP */
+  int start_floor;          /* floor of a known start (maps with floor numbers) */
   int negative_information; /* 1: unheard map APs count as evidence (default 1) */
   double scan_exponent;     /* each scan's likelihood to this power, (0, 1]; default 0.2 */
 } apmap_fusion_options;

@@ -84,8 +84,8 @@ std::vector<position::WallSegment> ReadFloorPlanWalls(const std::filesystem::pat
         " with {\"map_info\": {\"width\", \"height\"}}";
     if (!std::filesystem::exists(info_path)) throw ParseError(path.string(), 0, why);
     const Json info = ReadJson(info_path);
-    const Json* map_info = info.is_object() && info.contains("map_info") ? &info["map_info"]
-                                                                          : nullptr;
+    const Json* map_info =
+        info.is_object() && info.contains("map_info") ? &info["map_info"] : nullptr;
     if (map_info == nullptr || !map_info->is_object() || !map_info->contains("width") ||
         !map_info->contains("height") || !(*map_info)["width"].is_number() ||
         !(*map_info)["height"].is_number()) {

@@ -20,17 +20,17 @@ double WrapAngle(double a) {
 
 void ParticleFilterSettings::Validate() const {
   const auto nonneg = [](double v) { return v >= 0.0 && std::isfinite(v); };
-  const bool ok =
-      particles >= 1 && particles <= 1000000 && nonneg(step_length_sigma) &&
-      nonneg(step_heading_sigma_rad) && nonneg(heading_drift_sigma_rad) &&
-      nonneg(scale_drift_sigma) && scale_min > 0.0 && scale_min <= 1.0 && scale_max >= 1.0 &&
-      std::isfinite(scale_max) && floor_change_probability >= 0.0 &&
-      floor_change_probability <= 1.0 && wall_crossing_weight > 0.0 &&
-      wall_crossing_weight <= 1.0 && nonneg(start_position_sigma_m) &&
-      nonneg(start_heading_sigma_rad) && nonneg(start_scale_sigma) && global_r95_factor >= 1.0 &&
-      std::isfinite(global_r95_factor) && global_min_sigma_m > 0.0 &&
-      std::isfinite(global_min_sigma_m) && scan_exponent > 0.0 && scan_exponent <= 1.0 &&
-      resample_fraction > 0.0 && resample_fraction <= 1.0;
+  const bool ok = particles >= 1 && particles <= 1000000 && nonneg(step_length_sigma) &&
+                  nonneg(step_heading_sigma_rad) && nonneg(heading_drift_sigma_rad) &&
+                  nonneg(scale_drift_sigma) && scale_min > 0.0 && scale_min <= 1.0 &&
+                  scale_max >= 1.0 && std::isfinite(scale_max) && floor_change_probability >= 0.0 &&
+                  floor_change_probability <= 1.0 && wall_crossing_weight > 0.0 &&
+                  wall_crossing_weight <= 1.0 && nonneg(start_position_sigma_m) &&
+                  nonneg(start_heading_sigma_rad) && nonneg(start_scale_sigma) &&
+                  global_r95_factor >= 1.0 && std::isfinite(global_r95_factor) &&
+                  global_min_sigma_m > 0.0 && std::isfinite(global_min_sigma_m) &&
+                  scan_exponent > 0.0 && scan_exponent <= 1.0 && resample_fraction > 0.0 &&
+                  resample_fraction <= 1.0;
   if (!ok) {
     throw std::invalid_argument(
         "ParticleFilterSettings: need 1 <= particles <= 10^6, finite noise sigmas >= 0, "
@@ -48,8 +48,8 @@ ParticleFilter::ParticleFilter(const ApMap& map, const ParticleFilterSettings& s
   map_floors_ = map.floors();
   const std::size_t n = settings_.particles;
   const std::size_t floors = std::max<std::size_t>(1, map_floors_.size());
-  for (auto* v : {&x_, &y_, &offset_, &scale_, &log_w_, &tmp_x_, &tmp_y_, &tmp_offset_,
-                  &tmp_scale_, &weight_}) {
+  for (auto* v : {&x_, &y_, &offset_, &scale_, &log_w_, &tmp_x_, &tmp_y_, &tmp_offset_, &tmp_scale_,
+                  &weight_}) {
     v->assign(n, 0.0);
   }
   floor_.assign(n, 0);
@@ -124,9 +124,10 @@ void ParticleFilter::Predict(const PdrStep& step) {
   bool hit = false;
   for (std::size_t j = 0; j < x_.size(); ++j) {
     offset_[j] = WrapAngle(offset_[j] + s.heading_drift_sigma_rad * normal_(rng_));
-    scale_[j] = std::clamp(scale_[j] + s.scale_drift_sigma * normal_(rng_), s.scale_min,
-                           s.scale_max);
-    const double l = std::max(0.0, length_m * scale_[j] * (1.0 + s.step_length_sigma * normal_(rng_)));
+    scale_[j] =
+        std::clamp(scale_[j] + s.scale_drift_sigma * normal_(rng_), s.scale_min, s.scale_max);
+    const double l =
+        std::max(0.0, length_m * scale_[j] * (1.0 + s.step_length_sigma * normal_(rng_)));
     const double a = heading_rad + offset_[j] + s.step_heading_sigma_rad * normal_(rng_);
     const double nx = x_[j] - l * std::sin(a), ny = y_[j] + l * std::cos(a);
     if (walls_ != nullptr && l > 0.0 && walls_->Crosses(x_[j], y_[j], nx, ny)) {
@@ -311,8 +312,8 @@ bool ParticleFilter::InitialiseFromScan(const Scan& scan) {
     scale_[j] = std::clamp(1.0 + s.start_scale_sigma * normal_(rng_), s.scale_min, s.scale_max);
     floor_[j] = floor_index;
     // L^β / q: −log q = (ux² + uy²) / 2 + const.
-    log_w_[j] = s.scan_exponent * LogLikelihood(floor_index, x_[j], y_[j]) +
-                0.5 * (ux * ux + uy * uy);
+    log_w_[j] =
+        s.scan_exponent * LogLikelihood(floor_index, x_[j], y_[j]) + 0.5 * (ux * ux + uy * uy);
   }
   initialised_ = true;
   ++estimate_.scans;

@@ -30,10 +30,11 @@
 // averaged; negative information from the loudest unheard sites that could reach the cloud's
 // box). A cached reading (Android repeats a sighting in later scans with its age; over half the
 // MS ILC rows are such repeats) whose sighting time t − age was already used is skipped: the
-// same measurement must not weight the cloud twice. Its AP still counts as heard. β ≤ 1 tempers the product over scans: consecutive scans 2–4 s apart see the same map
-// errors, so they are not independent evidence (β = 1 treats them as if they were).
-// Resampling: systematic (Kitagawa 1996; Arulampalam et al. 2002), when the effective sample
-// size 1 / Σ w_j² falls below resample_fraction · N.
+// same measurement must not weight the cloud twice. Its AP still counts as heard. β ≤ 1 tempers the
+// product over scans: consecutive scans 2–4 s apart see the same map errors, so they are not
+// independent evidence (β = 1 treats them as if they were). Resampling: systematic (Kitagawa 1996;
+// Arulampalam et al. 2002), when the effective sample size 1 / Σ w_j² falls below resample_fraction
+// · N.
 //
 // Start: known (position, heading offset 0 with σ_δ0, scale 1 with σ_s0, position with σ_p0), or
 // unknown (global localisation): at the first scan with a map AP, positions are drawn from
@@ -82,13 +83,13 @@ struct ParticleFilterSettings {
   double wall_crossing_weight = 1e-3;       // (0, 1]
 
   // Known start.
-  double start_position_sigma_m = 0.5;     // per axis, ≥ 0 (a surveyed waypoint)
-  double start_heading_sigma_rad = 0.17;   // ≥ 0 (10°)
-  double start_scale_sigma = 0.10;         // ≥ 0 (also for the unknown start)
+  double start_position_sigma_m = 0.5;    // per axis, ≥ 0 (a surveyed waypoint)
+  double start_heading_sigma_rad = 0.17;  // ≥ 0 (10°)
+  double start_scale_sigma = 0.10;        // ≥ 0 (also for the unknown start)
 
   // Unknown start.
-  double global_r95_factor = 2.0;    // k, ≥ 1
-  double global_min_sigma_m = 5.0;   // σ_g,min, m, > 0
+  double global_r95_factor = 2.0;   // k, ≥ 1
+  double global_min_sigma_m = 5.0;  // σ_g,min, m, > 0
 
   // Update. β: scans come every 2–4 s (Android throttling; MS ILC logs), the map's errors
   // near a place are shared by every scan made there, and they decorrelate over the ~10–20 m
@@ -103,13 +104,13 @@ struct ParticleFilterSettings {
 // One dead-reckoned step as the navigator reports it.
 struct PdrStep {
   double t_s = 0.0;
-  double length_m = 0.0;    // l, m (non-finite or ≤ 0: no move, the noise still applies)
+  double length_m = 0.0;     // l, m (non-finite or ≤ 0: no move, the noise still applies)
   double heading_rad = 0.0;  // α, navigator frame, counter-clockwise from north
 };
 
 struct KnownStart {
   double x_m = 0.0, y_m = 0.0;
-  int floor = 0;                 // used when the map has floors (else ignored)
+  int floor = 0;                    // used when the map has floors (else ignored)
   double heading_offset_rad = 0.0;  // mean δ: 0 when the navigator was started with the heading
 };
 

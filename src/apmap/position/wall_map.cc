@@ -51,8 +51,8 @@ WallMap::WallMap(std::vector<WallSegment> walls, double cell_m) : cell_m_(cell_m
   nx_ = static_cast<std::int64_t>(cells_x);
   ny_ = static_cast<std::int64_t>(cells_y);
   const auto cell_of = [&](double v, double origin, std::int64_t n) {
-    return std::clamp(static_cast<std::int64_t>(std::floor((v - origin) / cell_m)),
-                      std::int64_t{0}, n - 1);
+    return std::clamp(static_cast<std::int64_t>(std::floor((v - origin) / cell_m)), std::int64_t{0},
+                      n - 1);
   };
   // Two passes (count, then fill): compressed rows, allocated once.
   std::vector<std::uint32_t> count(static_cast<std::size_t>(nx_ * ny_) + 1, 0);
