@@ -45,3 +45,7 @@ apmap_add_fuzzer(fuzz_locate SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_locate.cc
 # --- command-line values parsed by formats (issue 9) -----------------------------------------
 apmap_add_fuzzer(fuzz_origin SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_origin.cc
   DEPS apmap::formats CORPUS fuzz_origin)
+
+# --- positioning inputs (issue 10) -----------------------------------------------------------
+apmap_add_fuzzer(fuzz_floor_plan SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_floor_plan.cc
+  DEPS apmap::formats CORPUS fuzz_floor_plan)

@@ -215,6 +215,10 @@ TEST(WallMap, CrossingIsAProperIntersection) {
   EXPECT_FALSE(walls.Crosses(100.0, 100.0, 101.0, 101.0));  // beyond all walls
   EXPECT_TRUE(walls.Crosses(-15.0, -0.5, 25.0, 0.5));       // a long move over many cells
   EXPECT_FALSE(walls.Crosses(std::nan(""), 0.0, 1.0, 1.0));
+  // A box of 10^5 km: coarser cells, the same answers.
+  const WallMap huge({{0.0, 0.0, 10.0, 0.0}, {-1e8, -1e8, -1e8 + 1.0, -1e8}});
+  EXPECT_TRUE(huge.Crosses(2.0, -1.0, 2.0, 1.0));
+  EXPECT_FALSE(huge.Crosses(2.0, 1.0, 3.0, 2.0));
   const WallMap degenerate({{1.0, 1.0, 1.0, 1.0}});
   EXPECT_EQ(degenerate.size(), 0u);
   EXPECT_EQ(degenerate.dropped(), 1u);

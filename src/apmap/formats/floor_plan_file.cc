@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "apmap/formats/parse_error.h"
@@ -15,14 +16,35 @@ namespace {
 
 using Json = nlohmann::json;
 
-nlohmann::json ReadJson(const std::filesystem::path& path) {
+std::string ReadText(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ParseError(path.string(), 0, "cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+nlohmann::json ParseJson(std::string_view text, const std::string& name) {
   try {
-    return Json::parse(in);
+    return Json::parse(text);
   } catch (const Json::exception& e) {
-    throw ParseError(path.string(), 0, std::string("not valid JSON: ") + e.what());
+    throw ParseError(name, 0, std::string("not valid JSON: ") + e.what());
   }
+}
+
+// floor_info.json beside the plan, when there is one.
+std::optional<FloorSize> ReadFloorSize(const std::filesystem::path& plan) {
+  const auto info_path = plan.parent_path() / "floor_info.json";
+  if (!std::filesystem::exists(info_path)) return std::nullopt;
+  const Json info = ParseJson(ReadText(info_path), info_path.string());
+  const Json* map_info =
+      info.is_object() && info.contains("map_info") ? &info["map_info"] : nullptr;
+  if (map_info == nullptr || !map_info->is_object() || !map_info->contains("width") ||
+      !map_info->contains("height") || !(*map_info)["width"].is_number() ||
+      !(*map_info)["height"].is_number()) {
+    throw ParseError(info_path.string(), 0, "no map_info.width and map_info.height numbers");
+  }
+  return FloorSize{(*map_info)["width"].get<double>(), (*map_info)["height"].get<double>()};
 }
 
 // A polyline of [x, y, ...] positions; nothing for anything else.
@@ -57,7 +79,14 @@ void AddGeometry(const Json& g, std::vector<std::array<double, 2>>& points,
 }  // namespace
 
 std::vector<position::WallSegment> ReadFloorPlanWalls(const std::filesystem::path& path) {
-  const Json doc = ReadJson(path);
+  const std::string text = ReadText(path);
+  return ParseFloorPlanWalls(text, path.string(), ReadFloorSize(path));
+}
+
+std::vector<position::WallSegment> ParseFloorPlanWalls(std::string_view json_text,
+                                                       const std::string& name,
+                                                       const std::optional<FloorSize>& size) {
+  const Json doc = ParseJson(json_text, name);
   std::vector<std::array<double, 2>> points;
   std::vector<std::size_t> breaks;
   if (doc.is_object() && doc.contains("features") && doc["features"].is_array()) {
@@ -70,33 +99,24 @@ std::vector<position::WallSegment> ReadFloorPlanWalls(const std::filesystem::pat
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
   for (const auto& [x, y] : points) {
     if (!std::isfinite(x) || !std::isfinite(y)) {
-      throw ParseError(path.string(), 0, "a coordinate is not finite");
+      throw ParseError(name, 0, "a coordinate is not finite");
     }
     x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
   }
-  if (points.size() < 2) throw ParseError(path.string(), 0, "no line or polygon coordinates");
+  if (points.size() < 2) throw ParseError(name, 0, "no line or polygon coordinates");
   const bool degrees = x0 >= -180.0 && x1 <= 180.0 && y0 >= -90.0 && y1 <= 90.0;
   double sx = 1.0, sy = 1.0, ox = 0.0, oy = 0.0;
   if (degrees) {
-    const auto info_path = path.parent_path() / "floor_info.json";
-    const std::string why =
-        "coordinates in degrees need the floor's size in metres: " + info_path.string() +
-        " with {\"map_info\": {\"width\", \"height\"}}";
-    if (!std::filesystem::exists(info_path)) throw ParseError(path.string(), 0, why);
-    const Json info = ReadJson(info_path);
-    const Json* map_info =
-        info.is_object() && info.contains("map_info") ? &info["map_info"] : nullptr;
-    if (map_info == nullptr || !map_info->is_object() || !map_info->contains("width") ||
-        !map_info->contains("height") || !(*map_info)["width"].is_number() ||
-        !(*map_info)["height"].is_number()) {
-      throw ParseError(info_path.string(), 0, "no map_info.width and map_info.height numbers");
+    if (!size) {
+      throw ParseError(name, 0,
+                       "coordinates in degrees need the floor's size in metres: floor_info.json "
+                       "beside the plan, with {\"map_info\": {\"width\", \"height\"}}");
     }
-    const double width_m = (*map_info)["width"].get<double>();
-    const double height_m = (*map_info)["height"].get<double>();
-    if (!(width_m > 0.0 && height_m > 0.0 && x1 > x0 && y1 > y0)) {
-      throw ParseError(info_path.string(), 0, "the floor's width, height and extent must be > 0");
+    if (!(size->width_m > 0.0 && size->height_m > 0.0 && std::isfinite(size->width_m) &&
+          std::isfinite(size->height_m) && x1 > x0 && y1 > y0)) {
+      throw ParseError(name, 0, "the floor's width, height and extent must be finite and > 0");
     }
-    sx = width_m / (x1 - x0), sy = height_m / (y1 - y0), ox = x0, oy = y0;
+    sx = size->width_m / (x1 - x0), sy = size->height_m / (y1 - y0), ox = x0, oy = y0;
   }
   std::vector<position::WallSegment> walls;
   std::size_t begin = 0;
@@ -107,7 +127,7 @@ std::vector<position::WallSegment> ReadFloorPlanWalls(const std::filesystem::pat
     }
     begin = end;
   }
-  if (walls.empty()) throw ParseError(path.string(), 0, "no wall segments");
+  if (walls.empty()) throw ParseError(name, 0, "no wall segments");
   return walls;
 }
 

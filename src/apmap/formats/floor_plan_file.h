@@ -13,14 +13,28 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "apmap/position/wall_map.h"
 
 namespace apmap::formats {
 
-// Throws ParseError ("file:0: reason") for unreadable JSON, no walls, or degrees without a
+// The floor's size in metres (floor_info.json's map_info), for a plan in degrees.
+struct FloorSize {
+  double width_m = 0.0, height_m = 0.0;
+};
+
+// Throws ParseError ("file: reason") for unreadable JSON, no walls, or degrees without a
 // usable floor_info.json.
 std::vector<position::WallSegment> ReadFloorPlanWalls(const std::filesystem::path& path);
+
+// The same on the text of a plan (name: for messages); size: the floor's size when known
+// (a plan in degrees without it is a ParseError). Never throws anything but ParseError.
+std::vector<position::WallSegment> ParseFloorPlanWalls(std::string_view json_text,
+                                                       const std::string& name,
+                                                       const std::optional<FloorSize>& size);
 
 }  // namespace apmap::formats

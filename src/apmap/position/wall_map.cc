@@ -43,16 +43,23 @@ WallMap::WallMap(std::vector<WallSegment> walls, double cell_m) : cell_m_(cell_m
     y1 = std::max({y1, w.y0_m, w.y1_m});
   }
   if (walls_.empty()) return;
-  const double cells_x = std::floor((x1 - x0_m_) / cell_m) + 1.0;
-  const double cells_y = std::floor((y1 - y0_m_) / cell_m) + 1.0;
-  if (cells_x * cells_y > static_cast<double>(1 << 24)) {
-    throw std::invalid_argument("WallMap: the walls span more than 2^24 cells; use larger cells");
+  if (!std::isfinite(x1 - x0_m_) || !std::isfinite(y1 - y0_m_)) {
+    throw std::invalid_argument("WallMap: the walls' extent overflows");
   }
+  // A plan far larger than a building: coarser cells (more walls per cell, same answers).
+  double cells_x = 0.0, cells_y = 0.0;
+  while (true) {
+    cells_x = std::floor((x1 - x0_m_) / cell_m_) + 1.0;
+    cells_y = std::floor((y1 - y0_m_) / cell_m_) + 1.0;
+    if (cells_x * cells_y <= static_cast<double>(1 << 22)) break;
+    cell_m_ *= 2.0;
+  }
+  const double cell_m_used = cell_m_;
   nx_ = static_cast<std::int64_t>(cells_x);
   ny_ = static_cast<std::int64_t>(cells_y);
   const auto cell_of = [&](double v, double origin, std::int64_t n) {
-    return std::clamp(static_cast<std::int64_t>(std::floor((v - origin) / cell_m)), std::int64_t{0},
-                      n - 1);
+    return std::clamp(static_cast<std::int64_t>(std::floor((v - origin) / cell_m_used)),
+                      std::int64_t{0}, n - 1);
   };
   // Two passes (count, then fill): compressed rows, allocated once.
   std::vector<std::uint32_t> count(static_cast<std::size_t>(nx_ * ny_) + 1, 0);
