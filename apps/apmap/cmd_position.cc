@@ -220,6 +220,7 @@ void RegisterPositionCommands(CLI::App& app) {
   cmd->add_flag("--json", o->json, "print one JSON document");
   cmd->add_option("--plot", o->plot_dir, "write DIR/position_cdf.png (needs gnuplot)");
   cmd->callback([o]() { RunEvalPosition(*o); });
+  RegisterPositionWalkCommand(app);  // `apmap position` (cmd_position_walk.cc)
 }
 
 }  // namespace apmap::cli

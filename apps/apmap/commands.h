@@ -34,10 +34,11 @@ void RegisterApCommands(CLI::App& app, CLI::App& simulate);
 // eval: every AP-localisation method on every data set with known positions (issue 8).
 void RegisterEvalCommand(CLI::App& app);
 
-// eval-position: positioning people with the AP map (issue 10).
+// eval-position and position: positioning people with the AP map (issue 10).
 void RegisterPositionCommands(CLI::App& app);
 
-// position: one log through the PDR + WiFi particle filter (issue 10).
+// position: one log through the PDR + WiFi particle filter (issue 10; called by
+// RegisterPositionCommands).
 void RegisterPositionWalkCommand(CLI::App& app);
 
 }  // namespace apmap::cli

@@ -26,7 +26,6 @@ int main(int argc, char** argv) {
   apmap::cli::RegisterApCommands(app, *simulate);
   apmap::cli::RegisterEvalCommand(app);
   apmap::cli::RegisterPositionCommands(app);
-  apmap::cli::RegisterPositionWalkCommand(app);
 
   if (const auto unknown = apmap::cli::UnknownCommandMessage(app, argc, argv)) {
     std::cerr << "apmap: " << *unknown << "\nRun with --help for more information.\n";

@@ -30,6 +30,9 @@
 extern "C" {
 #endif
 
+/* A C header: typedef'd structs and snake_case names are the C convention, not C++ style.
+ * NOLINTBEGIN(modernize-use-using, readability-identifier-naming) */
+
 typedef enum apmap_status {
   APMAP_OK = 0,
   APMAP_ERROR_NULL_ARGUMENT = 1,    /* a required pointer was NULL */
@@ -221,6 +224,8 @@ apmap_status apmap_nav_get_fused_position(const apmap_nav* nav, apmap_fused_posi
 size_t apmap_nav_fused_count(const apmap_nav* nav);
 apmap_status apmap_nav_read_fused(apmap_nav* nav, apmap_fused_position* out, size_t capacity,
                                   size_t* written);
+
+/* NOLINTEND(modernize-use-using, readability-identifier-naming) */
 
 #ifdef __cplusplus
 } /* extern "C" */
