@@ -23,7 +23,7 @@ bool SegmentsCross(const WallSegment& m, const WallSegment& w) {
   return o3 * o4 < 0.0;
 }
 
-WallMap::WallMap(std::vector<WallSegment> walls, double cell_m) : cell_m_(cell_m) {
+WallMap::WallMap(const std::vector<WallSegment>& walls, double cell_m) : cell_m_(cell_m) {
   if (!(cell_m > 0.0) || !std::isfinite(cell_m)) {
     throw std::invalid_argument("WallMap: cell_m must be finite and > 0");
   }

@@ -29,7 +29,7 @@ class WallMap {
   // doubled until the walls' box has at most 2^22 cells. Non-finite or zero-length segments
   // are dropped (counted in dropped()). Throws std::invalid_argument for cell_m ≤ 0 or
   // non-finite, or a wall box whose extent overflows a double.
-  explicit WallMap(std::vector<WallSegment> walls, double cell_m = 2.0);
+  explicit WallMap(const std::vector<WallSegment>& walls, double cell_m = 2.0);
 
   // True when the move from (x0, y0) to (x1, y1) crosses a wall. Never throws; non-finite
   // input is no crossing.
