@@ -18,6 +18,7 @@
 #include "apmap/formats/plot.h"
 #include "apmap/position/scan_evaluation.h"
 #include "cli_common.h"
+#include "cli_limits.h"
 #include "commands.h"
 #include "nav_options.h"
 #include "position_fusion.h"
@@ -209,11 +210,11 @@ void RegisterPositionCommands(CLI::App& app) {
                   "particle filter: floor plan GeoJSON whose walls the walker does not cross")
       ->check(CLI::ExistingPath);
   cmd->add_option("--particles", o->particles, "particle filter: number of particles")
-      ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}));
+      ->check(InRange(1, 1e6));
   cmd->add_option("--seed", o->seed, "particle filter: random seed");
   cmd->add_option("--scan-exponent", o->scan_exponent,
                   "particle filter: each scan's likelihood to this power, (0, 1]")
-      ->check(CLI::Range(1e-3, 1.0));
+      ->check(InRange(1e-3, 1.0));
   o->nav.Add(*cmd);
   cmd->add_flag("--no-negative-info", o->no_negative_info,
                 "do not use the map's unheard APs (negative information)");

@@ -153,8 +153,7 @@ void RegisterPositionWalkCommand(CLI::App& app) {
                   "with floor_info.json beside it)")
       ->check(CLI::ExistingPath);
   cmd->add_option("-o,--output-dir", o->out_dir, "Output folder (default: <log>.position)");
-  cmd->add_option("--particles", o->particles, "Number of particles")
-      ->check(CLI::Range(std::size_t{1}, std::size_t{1000000}));
+  cmd->add_option("--particles", o->particles, "Number of particles")->check(InRange(1, 1e6));
   cmd->add_option("--seed", o->seed, "Random seed (the same seed gives the same output)");
   cmd->add_flag("--no-negative-info", o->no_negative_info,
                 "do not use the map's unheard APs (negative information)");

@@ -312,6 +312,8 @@ apmap_add_cli_test(position_bad_map EXIT 1 STDERR "bad_aps\\.csv:3: x_m"
 apmap_add_cli_test(position_bad_floor_map EXIT 1 STDERR "bad_floor\\.geojson: not valid JSON"
   COMMAND position ${WALK} --aps ${FIX}/position/small_aps.csv --floor-map
           ${FIX}/position/bad_floor.geojson -o pf_bad)
+apmap_add_cli_test(range_position_particles EXIT 2 STDERR "^--particles: 0 is not in \\[1, 1e\\+06\\]$"
+  COMMAND position ${WALK} --aps ${FIX}/position/small_aps.csv --particles 0)
 apmap_add_cli_test(position_no_aps EXIT 2 STDERR "--aps is required"
   COMMAND position ${WALK} -o pf_bad)
 apmap_locate_cli_chain(position_refuses_to_overwrite_its_map EXIT 2 STDERR "refusing to overwrite"
