@@ -37,3 +37,5 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB_BENCH REQUIRED IMPORTED_TARGET cpp-httplib)
 apmap_add_benchmark(server_benchmark SOURCES server_benchmark.cc
   DEPS apmap::server apmap::storage apmap::locate PkgConfig::HTTPLIB_BENCH SQLite::SQLite3)
+apmap_add_benchmark(particle_filter_benchmark SOURCES particle_filter_benchmark.cc
+  DEPS apmap::position fmt::fmt)

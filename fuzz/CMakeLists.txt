@@ -49,3 +49,6 @@ apmap_add_fuzzer(fuzz_origin SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_origin.cc
 # --- the crowdsourcing server's request bodies (issue 11) ------------------------------------
 apmap_add_fuzzer(fuzz_server_bodies SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_server_bodies.cc
   DEPS apmap::formats CORPUS fuzz_server_bodies)
+# --- positioning inputs (issue 10) -----------------------------------------------------------
+apmap_add_fuzzer(fuzz_floor_plan SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_floor_plan.cc
+  DEPS apmap::formats CORPUS fuzz_floor_plan)

@@ -34,10 +34,13 @@ void RegisterApCommands(CLI::App& app, CLI::App& simulate);
 // eval: every AP-localisation method on every data set with known positions (issue 8).
 void RegisterEvalCommand(CLI::App& app);
 
-// eval-position: positioning people with the AP map (issue 10).
+// eval-position and position: positioning people with the AP map (issue 10).
 void RegisterPositionCommands(CLI::App& app);
 
 // serve, keys add: the crowdsourcing server (issue 11).
 void RegisterServeCommands(CLI::App& app);
+// position: one log through the PDR + WiFi particle filter (issue 10; called by
+// RegisterPositionCommands).
+void RegisterPositionWalkCommand(CLI::App& app);
 
 }  // namespace apmap::cli

@@ -42,6 +42,9 @@ apmap_add_library(formats
     plots/ap_heatmap.cc
     plots/ap_result_heatmap.cc
 
+    # site/: a floor's plan (walls from geojson_map.json) for the particle filter
+    site/floor_plan_file.cc
+
     # api/: request bodies of the server (measurement rows as CSV/JSON, ichnaea geosubmit and
     # geolocate JSON)
     api/measurement_rows.cc
