@@ -31,17 +31,19 @@ struct EvalOptions {
   NavOptions nav;
 };
 
-std::vector<nav::RecordedWalk> ReadWalks(const std::vector<std::string>& paths) {
+std::vector<nav::RecordedWalk> ReadWalks(const std::vector<std::string>& paths,
+                                         const nav::NavigatorSettings& settings) {
   std::vector<nav::RecordedWalk> walks;
   ProgressBar progress("reading", static_cast<double>(paths.size()));
   for (const auto& path : paths) {
     progress.Update(static_cast<double>(walks.size()));
     formats::SensorLog log = LoadLog(path);
+    RequireHeadingInput(log, settings);
     if (log.truth.size() < 2) {
       throw CommandError(path + ": needs at least two ground-truth points (waypoints / POSI)");
     }
     walks.push_back({log.source, std::move(log.accel), std::move(log.gyro), std::move(log.mag),
-                     std::move(log.wifi), std::move(log.truth)});
+                     std::move(log.wifi), std::move(log.truth), std::move(log.rotation_vector)});
   }
   return walks;
 }
@@ -148,7 +150,7 @@ void RunEvalTrack(const EvalOptions& o) {
         (fs::path(o.plot_dir) / (fs::path(log).stem().string() + ".png")).string());
   }
   RefuseToOverwriteInputs(files);
-  const std::vector<nav::RecordedWalk> walks = ReadWalks(o.logs);
+  const std::vector<nav::RecordedWalk> walks = ReadWalks(o.logs, settings);
   std::optional<double> best_step_m;
   if (o.fit_step_length) {
     ProgressBar progress("fitting step length", 22.0);  // 2 + 20 golden-section evaluations

@@ -67,7 +67,8 @@ nav::ReplayResult Replay(const formats::SensorLog& log, nav::NavigatorSettings s
                          const StartChoice& start) {
   settings.tracker.start_position_m = start.position_m;
   settings.tracker.start_heading_rad = start.heading_rad;
-  return nav::ReplayNavigator(settings, log.accel, log.gyro, log.mag, log.wifi);
+  return nav::ReplayNavigator(settings, log.accel, log.gyro, log.mag, log.wifi,
+                              log.rotation_vector);
 }
 
 // ---------------------------------------------------------------------------------- track
@@ -86,6 +87,7 @@ void RunTrack(const TrackOptions& o) {
   const nav::NavigatorSettings settings = o.nav.Settings();
   RequireInputFile(o.log);
   const formats::SensorLog log = LoadLog(o.log);
+  RequireHeadingInput(log, settings);
   const StartChoice start = ChooseStart(log, o.start, o.heading_deg);
   nav::ReplayResult run = Replay(log, settings, start);
 

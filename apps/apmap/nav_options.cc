@@ -26,6 +26,15 @@ void NavOptions::Add(CLI::App& cmd) {
   cmd.add_option("--threshold", threshold,
                  "Step-detector derivative threshold T, (m/s²)/s (default: see docs/steps.md)")
       ->check(InRange(0.01, 1000.0, "m/s^3"));
+  cmd.add_option("--heading-source", heading_source,
+                 "Heading from: gyro (integrated gyroscope, default), ahrs (gyroscope + "
+                 "accelerometer + magnetometer with disturbance rejection), rotation-vector "
+                 "(Android's, when the log has it); see docs/navigation.md")
+      ->check(CLI::IsMember({"gyro", "ahrs", "rotation-vector"}));
+  cmd.add_option("--map-rotation-deg", map_rotation_deg,
+                 "Absolute heading (ahrs / rotation-vector): the map's north is this many degrees "
+                 "counter-clockwise from magnetic north; the start heading is then not used")
+      ->check(InRange(-360.0, 360.0, "deg"));
 }
 
 nav::NavigatorSettings NavOptions::Settings() const {
@@ -37,6 +46,18 @@ nav::NavigatorSettings NavOptions::Settings() const {
   if (weinberg_k) {
     s.tracker.step_length.model = nav::StepLengthSettings::Model::kWeinberg;
     s.tracker.step_length.weinberg_k = *weinberg_k;
+  }
+  if (heading_source == "gyro") s.tracker.orientation.heading_source = nav::HeadingSource::kGyro;
+  if (heading_source == "ahrs") s.tracker.orientation.heading_source = nav::HeadingSource::kAhrs;
+  if (heading_source == "rotation-vector") {
+    s.tracker.orientation.heading_source = nav::HeadingSource::kRotationVector;
+  }
+  if (map_rotation_deg) {
+    if (s.tracker.orientation.heading_source == nav::HeadingSource::kGyro) {
+      throw CommandError("--map-rotation-deg needs --heading-source ahrs or rotation-vector", 2);
+    }
+    s.tracker.orientation.absolute_heading = true;
+    s.tracker.orientation.local_rotation_rad = *map_rotation_deg * 3.14159265358979323846 / 180.0;
   }
   if (cutoff_hz) s.step_detector.cutoff_hz = *cutoff_hz;
   if (threshold) s.step_detector.threshold_mps3 = *threshold;
@@ -52,6 +73,14 @@ formats::SensorLog LoadLog(const std::string& path) {
   formats::SensorLog log = formats::ReadSensorLog(std::filesystem::path(path));
   if (log.accel.empty()) throw CommandError(path + ": the log has no accelerometer samples");
   return log;
+}
+
+void RequireHeadingInput(const formats::SensorLog& log, const nav::NavigatorSettings& settings) {
+  if (settings.tracker.orientation.heading_source == nav::HeadingSource::kRotationVector &&
+      log.rotation_vector.empty()) {
+    throw CommandError(log.source +
+                       ": --heading-source rotation-vector, but the log has no rotation vector");
+  }
 }
 
 void PrintSkipped(const formats::ParseReport& report) {

@@ -17,6 +17,8 @@ struct NavOptions {
   std::optional<double> weinberg_k;
   std::optional<double> cutoff_hz;
   std::optional<double> threshold;
+  std::string heading_source;                // gyro | ahrs | rotation-vector (empty: default)
+  std::optional<double> map_rotation_deg;    // absolute heading with this θ
 
   void Add(CLI::App& cmd);
   // The settings these options select; CommandError (exit 2) when they are inconsistent.
@@ -25,6 +27,9 @@ struct NavOptions {
 
 // The log at path; CommandError when it has no accelerometer samples.
 formats::SensorLog LoadLog(const std::string& path);
+
+// CommandError (exit 1) when settings need a stream the log lacks (the rotation vector).
+void RequireHeadingInput(const formats::SensorLog& log, const nav::NavigatorSettings& settings);
 
 // "skipped: what=count ..." on stderr (nothing when nothing was skipped), and as JSON.
 void PrintSkipped(const formats::ParseReport& report);

@@ -15,4 +15,6 @@ apmap_add_library(nav
     replay.cc
     walk_evaluation.cc
     step_length_fit.cc
+    # --- AHRS, heading sources, pinning to waypoints (issue 10) -------------------------------
+    ahrs.cc
   DEPS apmap::core)

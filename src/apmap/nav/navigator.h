@@ -48,6 +48,9 @@ class Navigator {
   int PushAccelerometer(double t_s, const Eigen::Vector3d& accel_body_mps2);
   void PushGyroscope(double t_s, const Eigen::Vector3d& omega_body_radps);
   void PushMagnetometer(double t_s, const Eigen::Vector3d& mag_body_ut);
+  void PushRotationVector(double t_s, const Eigen::Vector3d& rotation_vector) {
+    tracker_.PushRotationVector(t_s, rotation_vector);
+  }
   int PushWifiScan(const WifiScan& scan, std::vector<Measurement>* out) {
     return tracker_.PushWifiScan(scan, out);
   }

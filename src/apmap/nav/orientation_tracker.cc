@@ -1,5 +1,6 @@
 #include "apmap/nav/orientation_tracker.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -31,11 +32,16 @@ void OrientationSettings::Validate() const {
   Require(std::isfinite(max_gyro_gap_s) && max_gyro_gap_s > 0.0, "max_gyro_gap_s must be > 0");
   Require(heading_mode == HeadingMode::kQuaternionYaw || heading_mode == HeadingMode::kVerticalRate,
           "unknown heading_mode");
+  Require(heading_source == HeadingSource::kGyro || heading_source == HeadingSource::kAhrs ||
+              heading_source == HeadingSource::kRotationVector,
+          "unknown heading_source");
+  Require(std::isfinite(local_rotation_rad), "local_rotation_rad must be finite");
+  ahrs.Validate();
 }
 
 OrientationTracker::OrientationTracker(const OrientationSettings& settings,
                                        double start_heading_rad)
-    : settings_(settings) {
+    : settings_(settings), ahrs_(settings.ahrs) {
   settings_.Validate();
   if (!std::isfinite(start_heading_rad)) {
     throw std::invalid_argument("OrientationTracker: start heading must be finite");
@@ -63,6 +69,13 @@ void OrientationTracker::Reset(double start_heading_rad) {
   vertical_heading_rad_ = 0.0;
   dropped_ = 0;
   gaps_ = 0;
+  ahrs_.Reset();
+  q_rv_world_body_ = Quaternion::Identity();
+  have_rv_ = false;
+  t_last_rv_s_ = 0.0;
+  have_reference_ = false;
+  forward_body_ = Eigen::Vector3d::UnitY();
+  heading_offset_rad_ = 0.0;
 }
 
 void OrientationTracker::ResetRelativeRotation() {
@@ -81,6 +94,10 @@ void OrientationTracker::UpdateGyroscope(double t_s, const Eigen::Vector3d& omeg
       (have_gyro_ && t_s <= t_last_gyro_s_)) {
     ++dropped_;
     return;
+  }
+  if (settings_.heading_source == HeadingSource::kAhrs) {
+    ahrs_.UpdateGyroscope(t_s, omega_body_radps);
+    UpdateReference(t_s);
   }
   Eigen::Vector3d omega = omega_body_radps - bias_;
   if (attitude_final_ && settings_.tilt_correction_gain_per_s > 0.0) {
@@ -110,6 +127,10 @@ void OrientationTracker::UpdateAccelerometer(double t_s, const Eigen::Vector3d& 
     ++dropped_;
     return;
   }
+  if (settings_.heading_source == HeadingSource::kAhrs) {
+    ahrs_.UpdateAccelerometer(t_s, accel_body_mps2);
+    UpdateReference(t_s);
+  }
   if (!have_accel_) {
     have_accel_ = true;
     t_first_accel_s_ = t_s;
@@ -134,6 +155,10 @@ void OrientationTracker::UpdateMagnetometer(double t_s, const Eigen::Vector3d& m
     return;
   }
   t_last_mag_s_ = t_s;
+  if (settings_.heading_source == HeadingSource::kAhrs) {
+    ahrs_.UpdateMagnetometer(t_s, mag_body_ut);
+    UpdateReference(t_s);
+  }
   if (attitude_final_ || !settings_.use_magnetometer) return;  // aiding: not in this version
   if (have_accel_ && t_s - t_first_accel_s_ > settings_.attitude_window_s) return;
   mag_sum_b0_ += q_b0_body_ * mag_body_ut;
@@ -141,7 +166,77 @@ void OrientationTracker::UpdateMagnetometer(double t_s, const Eigen::Vector3d& m
   if (have_accel_) RefreshAttitude();
 }
 
+void OrientationTracker::UpdateRotationVector(double t_s, const Eigen::Vector3d& rotation_vector) {
+  const double n2 = rotation_vector.squaredNorm();
+  if (!std::isfinite(t_s) || !rotation_vector.allFinite() || n2 > (1.0 + 1e-3) * (1.0 + 1e-3) ||
+      (have_rv_ && t_s < t_last_rv_s_)) {
+    ++dropped_;
+    return;
+  }
+  if (settings_.heading_source != HeadingSource::kRotationVector) return;
+  const double w = std::sqrt(std::max(0.0, 1.0 - n2));
+  q_rv_world_body_ =
+      Quaternion(w, rotation_vector.x(), rotation_vector.y(), rotation_vector.z()).normalized();
+  have_rv_ = true;
+  t_last_rv_s_ = t_s;
+  UpdateReference(t_s);
+}
+
+bool OrientationTracker::AbsoluteAttitude(Quaternion& q_world_body) const {
+  switch (settings_.heading_source) {
+    case HeadingSource::kAhrs:
+      if (!ahrs_.flags().initialised) return false;
+      q_world_body = ahrs_.q_world_body();
+      return true;
+    case HeadingSource::kRotationVector:
+      if (!have_rv_) return false;
+      q_world_body = q_rv_world_body_;
+      return true;
+    case HeadingSource::kGyro:
+      break;
+  }
+  return false;
+}
+
+namespace {
+// Azimuth of a world vector, counter-clockwise from north (+y), the α convention.
+double AzimuthRad(const Eigen::Vector3d& v_world) { return std::atan2(-v_world.x(), v_world.y()); }
+}  // namespace
+
+void OrientationTracker::UpdateReference(double t_s) {
+  (void)t_s;
+  if (have_reference_ || settings_.absolute_heading) return;
+  Quaternion q;
+  if (!AbsoluteAttitude(q)) return;
+  if (settings_.heading_source == HeadingSource::kAhrs && ahrs_.flags().startup) return;
+  const Eigen::Vector3d up_body = q.conjugate() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d axis = std::abs(up_body.y()) <= std::abs(up_body.z())
+                                   ? Eigen::Vector3d::UnitY()
+                                   : Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d horizontal = axis - axis.dot(up_body) * up_body;
+  if (horizontal.norm() < 1e-6) return;
+  forward_body_ = horizontal.normalized();
+  heading_offset_rad_ = GyroHeadingRad() - AzimuthRad(q * forward_body_);
+  have_reference_ = true;
+}
+
 double OrientationTracker::heading_rad() const {
+  Quaternion q;
+  if (settings_.absolute_heading && AbsoluteAttitude(q)) {
+    return WrapAngleRad(AzimuthRad(q * Eigen::Vector3d::UnitY()) - settings_.local_rotation_rad);
+  }
+  if (have_reference_ && AbsoluteAttitude(q)) {
+    return WrapAngleRad(AzimuthRad(q * forward_body_) + heading_offset_rad_);
+  }
+  return GyroHeadingRad();
+}
+
+bool OrientationTracker::absolute_source_active() const {
+  Quaternion q;
+  return AbsoluteAttitude(q) && (settings_.absolute_heading || have_reference_);
+}
+
+double OrientationTracker::GyroHeadingRad() const {
   if (settings_.heading_mode == HeadingMode::kVerticalRate) {
     return WrapAngleRad(start_heading_rad_ + vertical_heading_rad_);
   }

@@ -24,8 +24,22 @@
 // gravity, and a small K averages over many cycles: time constant ≈ 1/K). The correction is
 // perpendicular to the vertical, so it never rotates the heading directly. No magnetometer.
 //
-// Magnetometer aiding (§7.2) is not part of this version: after the attitude window
-// UpdateMagnetometer is a documented no-op — the hook where a later aiding strategy plugs in.
+// Heading source (beyond the thesis; §7.2 magnetometer aiding, §11.2):
+//   kGyro (default): the gyroscope headings above; the magnetometer only sets the initial yaw.
+//   kAhrs: the attitude of the AHRS (ahrs.h: gyroscope + accelerometer + magnetometer with
+//     disturbance rejection), whose yaw is tied to magnetic north and so does not drift.
+//   kRotationVector: Android's TYPE_ROTATION_VECTOR (the phone's own fusion, also magnetic
+//     north), pushed with UpdateRotationVector.
+// With an absolute attitude q_abs and ψ(t) the azimuth (counter-clockwise from north) of a
+// body-fixed forward axis f_body rotated into the world:
+//   relative (default): α(t) = ψ(t) + (α_gyro(t_ref) − ψ(t_ref)), t_ref = the end of the
+//     AHRS start-up (its yaw has converged) or the first rotation-vector sample; before t_ref
+//     α is the gyroscope heading. The start heading α0 still fixes the offset, so the
+//     magnetometer only removes the drift. f_body is the more horizontal of body y and z at
+//     t_ref (phone flat in the hand: y; upright in a pocket: z), projected on the horizontal.
+//   absolute: α(t) = ψ_y(t) − θ, ψ_y the azimuth of the body y axis (the phone held in front,
+//     its top edge pointing where the person walks) and θ = local_rotation_rad, the rotation of
+//     the local frame from the world (docs/navigation.md: q_world_local = Rz(θ)). α0 is not used.
 //
 // Per-sample updates never throw and allocate nothing; bad samples (non-finite, time going
 // backwards or not advancing) are dropped and counted.
@@ -35,6 +49,7 @@
 #include <cstdint>
 
 #include "apmap/core/quaternion.h"
+#include "apmap/nav/ahrs.h"
 #include "apmap/nav/initial_attitude.h"
 
 namespace apmap::nav {
@@ -44,8 +59,22 @@ enum class HeadingMode {
   kVerticalRate,   // integrate the gyroscope component along the estimated vertical
 };
 
+enum class HeadingSource {
+  kGyro,            // integrated gyroscope (heading_mode), the default
+  kAhrs,            // the AHRS of ahrs.h
+  kRotationVector,  // Android's rotation vector (UpdateRotationVector)
+};
+
 struct OrientationSettings {
   HeadingMode heading_mode = HeadingMode::kVerticalRate;
+  HeadingSource heading_source = HeadingSource::kGyro;
+  AhrsSettings ahrs;  // kAhrs
+  // kAhrs / kRotationVector: heading from the absolute yaw minus local_rotation_rad instead of
+  // relative to the start heading (see above).
+  bool absolute_heading = false;
+  // θ of q_world_local = Rz(θ), rad, finite: the counter-clockwise angle from magnetic north
+  // (world +y) to local north (+y of the map). Only with absolute_heading.
+  double local_rotation_rad = 0.0;
   // Mahony tilt-correction gain K, rad/s per unit error (1/s), in [0, 10]; 0 = pure gyroscope
   // (thesis). 0.05 gives a ~20 s time constant: long against a step (0.5 s) and a turn
   // (1–3 s), so walking accelerations average out, short against the minutes-long drift.
@@ -72,12 +101,17 @@ class OrientationTracker {
 
   void UpdateGyroscope(double t_s, const Eigen::Vector3d& omega_body_radps);
   void UpdateAccelerometer(double t_s, const Eigen::Vector3d& accel_body_mps2);
-  // During the attitude window: averaged into the initial attitude. Afterwards: no-op in this
-  // version (hook for magnetometer aiding, thesis §7.2).
+  // During the attitude window: averaged into the initial attitude; kAhrs: also the AHRS.
   void UpdateMagnetometer(double t_s, const Eigen::Vector3d& mag_body_ut);
+  // Android rotation vector values[0..2] (axis·sin(θ/2), body → world ENU; w = sqrt(1 − |v|²)).
+  // Used with kRotationVector only; |v| > 1 + 1e-3 or non-finite samples are dropped.
+  void UpdateRotationVector(double t_s, const Eigen::Vector3d& rotation_vector);
 
   // Bias subtracted from every following gyroscope sample (rad/s, body).
-  void SetGyroBias(const Eigen::Vector3d& bias_radps) { bias_ = bias_radps; }
+  void SetGyroBias(const Eigen::Vector3d& bias_radps) {
+    bias_ = bias_radps;
+    ahrs_.SetGyroBias(bias_radps);
+  }
   // Declares the phone still since the start: the body rotation integrated so far (bias
   // only) is discarded, q_b0_body = identity, heading = α0.
   void ResetRelativeRotation();
@@ -89,11 +123,18 @@ class OrientationTracker {
   bool attitude_final() const { return attitude_final_; }
   std::int64_t dropped_samples() const { return dropped_; }
   std::int64_t gyro_gaps() const { return gaps_; }
+  const Ahrs& ahrs() const { return ahrs_; }
+  // False until the absolute source is in use (kGyro: always false).
+  bool absolute_source_active() const;
 
   void Reset(double start_heading_rad);
 
  private:
   void RefreshAttitude();
+  double GyroHeadingRad() const;
+  // The absolute attitude of the selected source; false when there is none (yet).
+  bool AbsoluteAttitude(Quaternion& q_world_body) const;
+  void UpdateReference(double t_s);
 
   OrientationSettings settings_;
   double start_heading_rad_ = 0.0;
@@ -116,6 +157,13 @@ class OrientationTracker {
   double vertical_heading_rad_ = 0.0;  // Σ dt·(ω̄·ẑ_body), kVerticalRate
   std::int64_t dropped_ = 0;
   std::int64_t gaps_ = 0;
+  Ahrs ahrs_;
+  Quaternion q_rv_world_body_ = Quaternion::Identity();
+  bool have_rv_ = false;
+  double t_last_rv_s_ = 0.0;
+  bool have_reference_ = false;
+  Eigen::Vector3d forward_body_ = Eigen::Vector3d::UnitY();  // f_body
+  double heading_offset_rad_ = 0.0;                          // α − ψ after t_ref
 };
 
 }  // namespace apmap::nav

@@ -176,6 +176,14 @@ bool PedestrianTracker::PushMagnetometer(double t_s, const Eigen::Vector3d& mag_
   return true;
 }
 
+bool PedestrianTracker::PushRotationVector(double t_s, const Eigen::Vector3d& rotation_vector) {
+  // A rotation vector is axis·sin(θ/2): 1.001 allows for the rounding of the logged digits.
+  if (!Admit(t_s, rotation_vector, 1.001)) return false;
+  NoteTime(t_s);
+  orientation_.UpdateRotationVector(t_s, rotation_vector);
+  return true;
+}
+
 const TrajectoryPoint& PedestrianTracker::PushStep(const StepEvent& step) {
   const double t_s = std::isfinite(step.t_s) ? step.t_s : t_latest_s_;
   NoteTime(t_s);

@@ -107,6 +107,8 @@ class PedestrianTracker {
   bool PushAccelerometer(double t_s, const Eigen::Vector3d& accel_body_mps2);
   bool PushGyroscope(double t_s, const Eigen::Vector3d& omega_body_radps);
   bool PushMagnetometer(double t_s, const Eigen::Vector3d& mag_body_ut);
+  // Android rotation vector values[0..2] (sensor_log.h); used by HeadingSource::kRotationVector.
+  bool PushRotationVector(double t_s, const Eigen::Vector3d& rotation_vector);
   // A step event (from a StepDetector or a test). Returns the trajectory point it made.
   const TrajectoryPoint& PushStep(const StepEvent& step);
   // Appends one Measurement per accepted observation to *out (nullptr: only counts) and

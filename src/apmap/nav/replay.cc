@@ -9,13 +9,30 @@ ReplayResult ReplayNavigator(const NavigatorSettings& settings,
                              const std::vector<Vec3Sample>& accel,
                              const std::vector<Vec3Sample>& gyro,
                              const std::vector<Vec3Sample>& mag,
-                             const std::vector<WifiScan>& wifi) {
+                             const std::vector<WifiScan>& wifi,
+                             const std::vector<Vec3Sample>& rotation_vector) {
   Navigator navigator(settings);
   ReplayResult result;
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  std::size_t ia = 0, ig = 0, im = 0, iw = 0;
+  std::size_t ia = 0, ig = 0, im = 0, iw = 0, ir = 0;
   bool first = true;
-  while (ia < accel.size() || ig < gyro.size() || im < mag.size() || iw < wifi.size()) {
+  while (ia < accel.size() || ig < gyro.size() || im < mag.size() || iw < wifi.size() ||
+         ir < rotation_vector.size()) {
+    // The rotation vector first at a tie, like the gyroscope: the heading of the instant.
+    if (ir < rotation_vector.size()) {
+      const double tr = rotation_vector[ir].t_s;
+      if ((ia >= accel.size() || tr <= accel[ia].t_s) && (ig >= gyro.size() || tr <= gyro[ig].t_s) &&
+          (im >= mag.size() || tr <= mag[im].t_s) && (iw >= wifi.size() || tr <= wifi[iw].t_s)) {
+        if (first) {
+          first = false;
+          result.trajectory.push_back(
+              {tr, settings.tracker.start_position_m.x(), settings.tracker.start_position_m.y()});
+        }
+        navigator.PushRotationVector(tr, rotation_vector[ir].value);
+        ++ir;
+        continue;
+      }
+    }
     const double ta = ia < accel.size() ? accel[ia].t_s : kInf;
     const double tg = ig < gyro.size() ? gyro[ig].t_s : kInf;
     const double tm = im < mag.size() ? mag[im].t_s : kInf;

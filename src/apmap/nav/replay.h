@@ -2,7 +2,7 @@
 // (tests, `apmap eval-track`): the accelerometer, gyroscope and magnetometer samples are
 // merged in time order (ties: gyroscope, then accelerometer, then magnetometer, then WiFi
 // scans, so a step is placed with the heading of the same instant and a scan sees the steps
-// of its instant) and pushed one by one, exactly as a phone would deliver them. Every WiFi
+// of its instant; a rotation-vector sample goes before everything of its instant) and pushed one by one, exactly as a phone would deliver them. Every WiFi
 // scan becomes measurements (thesis §10.1.1) at the position current when it completed. Also the
 // thesis' start convention for logs with ground truth (§8.2): the start position is the first truth
 // point and the start heading points from the first to the second truth point.
@@ -31,7 +31,8 @@ ReplayResult ReplayNavigator(const NavigatorSettings& settings,
                              const std::vector<Vec3Sample>& accel,
                              const std::vector<Vec3Sample>& gyro,
                              const std::vector<Vec3Sample>& mag,
-                             const std::vector<WifiScan>& wifi = {});
+                             const std::vector<WifiScan>& wifi = {},
+                             const std::vector<Vec3Sample>& rotation_vector = {});
 
 struct StartPose {
   Eigen::Vector2d position_m = Eigen::Vector2d::Zero();

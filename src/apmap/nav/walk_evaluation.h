@@ -29,6 +29,7 @@ struct RecordedWalk {
   std::vector<Vec3Sample> mag;    // µT
   std::vector<WifiScan> wifi;     // scans (they do not change the trajectory)
   std::vector<TruthPoint> truth;  // local metres, time order
+  std::vector<Vec3Sample> rotation_vector;  // Android rotation vector (sensor_log.h), may be empty
 };
 
 struct WalkEvaluation {
