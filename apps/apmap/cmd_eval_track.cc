@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "apmap/formats/plot.h"
+#include "apmap/nav/map_rotation.h"
 #include "apmap/nav/step_length_fit.h"
 #include "apmap/nav/walk_evaluation.h"
 #include "cli_common.h"
@@ -28,6 +29,7 @@ struct EvalOptions {
   std::string plot_dir;
   bool json = false;
   bool fit_step_length = false;
+  bool absolute_heading = false;
   NavOptions nav;
 };
 
@@ -84,7 +86,8 @@ std::optional<std::string> PlotWalk(const nav::RecordedWalk& walk, const nav::Wa
 void PrintJson(const std::vector<nav::RecordedWalk>& walks,
                const std::vector<nav::WalkEvaluation>& results, const nav::PooledTrackError& all,
                const nav::ErrorModelFit& fit, const std::vector<std::string>& plots,
-               const std::optional<double>& best_step_m) {
+               const std::optional<double>& best_step_m,
+               const std::vector<double>& rotations_rad) {
   nlohmann::json rows = nlohmann::json::array();
   for (std::size_t k = 0; k < results.size(); ++k) {
     const nav::TrackEvaluation& e = results[k].evaluation;
@@ -96,6 +99,7 @@ void PrintJson(const std::vector<nav::RecordedWalk>& walks,
                     {"max_m", e.max_m},
                     {"ate_m", e.ate_m},
                     {"rte_m", e.rte_m}});
+    if (k < rotations_rad.size()) rows.back()["map_rotation_deg"] = rotations_rad[k] * 180.0 / M_PI;
   }
   nlohmann::json doc = {{"walks", rows},
                         {"all",
@@ -142,6 +146,10 @@ void PrintTable(const std::vector<nav::RecordedWalk>& walks,
 
 void RunEvalTrack(const EvalOptions& o) {
   nav::NavigatorSettings settings = o.nav.Settings();
+  if (o.absolute_heading &&
+      settings.tracker.orientation.heading_source == nav::HeadingSource::kGyro) {
+    throw CommandError("--absolute-heading needs --heading-source ahrs or rotation-vector", 2);
+  }
   RequireInputFiles(o.logs);
   CommandFiles files{.inputs = o.logs};
   for (const std::string& log : o.logs) {  // PlotWalk's names
@@ -160,7 +168,15 @@ void RunEvalTrack(const EvalOptions& o) {
     settings.tracker.step_length.model = nav::StepLengthSettings::Model::kConstant;
     settings.tracker.step_length.constant_m = *best_step_m;
   }
-  const std::vector<nav::WalkEvaluation> results = nav::EvaluateWalks(walks, settings);
+  std::vector<nav::WalkEvaluation> results;
+  std::vector<double> rotations_rad;
+  if (o.absolute_heading) {
+    nav::AbsoluteHeadingEvaluation a = nav::EvaluateWalksAbsoluteHeading(walks, settings);
+    results = std::move(a.walks);
+    rotations_rad = std::move(a.rotation_rad);
+  } else {
+    results = nav::EvaluateWalks(walks, settings);
+  }
   const nav::PooledTrackError all = nav::PoolTrackErrors(results);
   const nav::ErrorModelFit fit = nav::FitErrorModelOverWalks(results);
   std::vector<std::string> plots;
@@ -171,10 +187,15 @@ void RunEvalTrack(const EvalOptions& o) {
     }
   }
   if (o.json) {
-    PrintJson(walks, results, all, fit, plots, best_step_m);
+    PrintJson(walks, results, all, fit, plots, best_step_m, rotations_rad);
     return;
   }
   PrintTable(walks, results, all, fit, best_step_m);
+  if (!rotations_rad.empty()) {
+    std::cout << "map rotation (leave-one-walk-out), deg:";
+    for (const double r : rotations_rad) std::cout << fmt::format(" {:.1f}", r * 180.0 / M_PI);
+    std::cout << '\n';
+  }
   for (const auto& p : plots) std::cout << "wrote " << p << '\n';
 }
 
@@ -192,6 +213,9 @@ void RegisterEvalTrackCommand(CLI::App& app) {
                   "Write one PNG per walk (trajectory vs ground truth) here");
   cmd->add_flag("--fit-step-length", o->fit_step_length,
                 "Also find the single constant step length that minimises the median error");
+  cmd->add_flag("--absolute-heading", o->absolute_heading,
+                "With --heading-source ahrs|rotation-vector: absolute heading, each walk with the "
+                "map rotation estimated from the other walks (leave-one-walk-out)");
   cmd->add_flag("--json", o->json, "Print one JSON document");
   o->nav.Add(*cmd);
   cmd->callback([o] { RunEvalTrack(*o); });

@@ -16,6 +16,7 @@
 #include "apmap/formats/step_events_csv.h"
 #include "apmap/formats/trajectory_csv.h"
 #include "apmap/nav/replay.h"
+#include "apmap/nav/waypoint_pinning.h"
 #include "cli_common.h"
 #include "cli_limits.h"
 #include "commands.h"
@@ -80,6 +81,7 @@ struct TrackOptions {
   std::string device;
   std::optional<int> floor;
   bool json = false;
+  bool pin_waypoints = false;
   NavOptions nav;
 };
 
@@ -90,6 +92,17 @@ void RunTrack(const TrackOptions& o) {
   RequireHeadingInput(log, settings);
   const StartChoice start = ChooseStart(log, o.start, o.heading_deg);
   nav::ReplayResult run = Replay(log, settings, start);
+  Eigen::Vector2d start_xy = start.position_m;
+  if (o.pin_waypoints) {  // survey mode: the path through the ground-truth points
+    if (log.truth.size() < 2) {
+      throw CommandError(o.log + ": --pin-waypoints needs at least two ground-truth points");
+    }
+    nav::WaypointPinningSettings pin;
+    pin.error_model = settings.tracker.error_model;
+    const nav::WaypointPinning pinning(run.trajectory, log.truth, pin);
+    start_xy = pinning.Apply(run.trajectory.front().t_s, start_xy);
+    nav::PinToWaypoints(pinning, run.steps, run.measurements);
+  }
 
   // Measurement file conventions: Unix time when the log has it, device and floor filled in.
   std::string device = o.device;
@@ -104,8 +117,8 @@ void RunTrack(const TrackOptions& o) {
     }
   }
   std::vector<formats::TrajectoryRow> rows;
-  rows.push_back({run.trajectory.front().t_s + t_offset_s, start.position_m.x(),
-                  start.position_m.y(), start.heading_rad, 0.0, 0});
+  rows.push_back({run.trajectory.front().t_s + t_offset_s, start_xy.x(), start_xy.y(),
+                  start.heading_rad, 0.0, 0});
   std::vector<formats::StepEventRow> step_rows;
   for (std::size_t k = 0; k < run.steps.size(); ++k) {
     const auto& p = run.steps[k];
@@ -161,6 +174,7 @@ void RunTrack(const TrackOptions& o) {
                  {"heading_deg", RadToDeg(last.heading_rad)},
                  {"e_m", last.e_m}}},
                {"gyro_bias_found", run.status.gyro_bias_found},
+               {"pinned_to_waypoints", o.pin_waypoints},
                {"measurements", run.measurements.size()},
                {"wifi_repeats_skipped", run.status.repeated_observations},
                {"wifi_stale_dropped", run.status.stale_observations},
@@ -269,6 +283,9 @@ void RegisterTrackCommands(CLI::App& app) {
     cmd->add_option("--floor", o->floor, "Floor number for the measurement file")
         ->check(InRange(-1000, 1000));
     cmd->add_flag("--json", o->json, "Print one JSON document instead of the summary");
+    cmd->add_flag("--pin-waypoints", o->pin_waypoints,
+                  "Survey mode: correct the path to pass through the log's ground-truth points "
+                  "(e then grows with the distance from the nearest one)");
     o->nav.Add(*cmd);
     cmd->callback([o] { RunTrack(*o); });
   }

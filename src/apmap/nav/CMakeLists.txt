@@ -17,4 +17,6 @@ apmap_add_library(nav
     step_length_fit.cc
     # --- AHRS, heading sources, pinning to waypoints (issue 10) -------------------------------
     ahrs.cc
+    map_rotation.cc
+    waypoint_pinning.cc
   DEPS apmap::core)

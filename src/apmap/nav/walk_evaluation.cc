@@ -16,6 +16,8 @@ std::vector<TimedPosition> ToTimed(const std::vector<TruthPoint>& truth) {
   return out;
 }
 
+}  // namespace
+
 WalkEvaluation EvaluateWalk(const RecordedWalk& walk, NavigatorSettings settings) {
   const StartPose start = StartPoseFromTruth(walk.truth);
   settings.tracker.start_position_m = start.position_m;
@@ -26,8 +28,6 @@ WalkEvaluation EvaluateWalk(const RecordedWalk& walk, NavigatorSettings settings
   result.trajectory = std::move(run.trajectory);
   return result;
 }
-
-}  // namespace
 
 std::vector<WalkEvaluation> EvaluateWalks(const std::vector<RecordedWalk>& walks,
                                           const NavigatorSettings& settings) {

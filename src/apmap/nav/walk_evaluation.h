@@ -37,6 +37,9 @@ struct WalkEvaluation {
   std::vector<TimedPosition> trajectory;  // the replayed trajectory (start point, then steps)
 };
 
+// Replays one walk with settings, start pose from its truth (see above).
+WalkEvaluation EvaluateWalk(const RecordedWalk& walk, NavigatorSettings settings);
+
 // Replays every walk (same order) with settings, start pose from its truth (see above).
 // settings.tracker's start position and heading are replaced per walk.
 std::vector<WalkEvaluation> EvaluateWalks(const std::vector<RecordedWalk>& walks,
