@@ -13,6 +13,7 @@
 
 #include "apmap/formats/plot.h"
 #include "apmap/nav/map_rotation.h"
+#include "apmap/nav/step_length_calibration.h"
 #include "apmap/nav/step_length_fit.h"
 #include "apmap/nav/walk_evaluation.h"
 #include "cli_common.h"
@@ -30,6 +31,7 @@ struct EvalOptions {
   bool json = false;
   bool fit_step_length = false;
   bool absolute_heading = false;
+  bool fitted_step_length = false;
   NavOptions nav;
 };
 
@@ -45,7 +47,8 @@ std::vector<nav::RecordedWalk> ReadWalks(const std::vector<std::string>& paths,
       throw CommandError(path + ": needs at least two ground-truth points (waypoints / POSI)");
     }
     walks.push_back({log.source, std::move(log.accel), std::move(log.gyro), std::move(log.mag),
-                     std::move(log.wifi), std::move(log.truth), std::move(log.rotation_vector)});
+                     std::move(log.wifi), std::move(log.truth), std::move(log.rotation_vector),
+                     log.metadata.count("phone") != 0 ? log.metadata.at("phone") : ""});
   }
   return walks;
 }
@@ -170,7 +173,18 @@ void RunEvalTrack(const EvalOptions& o) {
   }
   std::vector<nav::WalkEvaluation> results;
   std::vector<double> rotations_rad;
-  if (o.absolute_heading) {
+  std::vector<double> step_scales;
+  if (o.fitted_step_length) {  // per device, leave-one-walk-out
+    if (o.fit_step_length || o.absolute_heading) {
+      throw CommandError("--fitted-step-length goes with neither --fit-step-length nor "
+                         "--absolute-heading", 2);
+    }
+    step_scales = nav::LeaveOneOutStepScales(walks, settings);
+    for (std::size_t i = 0; i < walks.size(); ++i) {
+      const double s = std::isfinite(step_scales[i]) ? step_scales[i] : 1.0;
+      results.push_back(nav::EvaluateWalk(walks[i], nav::WithStepScale(settings, s)));
+    }
+  } else if (o.absolute_heading) {
     nav::AbsoluteHeadingEvaluation a = nav::EvaluateWalksAbsoluteHeading(walks, settings);
     results = std::move(a.walks);
     rotations_rad = std::move(a.rotation_rad);
@@ -191,6 +205,11 @@ void RunEvalTrack(const EvalOptions& o) {
     return;
   }
   PrintTable(walks, results, all, fit, best_step_m);
+  if (!step_scales.empty()) {
+    std::cout << "fitted step scale (per device, leave-one-walk-out; m or K):";
+    for (const double v : step_scales) std::cout << fmt::format(" {:.3f}", v);
+    std::cout << '\n';
+  }
   if (!rotations_rad.empty()) {
     std::cout << "map rotation (leave-one-walk-out), deg:";
     for (const double r : rotations_rad) std::cout << fmt::format(" {:.1f}", r * 180.0 / M_PI);
@@ -213,6 +232,9 @@ void RegisterEvalTrackCommand(CLI::App& app) {
                   "Write one PNG per walk (trajectory vs ground truth) here");
   cmd->add_flag("--fit-step-length", o->fit_step_length,
                 "Also find the single constant step length that minimises the median error");
+  cmd->add_flag("--fitted-step-length", o->fitted_step_length,
+                "Step length fitted per device: each walk with the scale of the step-length "
+                "model (constant L or Weinberg K) fitted to the other walks' truth path length");
   cmd->add_flag("--absolute-heading", o->absolute_heading,
                 "With --heading-source ahrs|rotation-vector: absolute heading, each walk with the "
                 "map rotation estimated from the other walks (leave-one-walk-out)");

@@ -1,6 +1,5 @@
 #include "nav_options.h"
 
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <stdexcept>
@@ -60,15 +59,7 @@ nav::NavigatorSettings NavOptions::Settings() const {
     s.tracker.orientation.absolute_heading = true;
     s.tracker.orientation.local_rotation_rad = *map_rotation_deg * 3.14159265358979323846 / 180.0;
   }
-  if (const char* v = std::getenv("XG")) s.tracker.orientation.ahrs.gain_per_s = std::atof(v);
-  if (const char* v = std::getenv("XM")) s.tracker.orientation.ahrs.mag_tolerance_ut = std::atof(v);
-  if (const char* v = std::getenv("XD")) s.tracker.orientation.ahrs.dip_tolerance_rad = std::atof(v)/57.3;
-  if (const char* v = std::getenv("XR")) s.tracker.orientation.ahrs.mag_rejection_rad = std::atof(v)/57.3;
-  if (const char* v = std::getenv("XT")) s.tracker.orientation.ahrs.reference_time_constant_s = std::atof(v);
-  if (const char* v = std::getenv("XV")) s.tracker.orientation.ahrs.recovery_s = std::atof(v);
-  if (std::getenv("XU")) s.tracker.orientation.ahrs.use_magnetometer = false;
-  if (const char* v = std::getenv("XS")) s.tracker.orientation.ahrs.startup_s = std::atof(v);
-  if (cutoff_hz) s.step_detector.cutoff_hz = *cutoff_hz;//XXX
+  if (cutoff_hz) s.step_detector.cutoff_hz = *cutoff_hz;
   if (threshold) s.step_detector.threshold_mps3 = *threshold;
   try {
     s.Validate();

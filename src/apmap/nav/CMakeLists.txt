@@ -19,4 +19,5 @@ apmap_add_library(nav
     ahrs.cc
     map_rotation.cc
     waypoint_pinning.cc
+    step_length_calibration.cc
   DEPS apmap::core)

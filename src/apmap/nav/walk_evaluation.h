@@ -30,6 +30,7 @@ struct RecordedWalk {
   std::vector<WifiScan> wifi;     // scans (they do not change the trajectory)
   std::vector<TruthPoint> truth;  // local metres, time order
   std::vector<Vec3Sample> rotation_vector;  // Android rotation vector (sensor_log.h), may be empty
+  std::string device;  // phone model, for per-device calibration (step_length_calibration.h)
 };
 
 struct WalkEvaluation {
