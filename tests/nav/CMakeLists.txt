@@ -50,3 +50,11 @@ apmap_add_test(apmap_nav_walk_tests
   SOURCES
     walk_evaluation_test.cc
   DEPS apmap::nav apmap_nav_testing)
+
+# AHRS, heading sources, map rotation, waypoint pinning, per-device step length (issue 10).
+apmap_add_test(apmap_nav_heading_tests
+  SOURCES
+    ahrs_test.cc
+    heading_source_test.cc
+    waypoint_pinning_test.cc
+  DEPS apmap::nav apmap::imu apmap_nav_testing)
