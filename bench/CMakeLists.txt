@@ -13,6 +13,8 @@ endfunction()
 apmap_add_benchmark(step_benchmark SOURCES step_benchmark.cc DEPS apmap::nav)
 # Streaming navigator: StepDetector + orientation + dead reckoning (branch nav).
 apmap_add_benchmark(nav_benchmark SOURCES nav_benchmark.cc DEPS apmap::nav)
+# AHRS update per sample triple (issue 10).
+apmap_add_benchmark(ahrs_benchmark SOURCES ahrs_benchmark.cc DEPS apmap::nav)
 apmap_add_benchmark(formats_benchmark SOURCES ${PROJECT_SOURCE_DIR}/bench/formats_benchmark.cc
   DEPS apmap::formats)
 target_compile_definitions(formats_benchmark PRIVATE
