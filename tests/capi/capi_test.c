@@ -146,6 +146,29 @@ static void TestErrors(void) {
   apmap_nav_options_default(&options);
   options.start_heading_rad = NAN;
   CHECK(apmap_nav_create(&options, &nav) == APMAP_ERROR_INVALID_OPTIONS);
+  apmap_nav_options_default(&options);
+  CHECK(options.heading_source == APMAP_HEADING_SOURCE_GYRO && options.absolute_heading == 0);
+  options.heading_source = 9;
+  CHECK(apmap_nav_create(&options, &nav) == APMAP_ERROR_INVALID_OPTIONS);
+  apmap_nav_options_default(&options);
+  options.absolute_heading = 1; /* needs an absolute source */
+  CHECK(apmap_nav_create(&options, &nav) == APMAP_ERROR_INVALID_OPTIONS);
+  options.heading_source = APMAP_HEADING_SOURCE_ROTATION_VECTOR;
+  options.local_rotation_rad = NAN;
+  CHECK(apmap_nav_create(&options, &nav) == APMAP_ERROR_INVALID_OPTIONS);
+  CHECK(apmap_nav_push_rotation_vector(NULL, 0.0, 0.0, 0.0, 0.0) == APMAP_ERROR_NULL_ARGUMENT);
+  {
+    /* Absolute rotation-vector heading: phone flat, turned 0.5 rad from magnetic north, map
+     * north 0.1 rad from magnetic north: heading 0.4 rad. */
+    options.local_rotation_rad = 0.1;
+    apmap_nav* rv = NULL;
+    CHECK(apmap_nav_create(&options, &rv) == APMAP_OK);
+    CHECK(apmap_nav_push_rotation_vector(rv, 0.0, 0.0, 0.0, sin(0.25)) == APMAP_OK);
+    apmap_nav_state st;
+    CHECK(apmap_nav_get_state(rv, &st) == APMAP_OK);
+    CHECK(fabs(st.heading_rad - 0.4) < 1e-9);
+    apmap_nav_destroy(rv);
+  }
 
   CHECK(apmap_nav_push_accelerometer(NULL, 0.0, 0.0, 0.0, 9.8) == APMAP_ERROR_NULL_ARGUMENT);
   CHECK(apmap_nav_push_gyroscope(NULL, 0.0, 0.0, 0.0, 0.0) == APMAP_ERROR_NULL_ARGUMENT);

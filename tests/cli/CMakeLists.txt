@@ -33,6 +33,27 @@ apmap_add_cli_test(eval_track EXIT 0 STDOUT "thesis:  c = -0\\.2398 m, k1 = 0\\.
   COMMAND eval-track ${WALK})
 apmap_add_cli_test(eval_track_json EXIT 0 STDOUT "\"median_m\""
   COMMAND eval-track ${WALK} --json)
+# Heading sources and survey mode (issue 10).
+apmap_add_cli_test(track_heading_source_bad EXIT 2 STDERR "heading-source"
+  COMMAND track ${WALK} --heading-source compass)
+apmap_add_cli_test(track_map_rotation_needs_absolute_source EXIT 2 STDERR "needs --heading-source"
+  COMMAND track ${WALK} --map-rotation-deg 5)
+apmap_add_cli_test(track_map_rotation_out_of_range EXIT 2 STDERR "map-rotation-deg"
+  COMMAND track ${WALK} --heading-source ahrs --map-rotation-deg 1000)
+apmap_add_cli_test(track_rotation_vector_needs_it_in_the_log EXIT 1 STDERR "has no rotation vector"
+  COMMAND track ${FIX}/ipin/ipin_walk.txt --heading-source rotation-vector -o track_rv_ipin)
+apmap_add_cli_test(track_heading_ahrs EXIT 0 STDOUT "steps, "
+  COMMAND track ${WALK} --heading-source ahrs -o track_ahrs)
+apmap_add_cli_test(track_pin_waypoints EXIT 0 STDOUT "\"pinned_to_waypoints\": true"
+  COMMAND track ${WALK} --pin-waypoints --heading-source rotation-vector --json -o track_pinned)
+apmap_add_cli_test(track_pin_waypoints_needs_truth EXIT 1 STDERR "needs at least two ground-truth"
+  COMMAND track ${FIX}/oxford/user1_hand_1506421989895_first600.csv --pin-waypoints -o track_pin_ox)
+apmap_add_cli_test(eval_track_absolute_heading EXIT 0 STDOUT "map rotation \\(leave-one-walk-out\\)"
+  COMMAND eval-track ${WALK} ${WALK} --heading-source rotation-vector --absolute-heading)
+apmap_add_cli_test(eval_track_absolute_needs_source EXIT 2 STDERR "needs --heading-source"
+  COMMAND eval-track ${WALK} --absolute-heading)
+apmap_add_cli_test(eval_track_fitted_step_length EXIT 0 STDOUT "fitted step scale"
+  COMMAND eval-track ${WALK} ${WALK} --fitted-step-length)
 apmap_add_cli_test(eval_track_needs_truth EXIT 1 STDERR "needs at least two ground-truth points"
   COMMAND eval-track ${FIX}/oxford/user1_hand_1506421989895_first600.csv)
 

@@ -69,6 +69,19 @@ void Fill(apmap_nav_options* o, const NavigatorSettings& s) {
   o->error_c_m = s.tracker.error_model.c_m;
   o->error_k1_mps = s.tracker.error_model.k1_mps;
   o->error_k2 = s.tracker.error_model.k2;
+  switch (s.tracker.orientation.heading_source) {
+    case apmap::nav::HeadingSource::kGyro:
+      o->heading_source = APMAP_HEADING_SOURCE_GYRO;
+      break;
+    case apmap::nav::HeadingSource::kAhrs:
+      o->heading_source = APMAP_HEADING_SOURCE_AHRS;
+      break;
+    case apmap::nav::HeadingSource::kRotationVector:
+      o->heading_source = APMAP_HEADING_SOURCE_ROTATION_VECTOR;
+      break;
+  }
+  o->absolute_heading = s.tracker.orientation.absolute_heading ? 1 : 0;
+  o->local_rotation_rad = s.tracker.orientation.local_rotation_rad;
 }
 
 // Throws std::invalid_argument for enum values outside their range.
@@ -118,6 +131,27 @@ NavigatorSettings ToSettings(const apmap_nav_options& o) {
   s.tracker.gyro_bias.fixed_duration_s = o.gyro_bias_fixed_duration_s;
   s.tracker.error_model.c_m = o.error_c_m;
   s.tracker.error_model.k1_mps = o.error_k1_mps;
+  switch (o.heading_source) {
+    case APMAP_HEADING_SOURCE_GYRO:
+      s.tracker.orientation.heading_source = apmap::nav::HeadingSource::kGyro;
+      break;
+    case APMAP_HEADING_SOURCE_AHRS:
+      s.tracker.orientation.heading_source = apmap::nav::HeadingSource::kAhrs;
+      break;
+    case APMAP_HEADING_SOURCE_ROTATION_VECTOR:
+      s.tracker.orientation.heading_source = apmap::nav::HeadingSource::kRotationVector;
+      break;
+    default:
+      throw std::invalid_argument("heading_source");
+  }
+  if (o.absolute_heading != 0 && o.absolute_heading != 1) {
+    throw std::invalid_argument("absolute_heading");
+  }
+  if (o.absolute_heading == 1 && o.heading_source == APMAP_HEADING_SOURCE_GYRO) {
+    throw std::invalid_argument("absolute_heading needs an absolute heading source");
+  }
+  s.tracker.orientation.absolute_heading = o.absolute_heading == 1;
+  s.tracker.orientation.local_rotation_rad = o.local_rotation_rad;
   s.tracker.error_model.k2 = o.error_k2;
   s.Validate();
   return s;
@@ -236,6 +270,15 @@ apmap_status apmap_nav_push_magnetometer(apmap_nav* nav, double t_s, double x, d
   if (nav == nullptr) return APMAP_ERROR_NULL_ARGUMENT;
   return Guard([&] {
     nav->navigator.PushMagnetometer(t_s, Eigen::Vector3d(x, y, z));
+    return APMAP_OK;
+  });
+}
+
+apmap_status apmap_nav_push_rotation_vector(apmap_nav* nav, double t_s, double x, double y,
+                                            double z) {
+  if (nav == nullptr) return APMAP_ERROR_NULL_ARGUMENT;
+  return Guard([&] {
+    nav->navigator.PushRotationVector(t_s, Eigen::Vector3d(x, y, z));
     return APMAP_OK;
   });
 }

@@ -53,6 +53,13 @@ typedef enum apmap_heading_mode {
   APMAP_HEADING_VERTICAL_RATE = 1   /* gyroscope component along the estimated vertical */
 } apmap_heading_mode;
 
+typedef enum apmap_heading_source {
+  APMAP_HEADING_SOURCE_GYRO = 0, /* integrated gyroscope (heading_mode), the default */
+  APMAP_HEADING_SOURCE_AHRS = 1, /* gyroscope + accelerometer + magnetometer, disturbance
+                                    rejection (docs/navigation.md) */
+  APMAP_HEADING_SOURCE_ROTATION_VECTOR = 2 /* apmap_nav_push_rotation_vector samples */
+} apmap_heading_source;
+
 typedef enum apmap_gyro_bias_mode {
   APMAP_GYRO_BIAS_OFF = 0,
   APMAP_GYRO_BIAS_AUTO = 1, /* still period at the start detected from variances */
@@ -77,6 +84,11 @@ typedef struct apmap_nav_options {
   double error_c_m;                  /* error model e = max(0, c + k1·t + k2·d), thesis §8.4 */
   double error_k1_mps;
   double error_k2;
+  /* Appended (issue 10); the fields above keep their offsets. */
+  int heading_source;        /* an apmap_heading_source */
+  int absolute_heading;      /* 1: heading = absolute yaw − local_rotation_rad (AHRS or rotation
+                                vector only; start_heading_rad then unused); 0: relative */
+  double local_rotation_rad; /* map north counter-clockwise from magnetic north, finite */
 } apmap_nav_options;
 
 /* apmap's recommended defaults (docs/navigation.md). NULL is ignored. */
@@ -97,6 +109,10 @@ apmap_status apmap_nav_push_gyroscope(apmap_nav* nav, double t_s, double x_radps
                                       double z_radps);
 apmap_status apmap_nav_push_magnetometer(apmap_nav* nav, double t_s, double x_ut, double y_ut,
                                          double z_ut);
+/* Android TYPE_ROTATION_VECTOR values[0..2] (axis·sin(θ/2), body → east-north-up); used with
+ * APMAP_HEADING_SOURCE_ROTATION_VECTOR, otherwise ignored. |v| > 1.001 is dropped and counted. */
+apmap_status apmap_nav_push_rotation_vector(apmap_nav* nav, double t_s, double x, double y,
+                                            double z);
 
 /* One completed WiFi scan of `count` access points: bssids[i] (required, ≤ 31 chars),
  * ssids (may be NULL, or entries NULL: empty), rssi_dbm[i] (required), freq_mhz (may be
