@@ -149,6 +149,9 @@ void PrintTable(const std::vector<nav::RecordedWalk>& walks,
 
 void RunEvalTrack(const EvalOptions& o) {
   nav::NavigatorSettings settings = o.nav.Settings();
+  if (o.nav.absolute_start && !o.absolute_heading && !o.nav.map_rotation_deg) {
+    throw CommandError("--absolute-start needs --absolute-heading or --map-rotation-deg", 2);
+  }
   if (o.absolute_heading &&
       settings.tracker.orientation.heading_source == nav::HeadingSource::kGyro) {
     throw CommandError("--absolute-heading needs --heading-source ahrs or rotation-vector", 2);
@@ -185,7 +188,10 @@ void RunEvalTrack(const EvalOptions& o) {
       results.push_back(nav::EvaluateWalk(walks[i], nav::WithStepScale(settings, s)));
     }
   } else if (o.absolute_heading) {
-    nav::AbsoluteHeadingEvaluation a = nav::EvaluateWalksAbsoluteHeading(walks, settings);
+    nav::AbsoluteHeadingEvaluation a = nav::EvaluateWalksAbsoluteHeading(
+        walks, settings,
+        o.nav.absolute_start ? nav::HeadingReference::kAbsoluteStart
+                             : nav::HeadingReference::kAbsolute);
     results = std::move(a.walks);
     rotations_rad = std::move(a.rotation_rad);
   } else {
@@ -240,6 +246,7 @@ void RegisterEvalTrackCommand(CLI::App& app) {
                 "map rotation estimated from the other walks (leave-one-walk-out)");
   cmd->add_flag("--json", o->json, "Print one JSON document");
   o->nav.Add(*cmd);
+  o->nav.absolute_allowed_without_rotation = true;
   cmd->callback([o] { RunEvalTrack(*o); });
 }
 

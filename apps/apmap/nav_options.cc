@@ -35,6 +35,8 @@ void NavOptions::Add(CLI::App& cmd) {
                  "Absolute heading (ahrs / rotation-vector): the map's north is this many degrees "
                  "counter-clockwise from magnetic north; the start heading is then not used")
       ->check(InRange(-360.0, 360.0, "deg"));
+  cmd.add_flag("--absolute-start", absolute_start,
+               "With an absolute heading: take only the start heading from it, then the gyroscope");
 }
 
 nav::NavigatorSettings NavOptions::Settings() const {
@@ -52,11 +54,15 @@ nav::NavigatorSettings NavOptions::Settings() const {
   if (heading_source == "rotation-vector") {
     s.tracker.orientation.heading_source = nav::HeadingSource::kRotationVector;
   }
+  if (absolute_start && !map_rotation_deg && !absolute_allowed_without_rotation) {
+    throw CommandError("--absolute-start needs --map-rotation-deg", 2);
+  }
   if (map_rotation_deg) {
     if (s.tracker.orientation.heading_source == nav::HeadingSource::kGyro) {
       throw CommandError("--map-rotation-deg needs --heading-source ahrs or rotation-vector", 2);
     }
-    s.tracker.orientation.absolute_heading = true;
+    s.tracker.orientation.heading_reference =
+        absolute_start ? nav::HeadingReference::kAbsoluteStart : nav::HeadingReference::kAbsolute;
     s.tracker.orientation.local_rotation_rad = *map_rotation_deg * 3.14159265358979323846 / 180.0;
   }
   if (cutoff_hz) s.step_detector.cutoff_hz = *cutoff_hz;

@@ -19,6 +19,8 @@ struct NavOptions {
   std::optional<double> threshold;
   std::string heading_source;                // gyro | ahrs | rotation-vector (empty: default)
   std::optional<double> map_rotation_deg;    // absolute heading with this θ
+  bool absolute_start = false;               // ... only for the start heading
+  bool absolute_allowed_without_rotation = false;  // eval-track estimates θ itself
 
   void Add(CLI::App& cmd);
   // The settings these options select; CommandError (exit 2) when they are inconsistent.

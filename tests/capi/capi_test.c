@@ -147,15 +147,18 @@ static void TestErrors(void) {
   options.start_heading_rad = NAN;
   CHECK(apmap_nav_create(&options, &nav) == APMAP_ERROR_INVALID_OPTIONS);
   apmap_nav_options_default(&options);
-  CHECK(options.heading_source == APMAP_HEADING_SOURCE_GYRO && options.absolute_heading == 0);
+  CHECK(options.heading_source == APMAP_HEADING_SOURCE_GYRO && options.heading_reference == APMAP_HEADING_RELATIVE);
   options.heading_source = 9;
   CHECK(apmap_nav_create(&options, &nav) == APMAP_ERROR_INVALID_OPTIONS);
   apmap_nav_options_default(&options);
-  options.absolute_heading = 1; /* needs an absolute source */
+  options.heading_reference = APMAP_HEADING_ABSOLUTE; /* needs an absolute source */
   CHECK(apmap_nav_create(&options, &nav) == APMAP_ERROR_INVALID_OPTIONS);
   options.heading_source = APMAP_HEADING_SOURCE_ROTATION_VECTOR;
   options.local_rotation_rad = NAN;
   CHECK(apmap_nav_create(&options, &nav) == APMAP_ERROR_INVALID_OPTIONS);
+  options.heading_reference = 3;
+  CHECK(apmap_nav_create(&options, &nav) == APMAP_ERROR_INVALID_OPTIONS);
+  options.heading_reference = APMAP_HEADING_ABSOLUTE;
   CHECK(apmap_nav_push_rotation_vector(NULL, 0.0, 0.0, 0.0, 0.0) == APMAP_ERROR_NULL_ARGUMENT);
   {
     /* Absolute rotation-vector heading: phone flat, turned 0.5 rad from magnetic north, map

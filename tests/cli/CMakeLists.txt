@@ -52,6 +52,10 @@ apmap_add_cli_test(eval_track_absolute_heading EXIT 0 STDOUT "map rotation \\(le
   COMMAND eval-track ${WALK} ${WALK} --heading-source rotation-vector --absolute-heading)
 apmap_add_cli_test(eval_track_absolute_needs_source EXIT 2 STDERR "needs --heading-source"
   COMMAND eval-track ${WALK} --absolute-heading)
+apmap_add_cli_test(track_absolute_start_needs_rotation EXIT 2 STDERR "needs --map-rotation-deg"
+  COMMAND track ${WALK} --heading-source rotation-vector --absolute-start)
+apmap_add_cli_test(track_absolute_start EXIT 0 STDOUT "steps, "
+  COMMAND track ${WALK} --heading-source rotation-vector --map-rotation-deg -4 --absolute-start -o track_abs_start)
 apmap_add_cli_test(eval_track_fitted_step_length EXIT 0 STDOUT "fitted step scale"
   COMMAND eval-track ${WALK} ${WALK} --fitted-step-length)
 apmap_add_cli_test(eval_track_needs_truth EXIT 1 STDERR "needs at least two ground-truth points"

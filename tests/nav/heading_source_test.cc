@@ -44,12 +44,31 @@ TEST(HeadingSource, RotationVectorRelativeToTheStartHeading) {
 // north 0.1 rad counter-clockwise from magnetic north → 0.4 rad in the map; α0 is not used.
 TEST(HeadingSource, RotationVectorAbsoluteWithMapRotation) {
   OrientationSettings s = RotationVectorSettings();
-  s.absolute_heading = true;
+  s.heading_reference = HeadingReference::kAbsolute;
   s.local_rotation_rad = 0.1;
   OrientationTracker t(s, 2.5);
   EXPECT_NEAR(t.heading_rad(), 2.5, 1e-12);  // no rotation vector yet: the gyroscope's
   t.UpdateRotationVector(0.0, FlatRotationVector(0.5));
   EXPECT_NEAR(t.heading_rad(), 0.4, 1e-9);
+}
+
+// Absolute start: the start heading from the rotation vector (0.5 − θ = 0.4 rad), then the
+// gyroscope carries it — a later, wrong rotation vector (a disturbed field) has no effect.
+TEST(HeadingSource, AbsoluteStartThenGyroscope) {
+  OrientationSettings s = RotationVectorSettings();
+  s.heading_reference = HeadingReference::kAbsoluteStart;
+  s.local_rotation_rad = 0.1;
+  s.absolute_start_window_s = 0.0;  // the first sample alone
+  OrientationTracker t(s, 2.0);
+  t.UpdateAccelerometer(0.0, {0.0, 0.0, 9.81});
+  t.UpdateGyroscope(0.0, {0.0, 0.0, 1.0});
+  t.UpdateRotationVector(0.0, FlatRotationVector(0.5));
+  EXPECT_NEAR(t.heading_rad(), 0.4, 1e-9);
+  for (int k = 1; k <= 50; ++k) {  // 0.5 s at 1 rad/s about the vertical
+    t.UpdateGyroscope(0.01 * k, {0.0, 0.0, 1.0});
+    t.UpdateRotationVector(0.01 * k, FlatRotationVector(2.0));
+  }
+  EXPECT_NEAR(t.heading_rad(), 0.9, 1e-6);
 }
 
 TEST(HeadingSource, ImpossibleRotationVectorIsDropped) {

@@ -80,7 +80,7 @@ void Fill(apmap_nav_options* o, const NavigatorSettings& s) {
       o->heading_source = APMAP_HEADING_SOURCE_ROTATION_VECTOR;
       break;
   }
-  o->absolute_heading = s.tracker.orientation.absolute_heading ? 1 : 0;
+  o->heading_reference = static_cast<int>(s.tracker.orientation.heading_reference);
   o->local_rotation_rad = s.tracker.orientation.local_rotation_rad;
 }
 
@@ -144,13 +144,23 @@ NavigatorSettings ToSettings(const apmap_nav_options& o) {
     default:
       throw std::invalid_argument("heading_source");
   }
-  if (o.absolute_heading != 0 && o.absolute_heading != 1) {
-    throw std::invalid_argument("absolute_heading");
+  switch (o.heading_reference) {
+    case APMAP_HEADING_RELATIVE:
+      s.tracker.orientation.heading_reference = apmap::nav::HeadingReference::kRelative;
+      break;
+    case APMAP_HEADING_ABSOLUTE:
+      s.tracker.orientation.heading_reference = apmap::nav::HeadingReference::kAbsolute;
+      break;
+    case APMAP_HEADING_ABSOLUTE_START:
+      s.tracker.orientation.heading_reference = apmap::nav::HeadingReference::kAbsoluteStart;
+      break;
+    default:
+      throw std::invalid_argument("heading_reference");
   }
-  if (o.absolute_heading == 1 && o.heading_source == APMAP_HEADING_SOURCE_GYRO) {
-    throw std::invalid_argument("absolute_heading needs an absolute heading source");
+  if (o.heading_reference != APMAP_HEADING_RELATIVE &&
+      o.heading_source == APMAP_HEADING_SOURCE_GYRO) {
+    throw std::invalid_argument("an absolute heading_reference needs an absolute heading source");
   }
-  s.tracker.orientation.absolute_heading = o.absolute_heading == 1;
   s.tracker.orientation.local_rotation_rad = o.local_rotation_rad;
   s.tracker.error_model.k2 = o.error_k2;
   s.Validate();

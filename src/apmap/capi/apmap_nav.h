@@ -60,6 +60,12 @@ typedef enum apmap_heading_source {
   APMAP_HEADING_SOURCE_ROTATION_VECTOR = 2 /* apmap_nav_push_rotation_vector samples */
 } apmap_heading_source;
 
+typedef enum apmap_heading_reference {
+  APMAP_HEADING_RELATIVE = 0,      /* offset from start_heading_rad (default) */
+  APMAP_HEADING_ABSOLUTE = 1,      /* absolute yaw − local_rotation_rad throughout */
+  APMAP_HEADING_ABSOLUTE_START = 2 /* absolute at the start, then the gyroscope */
+} apmap_heading_reference;
+
 typedef enum apmap_gyro_bias_mode {
   APMAP_GYRO_BIAS_OFF = 0,
   APMAP_GYRO_BIAS_AUTO = 1, /* still period at the start detected from variances */
@@ -86,8 +92,8 @@ typedef struct apmap_nav_options {
   double error_k2;
   /* Appended (issue 10); the fields above keep their offsets. */
   int heading_source;        /* an apmap_heading_source */
-  int absolute_heading;      /* 1: heading = absolute yaw − local_rotation_rad (AHRS or rotation
-                                vector only; start_heading_rad then unused); 0: relative */
+  int heading_reference;     /* an apmap_heading_reference; absolute ones need the AHRS or the
+                                rotation vector (start_heading_rad is then unused) */
   double local_rotation_rad; /* map north counter-clockwise from magnetic north, finite */
 } apmap_nav_options;
 

@@ -46,11 +46,13 @@ std::vector<double> LeaveOneOutRotations(const std::vector<WalkEvaluation>& walk
 
 AbsoluteHeadingEvaluation EvaluateWalksAbsoluteHeading(const std::vector<RecordedWalk>& walks,
                                                        NavigatorSettings settings,
+                                                       HeadingReference reference,
                                                        double min_segment_m) {
-  settings.tracker.orientation.absolute_heading = true;
+  settings.tracker.orientation.heading_reference = HeadingReference::kAbsolute;
   settings.tracker.orientation.local_rotation_rad = 0.0;
   AbsoluteHeadingEvaluation out;
   out.rotation_rad = LeaveOneOutRotations(EvaluateWalks(walks, settings), min_segment_m);
+  settings.tracker.orientation.heading_reference = reference;
   for (std::size_t i = 0; i < walks.size(); ++i) {
     settings.tracker.orientation.local_rotation_rad = out.rotation_rad[i];
     out.walks.push_back(EvaluateWalk(walks[i], settings));

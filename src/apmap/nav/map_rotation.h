@@ -1,6 +1,6 @@
 // The rotation θ of a site's map (local frame) from magnetic north (world frame), q_world_local
 // = Rz(θ) (docs/navigation.md), estimated from walks with ground truth that were dead-reckoned
-// with an absolute heading (OrientationSettings::absolute_heading, local_rotation_rad = 0), so
+// with an absolute heading (OrientationSettings::heading_reference kAbsolute, local_rotation_rad = 0), so
 // that each estimated displacement is in world coordinates and each truth displacement in
 // local ones. For consecutive truth points j−1, j of a walk with truth displacement Δ_j
 // (local) and estimated displacement Δ̂_j (world, between the same times):
@@ -41,9 +41,10 @@ struct AbsoluteHeadingEvaluation {
 
 // Absolute-heading evaluation without using a walk's own truth for its θ: replays all walks
 // with θ = 0, takes each walk's θ from the others (LeaveOneOutRotations), replays each again.
-// settings: heading_source kAhrs or kRotationVector; absolute_heading is switched on here.
-AbsoluteHeadingEvaluation EvaluateWalksAbsoluteHeading(const std::vector<RecordedWalk>& walks,
-                                                       NavigatorSettings settings,
-                                                       double min_segment_m = 3.0);
+// settings: heading_source kAhrs or kRotationVector; θ is always estimated with kAbsolute,
+// the second replay uses `reference` (kAbsolute or kAbsoluteStart).
+AbsoluteHeadingEvaluation EvaluateWalksAbsoluteHeading(
+    const std::vector<RecordedWalk>& walks, NavigatorSettings settings,
+    HeadingReference reference = HeadingReference::kAbsolute, double min_segment_m = 3.0);
 
 }  // namespace apmap::nav

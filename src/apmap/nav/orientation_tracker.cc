@@ -36,6 +36,13 @@ void OrientationSettings::Validate() const {
               heading_source == HeadingSource::kRotationVector,
           "unknown heading_source");
   Require(std::isfinite(local_rotation_rad), "local_rotation_rad must be finite");
+  Require(std::isfinite(absolute_start_window_s) && absolute_start_window_s >= 0.0 &&
+              absolute_start_window_s <= 600.0,
+          "absolute_start_window_s must be in [0, 600]");
+  Require(heading_reference == HeadingReference::kRelative ||
+              heading_reference == HeadingReference::kAbsolute ||
+              heading_reference == HeadingReference::kAbsoluteStart,
+          "unknown heading_reference");
   ahrs.Validate();
 }
 
@@ -76,6 +83,10 @@ void OrientationTracker::Reset(double start_heading_rad) {
   have_reference_ = false;
   forward_body_ = Eigen::Vector3d::UnitY();
   heading_offset_rad_ = 0.0;
+  start_correction_rad_ = 0.0;
+  t_reference_s_ = 0.0;
+  correction_sin_sum_ = correction_cos_sum_ = 0.0;
+  correction_frozen_ = false;
 }
 
 void OrientationTracker::ResetRelativeRotation() {
@@ -204,11 +215,33 @@ double AzimuthRad(const Eigen::Vector3d& v_world) { return std::atan2(-v_world.x
 }  // namespace
 
 void OrientationTracker::UpdateReference(double t_s) {
-  (void)t_s;
-  if (have_reference_ || settings_.absolute_heading) return;
+  if (settings_.heading_reference == HeadingReference::kAbsolute) return;
+  if (have_reference_ && (settings_.heading_reference == HeadingReference::kRelative ||
+                          correction_frozen_)) {
+    return;
+  }
   Quaternion q;
   if (!AbsoluteAttitude(q)) return;
   if (settings_.heading_source == HeadingSource::kAhrs && ahrs_.flags().startup) return;
+  if (settings_.heading_reference == HeadingReference::kAbsoluteStart) {
+    if (!have_reference_) t_reference_s_ = t_s;
+    have_reference_ = true;
+    if (t_s - t_reference_s_ > settings_.absolute_start_window_s) {
+      correction_frozen_ = true;
+      return;
+    }
+    // The AHRS yaw of a rejected (disturbed) field is gyroscope-carried: not new evidence.
+    if (settings_.heading_source == HeadingSource::kAhrs && ahrs_.flags().mag_rejected &&
+        correction_cos_sum_ != 0.0) {
+      return;
+    }
+    const double c = AzimuthRad(q * Eigen::Vector3d::UnitY()) - settings_.local_rotation_rad -
+                     GyroHeadingRad();
+    correction_sin_sum_ += std::sin(c);
+    correction_cos_sum_ += std::cos(c);
+    start_correction_rad_ = std::atan2(correction_sin_sum_, correction_cos_sum_);
+    return;
+  }
   const Eigen::Vector3d up_body = q.conjugate() * Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d axis = std::abs(up_body.y()) <= std::abs(up_body.z())
                                    ? Eigen::Vector3d::UnitY()
@@ -222,8 +255,11 @@ void OrientationTracker::UpdateReference(double t_s) {
 
 double OrientationTracker::heading_rad() const {
   Quaternion q;
-  if (settings_.absolute_heading && AbsoluteAttitude(q)) {
+  if (settings_.heading_reference == HeadingReference::kAbsolute && AbsoluteAttitude(q)) {
     return WrapAngleRad(AzimuthRad(q * Eigen::Vector3d::UnitY()) - settings_.local_rotation_rad);
+  }
+  if (have_reference_ && settings_.heading_reference == HeadingReference::kAbsoluteStart) {
+    return WrapAngleRad(GyroHeadingRad() + start_correction_rad_);
   }
   if (have_reference_ && AbsoluteAttitude(q)) {
     return WrapAngleRad(AzimuthRad(q * forward_body_) + heading_offset_rad_);
@@ -233,7 +269,8 @@ double OrientationTracker::heading_rad() const {
 
 bool OrientationTracker::absolute_source_active() const {
   Quaternion q;
-  return AbsoluteAttitude(q) && (settings_.absolute_heading || have_reference_);
+  return AbsoluteAttitude(q) &&
+         (settings_.heading_reference == HeadingReference::kAbsolute || have_reference_);
 }
 
 double OrientationTracker::GyroHeadingRad() const {

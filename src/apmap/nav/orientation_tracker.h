@@ -40,6 +40,11 @@
 //   absolute: α(t) = ψ_y(t) − θ, ψ_y the azimuth of the body y axis (the phone held in front,
 //     its top edge pointing where the person walks) and θ = local_rotation_rad, the rotation of
 //     the local frame from the world (docs/navigation.md: q_world_local = Rz(θ)). α0 is not used.
+//   absolute start: the gyroscope heading with its start replaced by the absolute one,
+//     α(t) = α_gyro(t) + c, c = circular mean of (ψ_y − θ − α_gyro) over the samples of
+//     [t_ref, t_ref + absolute_start_window_s] (the running mean until the window is full, then
+//     frozen): magnetic north only fixes the start heading, averaged so that one disturbed spot
+//     cannot set it, and the gyroscope carries it (short walks in a disturbed field).
 //
 // Per-sample updates never throw and allocate nothing; bad samples (non-finite, time going
 // backwards or not advancing) are dropped and counted.
@@ -65,16 +70,24 @@ enum class HeadingSource {
   kRotationVector,  // Android's rotation vector (UpdateRotationVector)
 };
 
+enum class HeadingReference {
+  kRelative,       // offset from the start heading α0 (the default)
+  kAbsolute,       // absolute yaw minus local_rotation_rad throughout
+  kAbsoluteStart,  // absolute yaw minus local_rotation_rad at t_ref, the gyroscope after
+};
+
 struct OrientationSettings {
   HeadingMode heading_mode = HeadingMode::kVerticalRate;
   HeadingSource heading_source = HeadingSource::kGyro;
   AhrsSettings ahrs;  // kAhrs
-  // kAhrs / kRotationVector: heading from the absolute yaw minus local_rotation_rad instead of
-  // relative to the start heading (see above).
-  bool absolute_heading = false;
+  // kAhrs / kRotationVector: how the absolute yaw becomes the heading (see above).
+  HeadingReference heading_reference = HeadingReference::kRelative;
   // θ of q_world_local = Rz(θ), rad, finite: the counter-clockwise angle from magnetic north
-  // (world +y) to local north (+y of the map). Only with absolute_heading.
+  // (world +y) to local north (+y of the map). Only with kAbsolute / kAbsoluteStart.
   double local_rotation_rad = 0.0;
+  // kAbsoluteStart: averaging window, s, in [0, 600]. 10 s ≈ 13 m of walking: long against the
+  // metre-scale patches of a disturbed indoor field, short against the gyroscope's drift.
+  double absolute_start_window_s = 10.0;
   // Mahony tilt-correction gain K, rad/s per unit error (1/s), in [0, 10]; 0 = pure gyroscope
   // (thesis). 0.05 gives a ~20 s time constant: long against a step (0.5 s) and a turn
   // (1–3 s), so walking accelerations average out, short against the minutes-long drift.
@@ -164,6 +177,11 @@ class OrientationTracker {
   bool have_reference_ = false;
   Eigen::Vector3d forward_body_ = Eigen::Vector3d::UnitY();  // f_body
   double heading_offset_rad_ = 0.0;                          // α − ψ after t_ref
+  double start_correction_rad_ = 0.0;                        // kAbsoluteStart: c
+  double t_reference_s_ = 0.0;
+  double correction_sin_sum_ = 0.0;
+  double correction_cos_sum_ = 0.0;
+  bool correction_frozen_ = false;
 };
 
 }  // namespace apmap::nav
