@@ -89,8 +89,7 @@ std::optional<std::string> PlotWalk(const nav::RecordedWalk& walk, const nav::Wa
 void PrintJson(const std::vector<nav::RecordedWalk>& walks,
                const std::vector<nav::WalkEvaluation>& results, const nav::PooledTrackError& all,
                const nav::ErrorModelFit& fit, const std::vector<std::string>& plots,
-               const std::optional<double>& best_step_m,
-               const std::vector<double>& rotations_rad) {
+               const std::optional<double>& best_step_m, const std::vector<double>& rotations_rad) {
   nlohmann::json rows = nlohmann::json::array();
   for (std::size_t k = 0; k < results.size(); ++k) {
     const nav::TrackEvaluation& e = results[k].evaluation;
@@ -179,8 +178,10 @@ void RunEvalTrack(const EvalOptions& o) {
   std::vector<double> step_scales;
   if (o.fitted_step_length) {  // per device, leave-one-walk-out
     if (o.fit_step_length || o.absolute_heading) {
-      throw CommandError("--fitted-step-length goes with neither --fit-step-length nor "
-                         "--absolute-heading", 2);
+      throw CommandError(
+          "--fitted-step-length goes with neither --fit-step-length nor "
+          "--absolute-heading",
+          2);
     }
     step_scales = nav::LeaveOneOutStepScales(walks, settings);
     for (std::size_t i = 0; i < walks.size(); ++i) {

@@ -17,9 +17,9 @@ struct NavOptions {
   std::optional<double> weinberg_k;
   std::optional<double> cutoff_hz;
   std::optional<double> threshold;
-  std::string heading_source;                // gyro | ahrs | rotation-vector (empty: default)
-  std::optional<double> map_rotation_deg;    // absolute heading with this θ
-  bool absolute_start = false;               // ... only for the start heading
+  std::string heading_source;                      // gyro | ahrs | rotation-vector (empty: default)
+  std::optional<double> map_rotation_deg;          // absolute heading with this θ
+  bool absolute_start = false;                     // ... only for the start heading
   bool absolute_allowed_without_rotation = false;  // eval-track estimates θ itself
 
   void Add(CLI::App& cmd);

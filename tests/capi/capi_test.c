@@ -147,7 +147,8 @@ static void TestErrors(void) {
   options.start_heading_rad = NAN;
   CHECK(apmap_nav_create(&options, &nav) == APMAP_ERROR_INVALID_OPTIONS);
   apmap_nav_options_default(&options);
-  CHECK(options.heading_source == APMAP_HEADING_SOURCE_GYRO && options.heading_reference == APMAP_HEADING_RELATIVE);
+  CHECK(options.heading_source == APMAP_HEADING_SOURCE_GYRO &&
+        options.heading_reference == APMAP_HEADING_RELATIVE);
   options.heading_source = 9;
   CHECK(apmap_nav_create(&options, &nav) == APMAP_ERROR_INVALID_OPTIONS);
   apmap_nav_options_default(&options);

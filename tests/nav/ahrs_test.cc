@@ -40,15 +40,16 @@ struct RunOptions {
 };
 
 struct RunResult {
-  double final_error_rad = 0.0;     // AHRS yaw − true yaw at the end
-  double max_error_after_rad = 0.0; // max |error| after the start-up (3 s)
-  double gyro_only_error_rad = 0.0; // yaw error of the same gyroscope integrated alone
-  double drift_rad = 0.0;           // final error − error at max_error_from_s
+  double final_error_rad = 0.0;      // AHRS yaw − true yaw at the end
+  double max_error_after_rad = 0.0;  // max |error| after the start-up (3 s)
+  double gyro_only_error_rad = 0.0;  // yaw error of the same gyroscope integrated alone
+  double drift_rad = 0.0;            // final error − error at max_error_from_s
   AhrsFlags flags;
   double quaternion_norm = 0.0;
 };
 
-RunResult Simulate(const AhrsSettings& settings, const RunOptions& o, double max_error_from_s = 5.0) {
+RunResult Simulate(const AhrsSettings& settings, const RunOptions& o,
+                   double max_error_from_s = 5.0) {
   imu::WalkSettings walk;
   walk.duration_s = o.duration_s;
   walk.initial_heading_rad = 0.3;
@@ -77,9 +78,11 @@ RunResult Simulate(const AhrsSettings& settings, const RunOptions& o, double max
     last_gyro = gyro;
     const double error = WrapAngleRad(ahrs.YawOfBodyYRad() - TrueYawOfBodyY(s.q_world_body));
     if (t < max_error_from_s) r.drift_rad = -error;
-    if (t >= max_error_from_s) r.max_error_after_rad = std::max(r.max_error_after_rad, std::abs(error));
+    if (t >= max_error_from_s)
+      r.max_error_after_rad = std::max(r.max_error_after_rad, std::abs(error));
     r.final_error_rad = error;
-    r.gyro_only_error_rad = WrapAngleRad(TrueYawOfBodyY(gyro_only) - TrueYawOfBodyY(s.q_world_body));
+    r.gyro_only_error_rad =
+        WrapAngleRad(TrueYawOfBodyY(gyro_only) - TrueYawOfBodyY(s.q_world_body));
   }
   r.drift_rad = WrapAngleRad(r.drift_rad + r.final_error_rad);
   r.flags = ahrs.flags();

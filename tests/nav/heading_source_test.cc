@@ -13,9 +13,7 @@ namespace apmap::nav {
 namespace {
 
 // Android rotation vector of a phone lying flat, turned by yaw ψ about the vertical.
-Eigen::Vector3d FlatRotationVector(double yaw_rad) {
-  return {0.0, 0.0, std::sin(yaw_rad / 2.0)};
-}
+Eigen::Vector3d FlatRotationVector(double yaw_rad) { return {0.0, 0.0, std::sin(yaw_rad / 2.0)}; }
 
 OrientationSettings RotationVectorSettings() {
   OrientationSettings s;
@@ -114,9 +112,9 @@ TEST(MapRotation, KnownRotationAndLeaveOneOut) {
   const std::vector<double> loo =
       LeaveOneOutRotations({RotatedWalk(0.05), RotatedWalk(0.05), RotatedWalk(0.5)});
   ASSERT_EQ(loo.size(), 3u);
-  EXPECT_NEAR(loo[2], 0.05, 1e-12);      // the other two agree
-  EXPECT_GT(loo[0], 0.05 + 0.1);         // pulled by the 0.5 rad walk
-  EXPECT_EQ(MapRotationRad({}), 0.0);    // no segment: 0
+  EXPECT_NEAR(loo[2], 0.05, 1e-12);    // the other two agree
+  EXPECT_GT(loo[0], 0.05 + 0.1);       // pulled by the 0.5 rad walk
+  EXPECT_EQ(MapRotationRad({}), 0.0);  // no segment: 0
 }
 
 }  // namespace

@@ -54,9 +54,9 @@ typedef enum apmap_heading_mode {
 } apmap_heading_mode;
 
 typedef enum apmap_heading_source {
-  APMAP_HEADING_SOURCE_GYRO = 0, /* integrated gyroscope (heading_mode), the default */
-  APMAP_HEADING_SOURCE_AHRS = 1, /* gyroscope + accelerometer + magnetometer, disturbance
-                                    rejection (docs/navigation.md) */
+  APMAP_HEADING_SOURCE_GYRO = 0,           /* integrated gyroscope (heading_mode), the default */
+  APMAP_HEADING_SOURCE_AHRS = 1,           /* gyroscope + accelerometer + magnetometer, disturbance
+                                              rejection (docs/navigation.md) */
   APMAP_HEADING_SOURCE_ROTATION_VECTOR = 2 /* apmap_nav_push_rotation_vector samples */
 } apmap_heading_source;
 

@@ -74,11 +74,11 @@ struct AhrsSettings {
 
 // What the filter did with the sensors so far (for status and tests).
 struct AhrsFlags {
-  bool initialised = false;    // a first accelerometer sample has set the attitude
-  bool startup = true;         // within startup_s of the first accelerometer sample
-  bool accel_rejected = false; // the latest accelerometer sample was rejected
-  bool mag_rejected = false;   // the latest magnetometer sample was rejected
-  bool mag_recovering = false; // the latest accepted magnetometer sample came from recovery
+  bool initialised = false;     // a first accelerometer sample has set the attitude
+  bool startup = true;          // within startup_s of the first accelerometer sample
+  bool accel_rejected = false;  // the latest accelerometer sample was rejected
+  bool mag_rejected = false;    // the latest magnetometer sample was rejected
+  bool mag_recovering = false;  // the latest accepted magnetometer sample came from recovery
   std::int64_t accel_rejections = 0;
   std::int64_t mag_rejections = 0;
   std::int64_t dropped_samples = 0;
@@ -125,7 +125,7 @@ class Ahrs {
   Eigen::Vector3d last_omega_ = Eigen::Vector3d::Zero();
   double ref_field_ut_ = 0.0;
   double ref_dip_rad_ = 0.0;
-  double ref_weight_ = 0.0;  // start-up: number of samples in the running mean
+  double ref_weight_ = 0.0;                     // start-up: number of samples in the running mean
   double accel_angle_rejected_since_s_ = -1.0;  // < 0: not being rejected
   double mag_angle_rejected_since_s_ = -1.0;
 };

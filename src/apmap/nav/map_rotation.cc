@@ -12,8 +12,8 @@ MapRotationSums MapRotationSumsOf(const WalkEvaluation& walk, double min_segment
     const Eigen::Vector2d estimate = e[j].estimate_m - e[j - 1].estimate_m;
     const double w = truth.norm();
     if (!(w >= min_segment_m) || estimate.norm() < 1e-9) continue;
-    const double d = std::atan2(truth.x() * estimate.y() - truth.y() * estimate.x(),
-                                truth.dot(estimate));
+    const double d =
+        std::atan2(truth.x() * estimate.y() - truth.y() * estimate.x(), truth.dot(estimate));
     sums.sin_sum += w * std::sin(d);
     sums.cos_sum += w * std::cos(d);
     ++sums.segments;

@@ -1,7 +1,7 @@
 // The rotation θ of a site's map (local frame) from magnetic north (world frame), q_world_local
 // = Rz(θ) (docs/navigation.md), estimated from walks with ground truth that were dead-reckoned
-// with an absolute heading (OrientationSettings::heading_reference kAbsolute, local_rotation_rad = 0), so
-// that each estimated displacement is in world coordinates and each truth displacement in
+// with an absolute heading (OrientationSettings::heading_reference kAbsolute, local_rotation_rad =
+// 0), so that each estimated displacement is in world coordinates and each truth displacement in
 // local ones. For consecutive truth points j−1, j of a walk with truth displacement Δ_j
 // (local) and estimated displacement Δ̂_j (world, between the same times):
 //   d_j = angle(Δ̂_j) − angle(Δ_j),   θ = atan2(Σ w_j sin d_j, Σ w_j cos d_j),  w_j = |Δ_j|,

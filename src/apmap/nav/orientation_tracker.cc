@@ -216,8 +216,8 @@ double AzimuthRad(const Eigen::Vector3d& v_world) { return std::atan2(-v_world.x
 
 void OrientationTracker::UpdateReference(double t_s) {
   if (settings_.heading_reference == HeadingReference::kAbsolute) return;
-  if (have_reference_ && (settings_.heading_reference == HeadingReference::kRelative ||
-                          correction_frozen_)) {
+  if (have_reference_ &&
+      (settings_.heading_reference == HeadingReference::kRelative || correction_frozen_)) {
     return;
   }
   Quaternion q;
@@ -235,8 +235,8 @@ void OrientationTracker::UpdateReference(double t_s) {
         correction_cos_sum_ != 0.0) {
       return;
     }
-    const double c = AzimuthRad(q * Eigen::Vector3d::UnitY()) - settings_.local_rotation_rad -
-                     GyroHeadingRad();
+    const double c =
+        AzimuthRad(q * Eigen::Vector3d::UnitY()) - settings_.local_rotation_rad - GyroHeadingRad();
     correction_sin_sum_ += std::sin(c);
     correction_cos_sum_ += std::cos(c);
     start_correction_rad_ = std::atan2(correction_sin_sum_, correction_cos_sum_);

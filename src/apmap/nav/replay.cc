@@ -8,8 +8,7 @@ namespace apmap::nav {
 ReplayResult ReplayNavigator(const NavigatorSettings& settings,
                              const std::vector<Vec3Sample>& accel,
                              const std::vector<Vec3Sample>& gyro,
-                             const std::vector<Vec3Sample>& mag,
-                             const std::vector<WifiScan>& wifi,
+                             const std::vector<Vec3Sample>& mag, const std::vector<WifiScan>& wifi,
                              const std::vector<Vec3Sample>& rotation_vector) {
   Navigator navigator(settings);
   ReplayResult result;
@@ -21,8 +20,9 @@ ReplayResult ReplayNavigator(const NavigatorSettings& settings,
     // The rotation vector first at a tie, like the gyroscope: the heading of the instant.
     if (ir < rotation_vector.size()) {
       const double tr = rotation_vector[ir].t_s;
-      if ((ia >= accel.size() || tr <= accel[ia].t_s) && (ig >= gyro.size() || tr <= gyro[ig].t_s) &&
-          (im >= mag.size() || tr <= mag[im].t_s) && (iw >= wifi.size() || tr <= wifi[iw].t_s)) {
+      if ((ia >= accel.size() || tr <= accel[ia].t_s) &&
+          (ig >= gyro.size() || tr <= gyro[ig].t_s) && (im >= mag.size() || tr <= mag[im].t_s) &&
+          (iw >= wifi.size() || tr <= wifi[iw].t_s)) {
         if (first) {
           first = false;
           result.trajectory.push_back(

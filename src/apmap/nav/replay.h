@@ -2,10 +2,11 @@
 // (tests, `apmap eval-track`): the accelerometer, gyroscope and magnetometer samples are
 // merged in time order (ties: gyroscope, then accelerometer, then magnetometer, then WiFi
 // scans, so a step is placed with the heading of the same instant and a scan sees the steps
-// of its instant; a rotation-vector sample goes before everything of its instant) and pushed one by one, exactly as a phone would deliver them. Every WiFi
-// scan becomes measurements (thesis §10.1.1) at the position current when it completed. Also the
-// thesis' start convention for logs with ground truth (§8.2): the start position is the first truth
-// point and the start heading points from the first to the second truth point.
+// of its instant; a rotation-vector sample goes before everything of its instant) and pushed one by
+// one, exactly as a phone would deliver them. Every WiFi scan becomes measurements (thesis §10.1.1)
+// at the position current when it completed. Also the thesis' start convention for logs with ground
+// truth (§8.2): the start position is the first truth point and the start heading points from the
+// first to the second truth point.
 #pragma once
 
 #include <vector>

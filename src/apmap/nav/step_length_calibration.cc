@@ -24,8 +24,8 @@ StepScaleSums StepScaleSumsOf(const RecordedWalk& walk, NavigatorSettings settin
   settings = WithStepScale(settings, 1.0);
   settings.tracker.step_length.min_m = 0.01;
   settings.tracker.step_length.max_m = 100.0;
-  const ReplayResult run = ReplayNavigator(settings, walk.accel, walk.gyro, walk.mag, walk.wifi,
-                                           walk.rotation_vector);
+  const ReplayResult run =
+      ReplayNavigator(settings, walk.accel, walk.gyro, walk.mag, walk.wifi, walk.rotation_vector);
   for (std::size_t j = 1; j < walk.truth.size(); ++j) {
     sums.truth_length_m += std::hypot(walk.truth[j].x_m - walk.truth[j - 1].x_m,
                                       walk.truth[j].y_m - walk.truth[j - 1].y_m);

@@ -22,7 +22,8 @@ WalkEvaluation EvaluateWalk(const RecordedWalk& walk, NavigatorSettings settings
   const StartPose start = StartPoseFromTruth(walk.truth);
   settings.tracker.start_position_m = start.position_m;
   settings.tracker.start_heading_rad = start.heading_rad;
-  ReplayResult run = ReplayNavigator(settings, walk.accel, walk.gyro, walk.mag, walk.wifi, walk.rotation_vector);
+  ReplayResult run =
+      ReplayNavigator(settings, walk.accel, walk.gyro, walk.mag, walk.wifi, walk.rotation_vector);
   WalkEvaluation result;
   result.evaluation = EvaluateTrack(run.trajectory, ToTimed(walk.truth));
   result.trajectory = std::move(run.trajectory);

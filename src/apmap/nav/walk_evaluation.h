@@ -23,12 +23,12 @@ namespace apmap::nav {
 
 // One recorded walk: the sensor streams of a phone log and its ground truth.
 struct RecordedWalk {
-  std::string name;               // e.g. the log's path, for messages and reports
-  std::vector<Vec3Sample> accel;  // m/s², body frame, time order
-  std::vector<Vec3Sample> gyro;   // rad/s
-  std::vector<Vec3Sample> mag;    // µT
-  std::vector<WifiScan> wifi;     // scans (they do not change the trajectory)
-  std::vector<TruthPoint> truth;  // local metres, time order
+  std::string name;                         // e.g. the log's path, for messages and reports
+  std::vector<Vec3Sample> accel;            // m/s², body frame, time order
+  std::vector<Vec3Sample> gyro;             // rad/s
+  std::vector<Vec3Sample> mag;              // µT
+  std::vector<WifiScan> wifi;               // scans (they do not change the trajectory)
+  std::vector<TruthPoint> truth;            // local metres, time order
   std::vector<Vec3Sample> rotation_vector;  // Android rotation vector (sensor_log.h), may be empty
   std::string device;  // phone model, for per-device calibration (step_length_calibration.h)
 };

@@ -62,7 +62,8 @@ Eigen::Vector2d WaypointPinning::Apply(double t_s, const Eigen::Vector2d& p) con
   const Segment& s = segments_[static_cast<std::size_t>(it - t_s_.begin()) - 1];
   if (s.similarity) {
     const Eigen::Vector2d d = p - s.p0;
-    return s.w0 + Eigen::Vector2d(s.cos_s * d.x() - s.sin_s * d.y(), s.sin_s * d.x() + s.cos_s * d.y());
+    return s.w0 +
+           Eigen::Vector2d(s.cos_s * d.x() - s.sin_s * d.y(), s.sin_s * d.x() + s.cos_s * d.y());
   }
   const double f = (t_s - s.t0_s) / (s.t1_s - s.t0_s);
   return p + (1.0 - f) * (s.w0 - s.p0) + f * (s.w1 - s.p1);

@@ -44,7 +44,8 @@ class WaypointPinning {
   // truth: the waypoints in time order. Needs at least one of each to do anything (otherwise
   // Apply is the identity and usable() is false).
   WaypointPinning(const std::vector<TimedPosition>& trajectory,
-                  const std::vector<TruthPoint>& truth, const WaypointPinningSettings& settings = {});
+                  const std::vector<TruthPoint>& truth,
+                  const WaypointPinningSettings& settings = {});
 
   bool usable() const { return usable_; }
   // The corrected position of the dead-reckoned position p at time t_s.
