@@ -37,7 +37,7 @@ const std::vector<Triple>& Walk() {
   return samples;
 }
 
-void BM_AhrsUpdate(benchmark::State& state) {
+void AhrsUpdate(benchmark::State& state) {
   apmap::nav::AhrsSettings settings;
   settings.use_magnetometer = state.range(0) != 0;
   apmap::nav::Ahrs ahrs(settings);
@@ -58,10 +58,10 @@ void BM_AhrsUpdate(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_AhrsUpdate)->Arg(1)->Arg(0)->ArgName("magnetometer");
+BENCHMARK(AhrsUpdate)->Arg(1)->Arg(0)->ArgName("magnetometer");
 
 // The same triples through OrientationTracker with kAhrs, reading the heading each time.
-void BM_OrientationTrackerAhrsHeading(benchmark::State& state) {
+void OrientationTrackerAhrsHeading(benchmark::State& state) {
   apmap::nav::OrientationSettings settings;
   settings.heading_source = apmap::nav::HeadingSource::kAhrs;
   apmap::nav::OrientationTracker tracker(settings, 0.0);
@@ -82,7 +82,7 @@ void BM_OrientationTrackerAhrsHeading(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_OrientationTrackerAhrsHeading);
+BENCHMARK(OrientationTrackerAhrsHeading);
 
 }  // namespace
 

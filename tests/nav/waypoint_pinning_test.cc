@@ -28,7 +28,7 @@ struct Fixture {
     const double a = 10.0 * 3.14159265358979323846 / 180.0;
     for (int k = 0; k <= 10; ++k) {
       const double d = 0.9 * k;
-      trajectory.push_back({double(k), d * std::cos(a), d * std::sin(a)});
+      trajectory.push_back({static_cast<double>(k), d * std::cos(a), d * std::sin(a)});
     }
     const Eigen::Vector2d end1(9.0 * std::cos(a), 9.0 * std::sin(a));
     for (int k = 1; k <= 10; ++k) trajectory.push_back({10.0 + k, end1.x() + 2.0, end1.y() + k});

@@ -30,6 +30,9 @@
 extern "C" {
 #endif
 
+/* A C header: typedef'd snake_case structs and enums are the C API's spelling. */
+/* NOLINTBEGIN(modernize-use-using, readability-identifier-naming) */
+
 typedef enum apmap_status {
   APMAP_OK = 0,
   APMAP_ERROR_NULL_ARGUMENT = 1,    /* a required pointer was NULL */
@@ -185,6 +188,8 @@ size_t apmap_nav_track_point_count(const apmap_nav* nav);
 /* As apmap_nav_read_measurements, for the queued steps. */
 apmap_status apmap_nav_read_track_points(apmap_nav* nav, apmap_track_point* out, size_t capacity,
                                          size_t* written);
+
+/* NOLINTEND(modernize-use-using, readability-identifier-naming) */
 
 #ifdef __cplusplus
 } /* extern "C" */

@@ -178,9 +178,8 @@ void Ahrs::UpdateMagnetometer(double t_s, const Eigen::Vector3d& mag_body_ut) {
     const bool field_ok = std::abs(field - ref_field_ut_) <= settings_.mag_tolerance_ut &&
                           std::abs(dip - ref_dip_rad_) <= settings_.dip_tolerance_rad;
     bool angle_ok = std::abs(yaw_error) <= settings_.mag_rejection_rad;
-    if (!field_ok) {
-      mag_angle_rejected_since_s_ = -1.0;
-    } else if (!angle_ok) {
+    // The recovery timer runs only while the field is plausible and its direction is not.
+    if (field_ok && !angle_ok) {
       if (mag_angle_rejected_since_s_ < 0.0) mag_angle_rejected_since_s_ = t_s;
       if (t_s - mag_angle_rejected_since_s_ > settings_.recovery_s) {
         angle_ok = true;
