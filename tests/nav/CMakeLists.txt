@@ -57,4 +57,5 @@ apmap_add_test(apmap_nav_heading_tests
     ahrs_test.cc
     heading_source_test.cc
     waypoint_pinning_test.cc
+    step_length_calibration_test.cc
   DEPS apmap::nav apmap::imu apmap_nav_testing)

@@ -43,7 +43,7 @@ TEST(PoolTrackErrors, NoPoints) {
 }
 
 RecordedWalk Recorded(const testing::SyntheticWalk& walk) {
-  return {"synthetic", walk.accel, walk.gyro, {}, {}, walk.truth};
+  return {"synthetic", walk.accel, walk.gyro, {}, {}, walk.truth, {}, ""};
 }
 
 // A straight synthetic walk from (3, 4) heading 30°: the replay starts at the first truth point
