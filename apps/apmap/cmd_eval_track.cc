@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "apmap/formats/plots/plot.h"
+#include "apmap/nav/map_rotation.h"
+#include "apmap/nav/step_length_calibration.h"
 #include "apmap/nav/step_length_fit.h"
 #include "apmap/nav/walk_evaluation.h"
 #include "cli_common.h"
@@ -28,20 +30,25 @@ struct EvalOptions {
   std::string plot_dir;
   bool json = false;
   bool fit_step_length = false;
+  bool absolute_heading = false;
+  bool fitted_step_length = false;
   NavOptions nav;
 };
 
-std::vector<nav::RecordedWalk> ReadWalks(const std::vector<std::string>& paths) {
+std::vector<nav::RecordedWalk> ReadWalks(const std::vector<std::string>& paths,
+                                         const nav::NavigatorSettings& settings) {
   std::vector<nav::RecordedWalk> walks;
   ProgressBar progress("reading", static_cast<double>(paths.size()));
   for (const auto& path : paths) {
     progress.Update(static_cast<double>(walks.size()));
     formats::SensorLog log = LoadLog(path);
+    RequireHeadingInput(log, settings);
     if (log.truth.size() < 2) {
       throw CommandError(path + ": needs at least two ground-truth points (waypoints / POSI)");
     }
     walks.push_back({log.source, std::move(log.accel), std::move(log.gyro), std::move(log.mag),
-                     std::move(log.wifi), std::move(log.truth)});
+                     std::move(log.wifi), std::move(log.truth), std::move(log.rotation_vector),
+                     log.metadata.count("phone") != 0 ? log.metadata.at("phone") : ""});
   }
   return walks;
 }
@@ -82,7 +89,7 @@ std::optional<std::string> PlotWalk(const nav::RecordedWalk& walk, const nav::Wa
 void PrintJson(const std::vector<nav::RecordedWalk>& walks,
                const std::vector<nav::WalkEvaluation>& results, const nav::PooledTrackError& all,
                const nav::ErrorModelFit& fit, const std::vector<std::string>& plots,
-               const std::optional<double>& best_step_m) {
+               const std::optional<double>& best_step_m, const std::vector<double>& rotations_rad) {
   nlohmann::json rows = nlohmann::json::array();
   for (std::size_t k = 0; k < results.size(); ++k) {
     const nav::TrackEvaluation& e = results[k].evaluation;
@@ -94,6 +101,7 @@ void PrintJson(const std::vector<nav::RecordedWalk>& walks,
                     {"max_m", e.max_m},
                     {"ate_m", e.ate_m},
                     {"rte_m", e.rte_m}});
+    if (k < rotations_rad.size()) rows.back()["map_rotation_deg"] = rotations_rad[k] * 180.0 / M_PI;
   }
   nlohmann::json doc = {{"walks", rows},
                         {"all",
@@ -140,6 +148,13 @@ void PrintTable(const std::vector<nav::RecordedWalk>& walks,
 
 void RunEvalTrack(const EvalOptions& o) {
   nav::NavigatorSettings settings = o.nav.Settings();
+  if (o.nav.absolute_start && !o.absolute_heading && !o.nav.map_rotation_deg) {
+    throw CommandError("--absolute-start needs --absolute-heading or --map-rotation-deg", 2);
+  }
+  if (o.absolute_heading &&
+      settings.tracker.orientation.heading_source == nav::HeadingSource::kGyro) {
+    throw CommandError("--absolute-heading needs --heading-source ahrs or rotation-vector", 2);
+  }
   RequireInputFiles(o.logs);
   CommandFiles files{.inputs = o.logs};
   for (const std::string& log : o.logs) {  // PlotWalk's names
@@ -148,7 +163,7 @@ void RunEvalTrack(const EvalOptions& o) {
         (fs::path(o.plot_dir) / (fs::path(log).stem().string() + ".png")).string());
   }
   RefuseToOverwriteInputs(files);
-  const std::vector<nav::RecordedWalk> walks = ReadWalks(o.logs);
+  const std::vector<nav::RecordedWalk> walks = ReadWalks(o.logs, settings);
   std::optional<double> best_step_m;
   if (o.fit_step_length) {
     ProgressBar progress("fitting step length", 22.0);  // 2 + 20 golden-section evaluations
@@ -158,7 +173,31 @@ void RunEvalTrack(const EvalOptions& o) {
     settings.tracker.step_length.model = nav::StepLengthSettings::Model::kConstant;
     settings.tracker.step_length.constant_m = *best_step_m;
   }
-  const std::vector<nav::WalkEvaluation> results = nav::EvaluateWalks(walks, settings);
+  std::vector<nav::WalkEvaluation> results;
+  std::vector<double> rotations_rad;
+  std::vector<double> step_scales;
+  if (o.fitted_step_length) {  // per device, leave-one-walk-out
+    if (o.fit_step_length || o.absolute_heading) {
+      throw CommandError(
+          "--fitted-step-length goes with neither --fit-step-length nor "
+          "--absolute-heading",
+          2);
+    }
+    step_scales = nav::LeaveOneOutStepScales(walks, settings);
+    for (std::size_t i = 0; i < walks.size(); ++i) {
+      const double s = std::isfinite(step_scales[i]) ? step_scales[i] : 1.0;
+      results.push_back(nav::EvaluateWalk(walks[i], nav::WithStepScale(settings, s)));
+    }
+  } else if (o.absolute_heading) {
+    nav::AbsoluteHeadingEvaluation a = nav::EvaluateWalksAbsoluteHeading(
+        walks, settings,
+        o.nav.absolute_start ? nav::HeadingReference::kAbsoluteStart
+                             : nav::HeadingReference::kAbsolute);
+    results = std::move(a.walks);
+    rotations_rad = std::move(a.rotation_rad);
+  } else {
+    results = nav::EvaluateWalks(walks, settings);
+  }
   const nav::PooledTrackError all = nav::PoolTrackErrors(results);
   const nav::ErrorModelFit fit = nav::FitErrorModelOverWalks(results);
   std::vector<std::string> plots;
@@ -169,10 +208,20 @@ void RunEvalTrack(const EvalOptions& o) {
     }
   }
   if (o.json) {
-    PrintJson(walks, results, all, fit, plots, best_step_m);
+    PrintJson(walks, results, all, fit, plots, best_step_m, rotations_rad);
     return;
   }
   PrintTable(walks, results, all, fit, best_step_m);
+  if (!step_scales.empty()) {
+    std::cout << "fitted step scale (per device, leave-one-walk-out; m or K):";
+    for (const double v : step_scales) std::cout << fmt::format(" {:.3f}", v);
+    std::cout << '\n';
+  }
+  if (!rotations_rad.empty()) {
+    std::cout << "map rotation (leave-one-walk-out), deg:";
+    for (const double r : rotations_rad) std::cout << fmt::format(" {:.1f}", r * 180.0 / M_PI);
+    std::cout << '\n';
+  }
   for (const auto& p : plots) std::cout << "wrote " << p << '\n';
 }
 
@@ -190,8 +239,15 @@ void RegisterEvalTrackCommand(CLI::App& app) {
                   "Write one PNG per walk (trajectory vs ground truth) here");
   cmd->add_flag("--fit-step-length", o->fit_step_length,
                 "Also find the single constant step length that minimises the median error");
+  cmd->add_flag("--fitted-step-length", o->fitted_step_length,
+                "Step length fitted per device: each walk with the scale of the step-length "
+                "model (constant L or Weinberg K) fitted to the other walks' truth path length");
+  cmd->add_flag("--absolute-heading", o->absolute_heading,
+                "With --heading-source ahrs|rotation-vector: absolute heading, each walk with the "
+                "map rotation estimated from the other walks (leave-one-walk-out)");
   cmd->add_flag("--json", o->json, "Print one JSON document");
   o->nav.Add(*cmd);
+  o->nav.absolute_allowed_without_rotation = true;
   cmd->callback([o] { RunEvalTrack(*o); });
 }
 

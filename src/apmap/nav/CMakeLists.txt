@@ -15,4 +15,9 @@ apmap_add_library(nav
     replay.cc
     walk_evaluation.cc
     step_length_fit.cc
+    # --- AHRS, heading sources, pinning to waypoints (issue 10) -------------------------------
+    ahrs.cc
+    map_rotation.cc
+    waypoint_pinning.cc
+    step_length_calibration.cc
   DEPS apmap::core)

@@ -16,18 +16,19 @@ std::vector<TimedPosition> ToTimed(const std::vector<TruthPoint>& truth) {
   return out;
 }
 
+}  // namespace
+
 WalkEvaluation EvaluateWalk(const RecordedWalk& walk, NavigatorSettings settings) {
   const StartPose start = StartPoseFromTruth(walk.truth);
   settings.tracker.start_position_m = start.position_m;
   settings.tracker.start_heading_rad = start.heading_rad;
-  ReplayResult run = ReplayNavigator(settings, walk.accel, walk.gyro, walk.mag, walk.wifi);
+  ReplayResult run =
+      ReplayNavigator(settings, walk.accel, walk.gyro, walk.mag, walk.wifi, walk.rotation_vector);
   WalkEvaluation result;
   result.evaluation = EvaluateTrack(run.trajectory, ToTimed(walk.truth));
   result.trajectory = std::move(run.trajectory);
   return result;
 }
-
-}  // namespace
 
 std::vector<WalkEvaluation> EvaluateWalks(const std::vector<RecordedWalk>& walks,
                                           const NavigatorSettings& settings) {

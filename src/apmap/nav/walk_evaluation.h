@@ -23,18 +23,23 @@ namespace apmap::nav {
 
 // One recorded walk: the sensor streams of a phone log and its ground truth.
 struct RecordedWalk {
-  std::string name;               // e.g. the log's path, for messages and reports
-  std::vector<Vec3Sample> accel;  // m/s², body frame, time order
-  std::vector<Vec3Sample> gyro;   // rad/s
-  std::vector<Vec3Sample> mag;    // µT
-  std::vector<WifiScan> wifi;     // scans (they do not change the trajectory)
-  std::vector<TruthPoint> truth;  // local metres, time order
+  std::string name;                         // e.g. the log's path, for messages and reports
+  std::vector<Vec3Sample> accel;            // m/s², body frame, time order
+  std::vector<Vec3Sample> gyro;             // rad/s
+  std::vector<Vec3Sample> mag;              // µT
+  std::vector<WifiScan> wifi;               // scans (they do not change the trajectory)
+  std::vector<TruthPoint> truth;            // local metres, time order
+  std::vector<Vec3Sample> rotation_vector;  // Android rotation vector (sensor_log.h), may be empty
+  std::string device;  // phone model, for per-device calibration (step_length_calibration.h)
 };
 
 struct WalkEvaluation {
   TrackEvaluation evaluation;             // against the walk's truth
   std::vector<TimedPosition> trajectory;  // the replayed trajectory (start point, then steps)
 };
+
+// Replays one walk with settings, start pose from its truth (see above).
+WalkEvaluation EvaluateWalk(const RecordedWalk& walk, NavigatorSettings settings);
 
 // Replays every walk (same order) with settings, start pose from its truth (see above).
 // settings.tracker's start position and heading are replaced per walk.
