@@ -22,6 +22,7 @@ apmap_add_library(formats
     track/step_events_csv.cc
     track/geojson.cc
     track/scan_file.cc
+    track/fused_trajectory_file.cc
 
     # imu/: IMU characterisation inputs and outputs (allan, imu.yaml, simulate)
     imu/imu_text.cc
