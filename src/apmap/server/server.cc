@@ -6,7 +6,6 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <numbers>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -55,9 +54,16 @@ void SendError(Response& res, int status, const std::string& message) {
 // (so that one real AP and a made-up one cannot be used to look an AP up).
 constexpr std::size_t kMinKnownSites = 2;
 
-bool ValidSiteId(const std::string& id) {
-  static const std::regex re("[A-Za-z0-9_.-]{1,64}");
-  return std::regex_match(id, re);
+// 1 to 64 characters of [A-Za-z0-9_.-] (the route pattern kSite). Not std::regex: GCC 12 warns
+// (maybe-uninitialized, a false positive) inside <regex> in the sanitizer build.
+bool ValidSiteId(std::string_view id) {
+  if (id.empty() || id.size() > 64) return false;
+  for (const char c : id) {
+    const bool ok = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '.' || c == '-';
+    if (!ok) return false;
+  }
+  return true;
 }
 
 // Whether the '|'-separated flag names hold "spread" (locate/hygiene.h).
