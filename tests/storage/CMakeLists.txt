@@ -2,3 +2,16 @@ apmap_add_test(apmap_storage_tests
   SOURCES
     sqlite_store_test.cc
   DEPS apmap::storage SQLite::SQLite3)
+
+# The PostgreSQL store against a throwaway cluster (with_pg_cluster.sh: initdb in a temp dir,
+# unix socket only, stopped at the end; exit 77 = skipped when the server binaries are absent).
+# One CTest entry for the whole binary, since every test needs the cluster's environment.
+if(TARGET PkgConfig::PQXX)
+  add_executable(apmap_postgres_tests postgres_store_test.cc)
+  target_include_directories(apmap_postgres_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(apmap_postgres_tests PRIVATE apmap::storage apmap::server apmap::locate
+    PkgConfig::PQXX GTest::gtest GTest::gtest_main apmap_warnings apmap_sanitize)
+  add_test(NAME storage.postgres
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/with_pg_cluster.sh $<TARGET_FILE:apmap_postgres_tests>)
+  set_tests_properties(storage.postgres PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()

@@ -43,7 +43,9 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
-if ! "${as[@]}" "$bindir/initdb" -D "$dir/data" -U postgres -A trust -E UTF8 --no-locale \
+# --no-sync: a throwaway cluster needs no fsync of its template files (the server itself runs
+# with fsync and synchronous_commit on).
+if ! "${as[@]}" "$bindir/initdb" -D "$dir/data" -U postgres -A trust -E UTF8 --no-locale --no-sync \
   >"$dir/initdb.log" 2>&1; then
   echo "error: initdb failed:"
   cat "$dir/initdb.log"
