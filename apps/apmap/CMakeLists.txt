@@ -13,7 +13,9 @@ add_executable(apmap
   cmd_aps.cc
   cmd_eval.cc
   cmd_position.cc
-  cmd_serve.cc)
+  cmd_serve.cc
+  cmd_worker.cc
+  server_store.cc)
 target_include_directories(apmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(apmap PRIVATE apmap::formats apmap::nav apmap::imu apmap::locate apmap::position
   apmap::server

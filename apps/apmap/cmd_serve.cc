@@ -16,12 +16,13 @@
 #include "cli_common.h"
 #include "cli_limits.h"
 #include "commands.h"
+#include "server_store.h"
 
 namespace apmap::cli {
 namespace {
 
 struct ServeOptions {
-  std::string db, listen = "127.0.0.1:8080", web_root;
+  std::string db, postgres, listen = "127.0.0.1:8080", web_root;
   server::ServerOptions server;
   double max_body_mib = 8.0;
 };
@@ -64,7 +65,9 @@ void RunServe(ServeOptions o) {
   // One worker per SQLite file: its lease owner is the host's serve process, so a restart
   // after a crash takes the old leases back at once (Server::Bind releases them).
   o.server.worker.owner = "serve@" + HostName();
-  std::unique_ptr<storage::Store> store = storage::OpenSqliteStore(o.db);
+  // On PostgreSQL several serve processes may share the store: one lease owner each.
+  if (!o.postgres.empty()) o.server.worker.owner += ":" + std::to_string(getpid());
+  std::unique_ptr<storage::Store> store = OpenServerStore(o.db, o.postgres);
   // Signals are taken by one thread with sigwait (blocked everywhere else; the server's
   // threads inherit the mask), which stops the server: no work in a signal handler.
   sigset_t signals;
@@ -85,8 +88,8 @@ void RunServe(ServeOptions o) {
     sigwait(&signals, &sig);
     srv->Stop();
   });
-  std::cerr << "apmap serve: " << o.db << " (schema version " << storage::KnownSchemaVersion()
-            << ")\n";
+  std::cerr << "apmap serve: " << (o.postgres.empty() ? o.db : "postgres") << " (schema version "
+            << storage::KnownSchemaVersion() << ")\n";
   const bool v6 = o.server.host.find(':') != std::string::npos;
   std::cout << "listening on http://" << (v6 ? "[" : "") << o.server.host << (v6 ? "]" : "") << ":"
             << port << std::endl;
@@ -98,14 +101,14 @@ void RunServe(ServeOptions o) {
 }
 
 struct KeyOptions {
-  std::string db, name, role;
+  std::string db, postgres, name, role;
 };
 
 void RunKeysAdd(const KeyOptions& o) {
   const std::optional<storage::Role> role = storage::RoleFromName(o.role);
   if (!role) throw CommandError("--role: contributor, reader or admin", 2);
   if (o.name.empty() || o.name.size() > 200) throw CommandError("--name: 1 to 200 characters", 2);
-  std::unique_ptr<storage::Store> store = storage::OpenSqliteStore(o.db);
+  std::unique_ptr<storage::Store> store = OpenServerStore(o.db, o.postgres);
   const std::string key = storage::NewApiKey();
   const storage::KeyInfo info =
       store->AddKey(storage::Sha256Hex(key), o.name, *role, server::UnixNowS());
@@ -119,7 +122,8 @@ void RunKeysAdd(const KeyOptions& o) {
 void RegisterServeCommands(CLI::App& app) {
   auto o = std::make_shared<ServeOptions>();
   CLI::App* serve = app.add_subcommand("serve", "Run the crowdsourcing server (docs/server.md)");
-  serve->add_option("--db", o->db, "SQLite database file (created when absent)")->required();
+  serve->add_option("--db", o->db, "SQLite database file (created when absent)");
+  serve->add_option("--postgres", o->postgres, "PostgreSQL conninfo instead of --db");
   serve->add_option("--listen", o->listen, "HOST:PORT to listen on; port 0 = any free port")
       ->capture_default_str();
   serve->add_option("--threads", o->server.threads, "HTTP worker threads")
@@ -149,7 +153,8 @@ void RegisterServeCommands(CLI::App& app) {
   CLI::App* keys = app.add_subcommand("keys", "API keys of the server");
   keys->require_subcommand(1);
   CLI::App* add = keys->add_subcommand("add", "Create a contributor and print its new key");
-  add->add_option("--db", k->db, "SQLite database file")->required();
+  add->add_option("--db", k->db, "SQLite database file");
+  add->add_option("--postgres", k->postgres, "PostgreSQL conninfo instead of --db");
   add->add_option("--name", k->name, "who the key is for")->required();
   add->add_option("--role", k->role, "contributor | reader | admin")
       ->required()

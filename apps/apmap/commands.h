@@ -40,4 +40,7 @@ void RegisterPositionCommands(CLI::App& app);
 // serve, keys add: the crowdsourcing server (issue 11).
 void RegisterServeCommands(CLI::App& app);
 
+// worker: re-estimation worker on the PostgreSQL store (issue 11).
+void RegisterWorkerCommand(CLI::App& app);
+
 }  // namespace apmap::cli

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   apmap::cli::RegisterEvalCommand(app);
   apmap::cli::RegisterPositionCommands(app);
   apmap::cli::RegisterServeCommands(app);
+  apmap::cli::RegisterWorkerCommand(app);
 
   if (const auto unknown = apmap::cli::UnknownCommandMessage(app, argc, argv)) {
     std::cerr << "apmap: " << *unknown << "\nRun with --help for more information.\n";
