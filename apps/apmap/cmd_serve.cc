@@ -145,6 +145,8 @@ void RegisterServeCommands(CLI::App& app) {
   serve->add_option("--lease", o->server.worker.lease_s, "job lease, s")
       ->check(InRange(1.0, 86400.0, "s"))
       ->capture_default_str();
+  serve->add_flag("--no-worker{false}", o->server.run_worker,
+                  "no re-estimation in this process (PostgreSQL: `apmap worker` hosts do it)");
   serve->add_option("--web-root", o->web_root, "folder served under /map/ (the web map)")
       ->check(CLI::ExistingDirectory);
   serve->callback([o]() { RunServe(*o); });

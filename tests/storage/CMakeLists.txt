@@ -15,3 +15,12 @@ if(TARGET PkgConfig::PQXX)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/with_pg_cluster.sh $<TARGET_FILE:apmap_postgres_tests>)
   set_tests_properties(storage.postgres PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()
+
+# The commands end to end on the cluster: keys add / serve --postgres, 3 x `apmap worker --once`,
+# the served map against `apmap locate`.
+if(TARGET PkgConfig::PQXX AND TARGET apmap)
+  add_test(NAME storage.postgres_workers_cli
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/with_pg_cluster.sh
+            ${CMAKE_CURRENT_SOURCE_DIR}/pg_worker_cli.sh $<TARGET_FILE:apmap>)
+  set_tests_properties(storage.postgres_workers_cli PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()
