@@ -67,7 +67,7 @@ void RunServe(ServeOptions o) {
   o.server.worker.owner = "serve@" + HostName();
   // On PostgreSQL several serve processes may share the store: one lease owner each.
   if (!o.postgres.empty()) o.server.worker.owner += ":" + std::to_string(getpid());
-  std::unique_ptr<storage::Store> store = OpenServerStore(o.db, o.postgres);
+  std::unique_ptr<storage::Store> store = OpenServerStore(o.db, o.postgres, o.server.threads + 1);
   // Signals are taken by one thread with sigwait (blocked everywhere else; the server's
   // threads inherit the mask), which stops the server: no work in a signal handler.
   sigset_t signals;

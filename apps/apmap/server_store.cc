@@ -6,8 +6,8 @@
 
 namespace apmap::cli {
 
-std::unique_ptr<storage::Store> OpenServerStore(const std::string& db,
-                                                const std::string& postgres) {
+std::unique_ptr<storage::Store> OpenServerStore(const std::string& db, const std::string& postgres,
+                                                int postgres_sessions) {
   if (db.empty() && postgres.empty()) {
     throw CommandError("--db is required (or --postgres CONNINFO)", 2);
   }
@@ -22,7 +22,7 @@ std::unique_ptr<storage::Store> OpenServerStore(const std::string& db,
   }
   try {
     if (!db.empty()) return storage::OpenSqliteStore(db);
-    return storage::OpenPostgresStore(postgres);
+    return storage::OpenPostgresStore(postgres, {.connections = postgres_sessions});
   } catch (const storage::StoreError& e) {
     throw CommandError(e.what(), 1);
   }

@@ -9,8 +9,10 @@
 
 namespace apmap::cli {
 
-// Throws CommandError: exit 2 for neither or both given, or --postgres in a build without
-// PostgreSQL support; exit 1 when the store cannot be opened.
-std::unique_ptr<storage::Store> OpenServerStore(const std::string& db, const std::string& postgres);
+// postgres_sessions: PostgreSQL connections in the store's pool (about the HTTP threads + the
+// worker), ≥ 1. Throws CommandError: exit 2 for neither or both given, or --postgres in a build
+// without PostgreSQL support; exit 1 when the store cannot be opened.
+std::unique_ptr<storage::Store> OpenServerStore(const std::string& db, const std::string& postgres,
+                                                int postgres_sessions = 4);
 
 }  // namespace apmap::cli

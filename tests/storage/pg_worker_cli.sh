@@ -16,6 +16,22 @@ cleanup() {
 }
 trap cleanup EXIT
 
+# Command-line errors are exit 2: no store, two stores.
+expect_exit() {  # expect_exit CODE REGEX ARGS...: the exit status and a stderr line
+  local want=$1 regex=$2 got=0
+  shift 2
+  "$apmap" "$@" >/dev/null 2>"$work/cli.err" || got=$?
+  if [ "$got" -ne "$want" ] || ! grep -qE -- "$regex" "$work/cli.err"; then
+    echo "apmap $*: exit $got (want $want), stderr:"
+    cat "$work/cli.err"
+    exit 1
+  fi
+}
+expect_exit 2 "--postgres is required" worker --once
+expect_exit 2 "give one store" serve --db "$work/x.db" --postgres "$pg"
+expect_exit 2 "give one store" keys add --db "$work/x.db" --postgres "$pg" --name a --role admin
+expect_exit 2 "--lease" worker --postgres "$pg" --lease 0
+
 # A bad conninfo is a failed run (exit 1) with the reason.
 status=0
 "$apmap" worker --postgres "host=$work/nowhere dbname=none" --once 2>"$work/bad.err" || status=$?

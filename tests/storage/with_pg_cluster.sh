@@ -57,7 +57,7 @@ if ! "${as[@]}" "$bindir/pg_ctl" -D "$dir/data" -l "$dir/server.log" -w -t 60 \
   cat "$dir/server.log"
   exit 1
 fi
-echo "with_pg_cluster: PostgreSQL $("$bindir/pg_ctl" --version | awk '{print $NF}') on unix socket $dir"
+echo "with_pg_cluster: PostgreSQL $("$bindir/pg_ctl" --version | awk '{print $3}') on unix socket $dir"
 
 export APMAP_TEST_PG_CONNINFO="host=$dir user=postgres dbname=postgres"
 export APMAP_TEST_PG_SOCKET_DIR="$dir"
