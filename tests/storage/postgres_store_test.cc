@@ -317,6 +317,22 @@ TEST_F(Postgres, NewerSchemaAndBadConninfoAreRefused) {
                StoreError);
 }
 
+// A session the server ended (as in a database restart) is replaced on the next call.
+TEST_F(Postgres, SessionEndedByTheServerIsReconnected) {
+  auto store = OpenPostgresStore(conninfo_, {.connections = 1});
+  store->CreateSite({.id = "office"});
+  {
+    pqxx::connection admin(conninfo_);
+    pqxx::work tx(admin);
+    const pqxx::result r = tx.exec(
+        "SELECT pg_terminate_backend(pid) FROM pg_stat_activity "
+        "WHERE datname = current_database() AND pid <> pg_backend_pid()");
+    ASSERT_EQ(r.size(), 1u);  // the store's one session
+  }
+  EXPECT_TRUE(store->FindSite("office"));
+  EXPECT_EQ(store->Sites().size(), 1u);
+}
+
 // Two submissions of one idempotency key at the same instant, 20 times: exactly one stores its
 // rows, the other replays the first's outcome.
 TEST_F(Postgres, IdempotencyUnderTwoConcurrentSubmissions) {

@@ -600,8 +600,8 @@ class PostgresStore final : public Store {
 
   // Runs f in one READ COMMITTED transaction on a pooled session and commits. A transaction
   // that lost a deadlock or serialisation race is retried (it left nothing behind); a broken
-  // session is reconnected once. A commit whose outcome is unknown (in_doubt_error) is an
-  // error: the client retries with its idempotency key.
+  // session (also one the server ended) is reconnected once. A commit whose outcome is unknown
+  // (in_doubt_error) is an error: the client retries with its idempotency key.
   template <typename F>
   std::invoke_result_t<F&, pqxx::work&> Transact(F&& f) {
     Session session(*this);
@@ -616,6 +616,11 @@ class PostgresStore final : public Store {
           if (attempt >= kAttempts) throw;
         } catch (const pqxx::broken_connection&) {
           if (attempt >= 2) throw;
+          session.Reconnect();
+        } catch (const pqxx::sql_error&) {
+          // A session the server ended (restart, pg_terminate_backend: SQLSTATE 57P01) reports
+          // that as an SQL error first; the transaction did not commit, so reconnect and retry.
+          if (attempt >= 2 || session.connection().is_open()) throw;
           session.Reconnect();
         }
       }
@@ -641,11 +646,15 @@ class PostgresStore final : public Store {
     Session(const Session&) = delete;
     Session& operator=(const Session&) = delete;
     pqxx::connection& connection() { return *connection_; }
+    // Replaces this session's broken connection (connections_ is shared: swap under the lock).
     void Reconnect() {
+      std::unique_ptr<pqxx::connection> fresh = Connect(store_.conninfo_);
+      std::lock_guard lock(store_.pool_mutex_);
       for (auto& c : store_.connections_) {
         if (c.get() != connection_) continue;
-        c = Connect(store_.conninfo_);
+        c = std::move(fresh);
         connection_ = c.get();
+        break;
       }
     }
 
@@ -655,7 +664,7 @@ class PostgresStore final : public Store {
   };
 
   std::string conninfo_;
-  std::vector<std::unique_ptr<pqxx::connection>> connections_;  // owned; changed only checked out
+  std::vector<std::unique_ptr<pqxx::connection>> connections_;  // owned; guarded by pool_mutex_
   std::mutex pool_mutex_;
   std::condition_variable pool_cv_;
   std::vector<pqxx::connection*> free_;
