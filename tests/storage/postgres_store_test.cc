@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <pqxx/pqxx>
 #include <set>
@@ -537,16 +538,17 @@ TEST_F(Postgres, OneWorkerAndThreeWorkersGiveTheSameMap) {
     for (std::size_t i = 0; i < site_batches.size() / 2; ++i) three->AddBatch(site_batches[i]);
   }
   std::atomic<bool> ingest_done{false};
-  std::atomic<std::size_t> published{0};
+  std::vector<std::size_t> published_by(3, 0);  // each slot written by its own thread only
   std::vector<std::thread> workers;
   const std::vector<std::string> hosts = {"host0", "host1", "host2"};
   for (int w = 0; w < 3; ++w) {
     workers.emplace_back([&, w] {
       auto host = OpenPostgresStore(conninfo_3, {.connections = 1});
+      const auto i = static_cast<std::size_t>(w);
       do {
-        published += RunUntilNoJobs(*host, hosts[static_cast<std::size_t>(w)]);
+        published_by[i] += RunUntilNoJobs(*host, hosts[i]);
       } while (!ingest_done.load());
-      published += RunUntilNoJobs(*host, hosts[static_cast<std::size_t>(w)]);
+      published_by[i] += RunUntilNoJobs(*host, hosts[i]);
     });
   }
   for (const auto& site_batches : batches) {
@@ -556,7 +558,9 @@ TEST_F(Postgres, OneWorkerAndThreeWorkersGiveTheSameMap) {
   }
   ingest_done = true;
   for (auto& t : workers) t.join();
-  EXPECT_GE(published.load(), static_cast<std::size_t>(kSites));
+  std::cout << "publishes by host0/host1/host2: " << published_by[0] << "/" << published_by[1]
+            << "/" << published_by[2] << '\n';
+  EXPECT_GE(published_by[0] + published_by[1] + published_by[2], static_cast<std::size_t>(kSites));
   for (int site = 0; site < kSites; ++site) {
     const std::string id = SiteName(site);
     EXPECT_EQ(three->Status(id).pending_jobs, 0u);
