@@ -1,6 +1,6 @@
 #include "apmap/storage/postgres_store.h"
 
-#if APMAP_HAVE_POSTGRES
+#if defined(APMAP_HAVE_POSTGRES)
 
 #include <algorithm>
 #include <charconv>
