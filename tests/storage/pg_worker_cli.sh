@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # End to end on PostgreSQL (run by with_pg_cluster.sh, which sets APMAP_TEST_PG_CONNINFO):
 # keys add --postgres, serve --postgres --no-worker, the simulated survey posted as three phones,
-# three concurrent `apmap worker --once` processes, then the served map must be `apmap locate`
+# a crashed worker's lease on every job, three concurrent `apmap worker --once` processes (they
+# wait for the lease to expire and reclaim), then the served map must be `apmap locate`
 # on the same rows (positions within 1 cm) and no job may be left. Also: a bad conninfo is exit
 # 1. Loopback only; the server is stopped at the end (trap).
 # Usage: pg_worker_cli.sh APMAP_BINARY
@@ -67,6 +68,12 @@ done
 status_json=$(get "$reader" "$url/v1/sites/office/status")
 grep -q '"pending_jobs":0' <<<"$status_json" && { echo "no jobs after ingest: $status_json"; exit 1; }
 
+# A worker that crashed holding every job: its lease (3 s from now) must expire before anyone
+# else takes them, and then they are reclaimed.
+jobs=$(psql "$pg" -qAtc "UPDATE jobs SET lease_owner = 'crashed',
+  lease_until_s = extract(epoch FROM now()) + 3 RETURNING 1" | wc -l)
+[ "$jobs" -ge 6 ] || { echo "expected >= 6 jobs, got $jobs"; exit 1; }
+
 # Three workers at once, as on three hosts; each exits when no job is left.
 pids=()
 for w in 0 1 2; do
@@ -74,6 +81,9 @@ for w in 0 1 2; do
     2>"$work/worker$w.err" &
   pids+=($!)
 done
+sleep 1  # within the lease: nobody may have taken the crashed worker's jobs
+held=$(psql "$pg" -qAtc "SELECT COUNT(*) FROM jobs WHERE lease_owner = 'crashed'")
+[ "$held" = "$jobs" ] || { echo "jobs taken within the lease: $held of $jobs still held"; exit 1; }
 for w in 0 1 2; do
   wait "${pids[$w]}" || { echo "worker $w failed"; cat "$work/worker$w.err"; exit 1; }
 done
