@@ -268,6 +268,30 @@ TEST_P(StoreContract, EraseContributorRemovesRowsAndDirtiesTheirAps) {
   EXPECT_TRUE(store->ContributorExists(a.contributor_id));
 }
 
+TEST_P(StoreContract, EightRacingRetriesWithOneKeyStoreOnce) {
+  auto store = Open();
+  store->CreateSite({.id = "office"});
+  const KeyInfo k = store->AddKey(Sha256Hex("k"), "a", Role::kContributor, 1.0);
+  std::vector<BatchOutcome> outcomes(8);
+  std::barrier start(static_cast<std::ptrdiff_t>(outcomes.size()));
+  std::vector<std::thread> threads;
+  for (std::size_t t = 0; t < outcomes.size(); ++t) {
+    threads.emplace_back([&, t] {
+      start.arrive_and_wait();
+      outcomes[t] = store->AddBatch(
+          Batch(k.contributor_id, {Row("00:11:22:33:44:55", -50, 1.0)}, "same-key"));
+    });
+  }
+  for (auto& t : threads) t.join();
+  int fresh = 0;
+  for (const BatchOutcome& o : outcomes) {
+    fresh += o.replayed ? 0 : 1;
+    EXPECT_EQ(o.batch_id, outcomes[0].batch_id);
+  }
+  EXPECT_EQ(fresh, 1);
+  EXPECT_EQ(store->Status("office").measurements, 1u);
+}
+
 INSTANTIATE_TEST_SUITE_P(Stores, StoreContract, ::testing::Values("sqlite", "postgres"),
                          [](const auto& p) { return p.param; });
 
