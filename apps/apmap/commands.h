@@ -43,4 +43,7 @@ void RegisterServeCommands(CLI::App& app);
 // RegisterPositionCommands).
 void RegisterPositionWalkCommand(CLI::App& app);
 
+// worker: re-estimation worker on the PostgreSQL store (issue 11).
+void RegisterWorkerCommand(CLI::App& app);
+
 }  // namespace apmap::cli
