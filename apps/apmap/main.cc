@@ -7,7 +7,9 @@
 #include "cli_common.h"
 #include "commands.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int Run(int argc, char** argv) {
   CLI::App app{
       "apmap: find WiFi access points from the sensors of ordinary smartphones "
       "(pedestrian dead reckoning + RSSI trilateration, Hansson & Tufvesson 2011)"};
@@ -52,4 +54,19 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+// Only here does anything catch everything (docs/architecture.md): registering the commands
+// can throw too (bad_alloc, a CLI11 construction error), and nothing may escape main.
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "apmap: " << e.what() << '\n';
+  } catch (...) {
+    std::cerr << "apmap: unknown internal error\n";
+  }
+  return 1;
 }

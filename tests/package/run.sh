@@ -45,11 +45,11 @@ if dpkg-deb -c "$deb" | grep -E "\./usr/local|$build"; then fail "files outside 
 
 unit=$root/usr/lib/systemd/system/apmap.service
 for line in 'User=apmap' 'Group=apmap' 'StateDirectory=apmap' 'EnvironmentFile=-/etc/default/apmap' \
-            'ExecStart=/usr/bin/apmap serve --db ${APMAP_DB} --listen ${APMAP_LISTEN} $APMAP_OPTIONS' \
+            'ExecStart=/usr/bin/apmap serve $APMAP_STORE --listen ${APMAP_LISTEN} $APMAP_OPTIONS' \
             'WantedBy=multi-user.target'; do
   grep -qxF "$line" "$unit" || fail "apmap.service lacks: $line"
 done
-grep -qx 'APMAP_DB=/var/lib/apmap/apmap.db' "$root/etc/default/apmap" ||
+grep -qx 'APMAP_STORE=--db /var/lib/apmap/apmap.db' "$root/etc/default/apmap" ||
   fail "the default config does not put the database under /var/lib/apmap"
 grep -qx 'APMAP_LISTEN=127.0.0.1:8080' "$root/etc/default/apmap" ||
   fail "the default config does not listen on loopback"
