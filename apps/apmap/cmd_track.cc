@@ -143,9 +143,9 @@ void RunTrack(const TrackOptions& o) {
   formats::WriteStepEventsCsv(steps_csv, step_rows);
   // A geo-referenced log (IPIN: POSI latitude/longitude) gets WGS84 GeoJSON about its origin.
   formats::GeoJsonOptions geo;
-  if (log.metadata.count("origin_lat_deg") != 0 && log.metadata.count("origin_lon_deg") != 0) {
-    geo.origin_lat_deg = std::stod(log.metadata.at("origin_lat_deg"));
-    geo.origin_lon_deg = std::stod(log.metadata.at("origin_lon_deg"));
+  if (log.HasOrigin()) {
+    geo.origin_lat_deg = log.origin_lat_deg;
+    geo.origin_lon_deg = log.origin_lon_deg;
   }
   formats::WriteGeoJson(geojson, formats::TrackToGeoJson(rows, run.measurements, truth, geo));
   formats::WriteMeasurements(measurements_csv, run.measurements);

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
+#include <new>
 
 #include "cli_common.h"
 #include "commands.h"
@@ -49,6 +50,8 @@ int Run(int argc, char** argv) {
   } catch (const apmap::cli::CommandError& e) {
     std::cerr << "apmap: " << e.what() << '\n';
     return e.exit_code();
+  } catch (const std::bad_alloc&) {
+    throw;  // main's message says what it means
   } catch (const std::exception& e) {
     std::cerr << "apmap: " << e.what() << '\n';
     return 1;
@@ -63,6 +66,9 @@ int Run(int argc, char** argv) {
 int main(int argc, char** argv) {
   try {
     return Run(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::cerr << "apmap: out of memory: the input needs more memory than this machine has "
+                 "(split it, e.g. by floor or by site, or use a larger machine)\n";
   } catch (const std::exception& e) {
     std::cerr << "apmap: " << e.what() << '\n';
   } catch (...) {

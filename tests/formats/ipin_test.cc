@@ -78,8 +78,8 @@ TEST(Ipin, WalkFixture) {
   EXPECT_NEAR(log.truth[2].x_m, east, 1e-3);
   EXPECT_NEAR(log.truth[2].y_m, north, 1e-3);
   EXPECT_NEAR(log.truth[2].y_m, 2.0, 0.01);  // 1.8e-5 deg of latitude ≈ 2.0 m
-  EXPECT_EQ(log.metadata.at("origin_lat_deg"), "49.461316433032");
-  EXPECT_EQ(log.metadata.at("origin_lon_deg"), "11.11096444258");
+  EXPECT_DOUBLE_EQ(log.origin_lat_deg, 49.461316433032);
+  EXPECT_DOUBLE_EQ(log.origin_lon_deg, 11.11096444258);
   EXPECT_EQ(log.metadata.at("building"), "100");
 
   const auto& skipped = log.report.skipped;
@@ -110,7 +110,7 @@ TEST(Ipin, GivenOriginIsUsed) {
   EXPECT_NEAR(log.truth[1].x_m, 0.0, 1e-9);
   EXPECT_NEAR(log.truth[1].y_m, 0.0, 1e-9);
   EXPECT_NEAR(log.truth[0].y_m, -1.0, 0.01);
-  EXPECT_EQ(log.metadata.at("origin_lat_deg"), "49.461325433032");
+  EXPECT_DOUBLE_EQ(log.origin_lat_deg, 49.461325433032);
   options.origin_lon_deg = 200.0;
   EXPECT_THROW(ReadIpin(FixturePath("ipin/ipin_walk.txt"), options), std::invalid_argument);
   options.origin_lon_deg = std::numeric_limits<double>::quiet_NaN();

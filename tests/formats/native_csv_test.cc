@@ -58,6 +58,22 @@ TEST(NativeCsv, TimeOrderPolicyPerStream) {
   EXPECT_EQ(log.report.warnings[0], "native.csv:4: out-of-order accel sample dropped");
 }
 
+// One corrupt time stamp ten years ahead is dropped (more than kMaxTimeJumpS after the last
+// sample); the samples after it continue the real clock and are kept.
+TEST(NativeCsv, TimeJumpIsDroppedAndTheStreamContinues) {
+  const SensorLog log = Read(
+      "t_s,sensor,x,y,z\n"
+      "1.0,accel,0,0,9.8\n"
+      "315360001.0,accel,0,0,9.8\n"
+      "1.1,accel,0,0,9.7\n"
+      "1.2,accel,0,0,9.6\n");
+  ASSERT_EQ(log.accel.size(), 3u);
+  EXPECT_EQ(log.accel[2].t_s, 1.2);
+  EXPECT_EQ(log.report.skipped.at("time-jump accel"), 1u);
+  ASSERT_EQ(log.report.warnings.size(), 1u);
+  EXPECT_EQ(log.report.warnings[0], "native.csv:3: time-jump accel sample dropped");
+}
+
 TEST(NativeCsv, SkipsUnknownSensorsAndBlankLines) {
   const SensorLog log = Read("t_s,sensor,x,y,z\n0,baro,1,2,3\n\n0,accel,1,2,3\n");
   EXPECT_EQ(log.accel.size(), 1u);

@@ -1,6 +1,5 @@
 #include "apmap/formats/logs/ipin.h"
 
-#include <fmt/format.h>
 
 #include <GeographicLib/LocalCartesian.hpp>
 #include <cmath>
@@ -193,8 +192,8 @@ class IpinParser {
 
   void SetOrigin(double lat_deg, double lon_deg) {
     projection_.emplace(lat_deg, lon_deg, 0.0);
-    log_.metadata["origin_lat_deg"] = fmt::format("{}", lat_deg);
-    log_.metadata["origin_lon_deg"] = fmt::format("{}", lon_deg);
+    log_.origin_lat_deg = lat_deg;
+    log_.origin_lon_deg = lon_deg;
   }
 
   LineReader reader_;

@@ -17,7 +17,9 @@
 #include <string_view>
 #include <vector>
 
+#include "apmap/core/no_value.h"
 #include "apmap/core/samples.h"
+#include "apmap/core/sensor_limits.h"
 #include "apmap/formats/text/parse_error.h"
 
 namespace apmap::formats {
@@ -40,11 +42,17 @@ struct SensorLog {
   std::vector<WifiScan> wifi;              // scans in time order
   std::vector<TruthPoint> truth;           // ground-truth positions (local metres)
   std::vector<StepCountTruth> step_truth;  // cumulative step counts (Oxford)
-  // e.g. "phone" -> "OPPO PBCM10", "floor" -> "F4", "origin_lat_deg" (see docs/formats.md).
+  // WGS84 latitude/longitude of the local frame's origin (x = y = 0) when the log is
+  // geo-referenced (IPIN: its first POSI record, or the reader's option), kNoValue otherwise.
+  // Typed, not a metadata string, so no caller re-parses it.
+  double origin_lat_deg = kNoValue, origin_lon_deg = kNoValue;
+  // Free-form descriptions, e.g. "phone" -> "OPPO PBCM10", "floor" -> "F4" (docs/formats.md);
+  // shown, never parsed back.
   std::map<std::string, std::string> metadata;
   ParseReport report;
 
   bool HasAbsoluteTime() const { return !std::isnan(t0_unix_s); }
+  bool HasOrigin() const { return HasValue(origin_lat_deg) && HasValue(origin_lon_deg); }
   // Total number of sensor samples and WiFi scans (what "a log with no samples" means).
   std::size_t SampleCount() const {
     return accel.size() + gyro.size() + mag.size() + rotation_vector.size() + wifi.size();
@@ -58,13 +66,17 @@ namespace detail {
 
 // The time order policy above for one stream, shared by every reader. stream_name is the
 // stream's name in the report ("accel", "gyro", "mag", "rotation-vector", "wifi", "truth",
-// "steps"). Returns true when the sample at t_s may be appended (its time is later than last).
+// "steps"). Returns true when the sample at t_s may be appended: its time is later than last,
+// and not more than kMaxTimeJumpS later (core/sensor_limits.h: one corrupt +10 y time stamp
+// is dropped, instead of being kept and making every later sample "out of order").
 inline bool AcceptInTimeOrder(double t_s, double last_t_s, bool has_last,
                               std::string_view stream_name, ParseReport& report,
                               const std::string& file, std::size_t line) {
-  if (!has_last || t_s > last_t_s) return true;
+  if (!has_last || (t_s > last_t_s && t_s - last_t_s <= kMaxTimeJumpS)) return true;
   const bool duplicate = t_s == last_t_s;
-  std::string what = duplicate ? "duplicate-time " : "out-of-order ";
+  std::string what = t_s > last_t_s ? "time-jump "
+                     : duplicate    ? "duplicate-time "
+                                    : "out-of-order ";
   what += stream_name;
   report.Skip(what);
   report.Warn(file, line, what + " sample dropped");
