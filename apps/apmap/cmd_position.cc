@@ -14,8 +14,8 @@
 
 #include "apmap/formats/aps/ap_map_file.h"
 #include "apmap/formats/logs/log_reader.h"
-#include "apmap/formats/site/floor_plan_file.h"
 #include "apmap/formats/plots/plot.h"
+#include "apmap/formats/site/floor_plan_file.h"
 #include "apmap/position/scan_evaluation.h"
 #include "cli_common.h"
 #include "cli_limits.h"

@@ -13,9 +13,9 @@
 
 #include "apmap/core/units.h"
 #include "apmap/formats/aps/ap_map_file.h"
+#include "apmap/formats/plots/plot.h"
 #include "apmap/formats/site/floor_plan_file.h"
 #include "apmap/formats/track/fused_trajectory_file.h"
-#include "apmap/formats/plots/plot.h"
 #include "cli_common.h"
 #include "cli_limits.h"
 #include "commands.h"

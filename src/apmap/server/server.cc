@@ -10,12 +10,12 @@
 #include <stdexcept>
 #include <utility>
 
+#include "apmap/formats/api/ichnaea.h"
+#include "apmap/formats/api/measurement_rows.h"
 #include "apmap/formats/aps/ap_files.h"
 #include "apmap/formats/aps/ap_geojson.h"
 #include "apmap/formats/aps/ap_map_file.h"
-#include "apmap/formats/api/ichnaea.h"
 #include "apmap/formats/track/measurement_file.h"
-#include "apmap/formats/api/measurement_rows.h"
 #include "apmap/position/scan_locator.h"
 #include "apmap/server/metrics.h"
 #include "apmap/server/site_frame.h"

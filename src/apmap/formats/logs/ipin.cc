@@ -1,6 +1,5 @@
 #include "apmap/formats/logs/ipin.h"
 
-
 #include <GeographicLib/LocalCartesian.hpp>
 #include <cmath>
 #include <cstdint>
