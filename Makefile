@@ -36,6 +36,7 @@ asan: bootstrap
 	  -DAPMAP_SANITIZE=ON -DAPMAP_BUILD_BENCH=OFF $(CMAKE_ARGS)
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/scripts/lsan.supp \
 	  ctest --test-dir $(ASAN_BUILD) --output-on-failure -j $(JOBS)
 
 # The warning gate (-Werror) is the GCC build of `make test`; clang's -Wconversion family is
