@@ -100,6 +100,78 @@ TEST(FieldEstimator, FindsAnApOnTheWalkedCorridor) {
   EXPECT_LT(f.n, 4.0);
 }
 
+TEST(FieldEstimator, FitsTheApHeightAboveThePhone) {
+  // A ceiling AP 2.5 m above the phone, no discrepancy: the marginal likelihood must prefer a
+  // large h over the old fixed 1 m (with h = 1 m the flat top near the AP is fitted by moving
+  // it), and the position must stay close.
+  DiscrepancyScene s;
+  s.ap_x = 15.0;
+  s.ap_y = 10.0;
+  s.h_true = 2.5;
+  s.bump_db = 0.0;
+  s.fading_db = 1.0;
+  const std::vector<Measurement> m = Survey(s, 3);
+  const FieldEstimate f = EstimateField(m);
+  ASSERT_TRUE(f.ok);
+  EXPECT_GE(f.height_m, 2.0);
+  EXPECT_LT(std::hypot(f.x_m - s.ap_x, f.y_m - s.ap_y), 1.0);
+  FieldSettings fixed;
+  fixed.fit_height = false;
+  s.h_true = 0.5;  // a desk AP: the fit must pick a small h
+  const FieldEstimate low = EstimateField(Survey(s, 4));
+  ASSERT_TRUE(low.ok);
+  EXPECT_LE(low.height_m, 1.0);
+  EXPECT_DOUBLE_EQ(EstimateField(m, fixed).height_m, 1.0);  // not fitted: the setting
+}
+
+TEST(FieldEstimator, SmoothedPeakIgnoresASingleLoudScan) {
+  // One reading 2 dB louder than any other, 12 m from the AP (a reflection, a phone held up):
+  // the strongest reading follows it, the smoothed peak stays at the AP.
+  DiscrepancyScene s;
+  s.ap_x = 10.0;
+  s.ap_y = 10.0;
+  s.bump_db = 0.0;
+  std::vector<Measurement> m = Survey(s, 5);
+  Measurement spike = m.front();
+  spike.x_m = 22.0;
+  spike.y_m = 10.0;
+  spike.rssi_dbm = StrongestReadings(m, 1).front().rssi_dbm + 2.0;
+  m.push_back(spike);
+  EXPECT_DOUBLE_EQ(StrongestSample(m).x_m, 22.0);
+  const FieldEstimate f = EstimateField(m);
+  ASSERT_TRUE(f.ok);
+  EXPECT_LT(std::hypot(f.peak_x_m - s.ap_x, f.peak_y_m - s.ap_y), 1.5);
+}
+
+TEST(FieldEstimator, PosteriorRadiusKnownAnswers) {
+  // Two modes of equal mass at (±4, 0) (an AP beside a straight walk: its mirror image).
+  FieldEstimate f;
+  f.near_probability = 1.0;
+  f.posterior = {{-4.0, 0.0, 0.5, 1.0}, {4.0, 0.0, 0.5, 1.0}};
+  EXPECT_DOUBLE_EQ(PosteriorRadius(f, 0.0, 0.0), 4.0);  // between them: both at 4 m
+  EXPECT_DOUBLE_EQ(PosteriorRadius(f, 4.0, 0.0), 8.0);  // on one: the other is 8 m away
+  EXPECT_DOUBLE_EQ(PosteriorRadius(f, 4.0, 0.0, 0.4), 0.0);
+  // The more probable regime decides which mass counts: here the far cell's.
+  f.near_probability = 0.2;
+  f.posterior = {{0.0, 0.0, 0.5, 0.9}, {10.0, 0.0, 0.5, 0.1}};
+  EXPECT_DOUBLE_EQ(PosteriorRadius(f, 0.0, 0.0), 10.0);
+}
+
+TEST(FieldMethod, RadiusCarriesTheReadingsDeadReckoningError) {
+  DiscrepancyScene s;
+  s.ap_x = 13.0;
+  s.ap_y = 10.0;
+  std::vector<Measurement> m = Survey(s, 9);
+  const FieldMethodResult surveyed = LocateFieldMethod(m, FieldSettings{}, JointSettings{});
+  for (Measurement& k : m) k.e_m = 4.0;  // a walk 4 m off on average
+  const FieldMethodResult walked = LocateFieldMethod(m, FieldSettings{}, JointSettings{});
+  ASSERT_TRUE(surveyed.ok && walked.ok);
+  EXPECT_DOUBLE_EQ(walked.x_m, surveyed.x_m);  // the position does not use e
+  EXPECT_NEAR(walked.r95_m * walked.r95_m,
+              surveyed.r95_m * surveyed.r95_m + (kReadingError95 * 4.0) * (kReadingError95 * 4.0),
+              1e-9);
+}
+
 TEST(FieldMethod, KeepsAnApOutsideTheWalkedArea) {
   // The far regime: the AP 8 m beyond the survey's east end; the strongest reading is at the
   // end of the walk, 8 m off. Both model votes must carry the estimate out.

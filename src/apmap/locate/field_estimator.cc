@@ -6,6 +6,7 @@
 #include <limits>
 #include <span>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -19,6 +20,11 @@ namespace {
 constexpr double kLengthsM[] = {0.75, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0};
 constexpr double kSignalDb[] = {1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0};
 constexpr double kNoiseDb[] = {0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0};
+// Indoor shadowing decorrelates within a few metres; a longer smoother reshapes the peak.
+constexpr double kSmootherMaxLengthM = 3.0;
+// AP above the phone: a phone is held at 1–1.5 m, an AP stands on a desk or shelf (0–1 m
+// above it) or hangs from a 2.5–3.5 m ceiling (1–2.5 m above it).
+constexpr double kHeightsM[] = {0.5, 1.0, 1.5, 2.0, 2.5};
 
 // The marginal likelihood needs a proper prior on n (as p moves away the log-distance column
 // becomes collinear with the constant and a flat prior on n would reward that): indoor n lies
@@ -36,9 +42,9 @@ struct Data {
 
 // −10·log10 r_i(p) for every bin: the coefficient of n in the model (Eigen's vectorised log:
 // this is the inner loop of the position search).
-Eigen::VectorXd LogColumn(const Data& d, double px, double py) {
+Eigen::VectorXd LogColumn(const Data& d, double px, double py, double h2) {
   const Eigen::ArrayXd r2 =
-      (px - d.pos.col(0).array()).square() + (py - d.pos.col(1).array()).square() + d.h2;
+      (px - d.pos.col(0).array()).square() + (py - d.pos.col(1).array()).square() + h2;
   return (-5.0 / std::log(10.0)) * r2.log().matrix();
 }
 
@@ -119,37 +125,43 @@ std::vector<Correlation> DecomposeCorrelations(const Data& d) {
   return out;
 }
 
-// Step 2: (ℓ, σ_f, σ_n) by the marginal likelihood at (px, py).
-Whitened FitCovariance(const Data& d, std::span<const Correlation> correlations, double px,
-                       double py, const FieldSettings& s) {
+// Step 2: (ℓ, σ_f, σ_n) and h by the marginal likelihood at (px, py). h only changes the mean
+// model's log-distance column; the chosen h² is returned in `h2`.
+Whitened FitCovariance(const Data& d, std::span<const Correlation> correlations,
+                       std::span<const double> heights_m, double px, double py,
+                       const FieldSettings& s, double& h2) {
   const Eigen::Index n = d.pos.rows();
   const Eigen::VectorXd ones = Eigen::VectorXd::Ones(n);
-  const Eigen::VectorXd l = LogColumn(d, px, py);
   double best = -std::numeric_limits<double>::infinity();
   Whitened out;
   const Correlation* best_r = nullptr;
   Eigen::ArrayXd best_dk;
-  for (const Correlation& r : correlations) {
-    const Eigen::ArrayXd yt = (r.q.transpose() * d.y).array();
-    const Eigen::ArrayXd ot = (r.q.transpose() * ones).array();
-    const Eigen::ArrayXd lt = (r.q.transpose() * l).array();
-    for (double sf : kSignalDb) {
-      for (double sn : kNoiseDb) {
-        const Eigen::ArrayXd dk = r.lambda * (sf * sf) + sn * sn;
-        const Eigen::ArrayXd inv = dk.inverse();
-        Eigen::Matrix2d a;
-        a << (ot * ot * inv).sum(), (ot * lt * inv).sum(), (ot * lt * inv).sum(),
-            (lt * lt * inv).sum();
-        const Eigen::Vector2d b((ot * yt * inv).sum(), (lt * yt * inv).sum());
-        const Fit f = SolveGls((yt * yt * inv).sum(), a, b, d, s);
-        const double ll = f.ll - 0.5 * SumLog(dk);
-        if (ll > best) {
-          best = ll;
-          out.length_m = r.length_m;
-          out.signal_db = sf;
-          out.noise_db = sn;
-          best_r = &r;
-          best_dk = dk;
+  for (const double h : heights_m) {
+    const double h2_try = std::max(h * h, 1e-6);
+    const Eigen::VectorXd l = LogColumn(d, px, py, h2_try);
+    for (const Correlation& r : correlations) {
+      const Eigen::ArrayXd yt = (r.q.transpose() * d.y).array();
+      const Eigen::ArrayXd ot = (r.q.transpose() * ones).array();
+      const Eigen::ArrayXd lt = (r.q.transpose() * l).array();
+      for (double sf : kSignalDb) {
+        for (double sn : kNoiseDb) {
+          const Eigen::ArrayXd dk = r.lambda * (sf * sf) + sn * sn;
+          const Eigen::ArrayXd inv = dk.inverse();
+          Eigen::Matrix2d a;
+          a << (ot * ot * inv).sum(), (ot * lt * inv).sum(), (ot * lt * inv).sum(),
+              (lt * lt * inv).sum();
+          const Eigen::Vector2d b((ot * yt * inv).sum(), (lt * yt * inv).sum());
+          const Fit f = SolveGls((yt * yt * inv).sum(), a, b, d, s);
+          const double ll = f.ll - 0.5 * SumLog(dk);
+          if (ll > best) {
+            best = ll;
+            out.length_m = r.length_m;
+            out.signal_db = sf;
+            out.noise_db = sn;
+            best_r = &r;
+            best_dk = dk;
+            h2 = h2_try;
+          }
         }
       }
     }
@@ -162,16 +174,59 @@ Whitened FitCovariance(const Data& d, std::span<const Correlation> correlations,
   return out;
 }
 
+// The peak of the RSSI field smoothed without a path-loss model: a GP with a constant mean,
+// (ℓ, σ_f, σ_n) by REML, its posterior mean at the bins
+//   ŷ = μ̂ + σ_f² R (σ_f² R + σ_n² I)⁻¹ (y − μ̂) = μ̂ + Q diag(σ_f²λ / (σ_f²λ + σ_n²)) Qᵀ (y − μ̂),
+// and the bin where it is largest (a reading place, so the peak cannot leave the survey).
+// Model-free, it has no opinion beyond the readings: a vote for the near regime only. It is
+// meant to remove single-scan noise and small-scale shadowing, not the AP's own peak, so ℓ is
+// at most kSmootherMaxLengthM (a free ℓ of 12 m flattened a beacon's peak 2.7 m off in the
+// UJI excerpt test).
+std::pair<double, double> SmoothedPeak(const Data& d, std::span<const Correlation> correlations) {
+  const Eigen::Index n = d.pos.rows();
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(n);
+  double best = -std::numeric_limits<double>::infinity();
+  Eigen::VectorXd smooth;
+  for (const Correlation& r : correlations) {
+    if (r.length_m > kSmootherMaxLengthM) continue;
+    const Eigen::ArrayXd yt = (r.q.transpose() * d.y).array();
+    const Eigen::ArrayXd ot = (r.q.transpose() * ones).array();
+    for (double sf : kSignalDb) {
+      for (double sn : kNoiseDb) {
+        const Eigen::ArrayXd dk = r.lambda * (sf * sf) + sn * sn;
+        const Eigen::ArrayXd inv = dk.inverse();
+        const double oo = (ot * ot * inv).sum();
+        const double mu = (ot * yt * inv).sum() / oo;
+        const Eigen::ArrayXd res = yt - mu * ot;
+        const double ll = -0.5 * (res * res * inv).sum() - 0.5 * SumLog(dk) - 0.5 * std::log(oo);
+        if (ll > best) {
+          best = ll;
+          const Eigen::ArrayXd gain = r.lambda * (sf * sf) * inv;
+          smooth = (mu * ones + r.q * (gain * res).matrix()).eval();
+        }
+      }
+    }
+  }
+  if (smooth.size() != n) return {d.pos(0, 0), d.pos(0, 1)};
+  Eigen::Index k = 0;
+  smooth.maxCoeff(&k);
+  return {d.pos(k, 0), d.pos(k, 1)};
+}
+
 struct Cell {
   double x = 0.0, y = 0.0, ll = 0.0, area = 0.0;
   Fit fit;
+  double near_share = 0.0;  // of the place prior (EvaluatePlacePrior)
 };
 
 // log p(position): a mixture of "near where the readings were taken" (the reading places
 // blurred by a Gaussian of place_prior_m) with weight place_prior_weight, and uniform over the
-// search box (an AP far outside the walked area).
-double LogPlacePrior(const Data& d, const FieldSettings& s, double px, double py) {
-  if (!(s.place_prior_weight > 0.0)) return 0.0;
+// search box (an AP far outside the walked area); near_share is the first component's share.
+struct PlacePrior {
+  double log = 0.0, near_share = 0.0;
+};
+PlacePrior EvaluatePlacePrior(const Data& d, const FieldSettings& s, double px, double py) {
+  if (!(s.place_prior_weight > 0.0)) return {};
   const double inv_2s2 = 1.0 / (2.0 * s.place_prior_m * s.place_prior_m);
   double g = 0.0;
   for (Eigen::Index i = 0; i < d.place.rows(); ++i) {
@@ -180,7 +235,9 @@ double LogPlacePrior(const Data& d, const FieldSettings& s, double px, double py
     if (u < 40.0) g += std::exp(-u);  // e^-40 ≈ 4e-18: below the uniform part's share
   }
   g *= inv_2s2 / M_PI / static_cast<double>(d.place.rows());
-  return std::log(s.place_prior_weight * g + (1.0 - s.place_prior_weight) / d.box_area_m2);
+  const double near = s.place_prior_weight * g;
+  const double total = near + (1.0 - s.place_prior_weight) / d.box_area_m2;
+  return {std::log(total), near / total};
 }
 
 // L at many positions: the log-distance columns are whitened as one matrix product.
@@ -192,7 +249,8 @@ void Evaluate(const Data& d, const Whitened& wh, const FieldSettings& s, std::ve
   for (std::size_t start = 0; start < cells.size(); start += kChunk) {
     const std::size_t count = std::min(kChunk, cells.size() - start);
     for (std::size_t k = 0; k < count; ++k)
-      cols.col(static_cast<Eigen::Index>(k)) = LogColumn(d, cells[start + k].x, cells[start + k].y);
+      cols.col(static_cast<Eigen::Index>(k)) =
+          LogColumn(d, cells[start + k].x, cells[start + k].y, d.h2);
     const Eigen::MatrixXd lw = wh.w * cols.leftCols(static_cast<Eigen::Index>(count));
     for (std::size_t k = 0; k < count; ++k) {
       const auto col = lw.col(static_cast<Eigen::Index>(k));
@@ -201,7 +259,9 @@ void Evaluate(const Data& d, const Whitened& wh, const FieldSettings& s, std::ve
       const Eigen::Vector2d b(oy, col.dot(wh.yw));
       Cell& c = cells[start + k];
       c.fit = SolveGls(yy, a, b, d, s);
-      c.ll = c.fit.ll + LogPlacePrior(d, s, c.x, c.y);
+      const PlacePrior prior = EvaluatePlacePrior(d, s, c.x, c.y);
+      c.ll = c.fit.ll + prior.log;
+      c.near_share = prior.near_share;
     }
   }
 }
@@ -226,7 +286,8 @@ std::vector<Cell> SearchPosition(const Data& d, const Whitened& wh, const Search
                        box.y0 + (j + 0.5) * coarse_m,
                        0.0,
                        coarse_m * coarse_m,
-                       {}});
+                       {},
+                       0.0});
     }
   }
   Evaluate(d, wh, s, level);
@@ -248,7 +309,8 @@ std::vector<Cell> SearchPosition(const Data& d, const Whitened& wh, const Search
                           c.y - 0.5 * size_m + (b + 0.5) * child_m,
                           0.0,
                           child_m * child_m,
-                          {}});
+                          {},
+                          0.0});
         }
       }
     }
@@ -276,7 +338,41 @@ double HighestPosteriorArea(std::vector<Cell> cells, double mass = 0.95) {
   return area;
 }
 
+std::vector<PosteriorCell> Normalised(const std::vector<Cell>& cells) {
+  double best = -std::numeric_limits<double>::infinity();
+  for (const Cell& c : cells) best = std::max(best, c.ll);
+  std::vector<PosteriorCell> out;
+  out.reserve(cells.size());
+  double total = 0.0;
+  for (const Cell& c : cells) {
+    out.push_back({c.x, c.y, std::exp(c.ll - best) * c.area, c.near_share});
+    total += out.back().mass;
+  }
+  for (PosteriorCell& c : out) c.mass /= total;
+  return out;
+}
+
 }  // namespace
+
+double PosteriorRadius(const FieldEstimate& f, double x_m, double y_m, double mass) {
+  // Within the more probable regime of the place prior: near the readings or anywhere.
+  const bool near = f.near_probability >= 0.5;
+  std::vector<std::pair<double, double>> by_distance;  // (distance, mass)
+  by_distance.reserve(f.posterior.size());
+  double total = 0.0;
+  for (const PosteriorCell& c : f.posterior) {
+    const double m = c.mass * (near ? c.near_share : 1.0 - c.near_share);
+    by_distance.emplace_back(std::hypot(c.x_m - x_m, c.y_m - y_m), m);
+    total += m;
+  }
+  std::sort(by_distance.begin(), by_distance.end());
+  double acc = 0.0;
+  for (const auto& [distance, m] : by_distance) {
+    acc += m;
+    if (acc >= mass * total) return distance;
+  }
+  return by_distance.empty() ? 0.0 : by_distance.back().first;
+}
 
 void FieldSettings::Validate() const {
   if (!(bin_m > 0.0) || max_bins < 3 || !(height_offset_m >= 0.0) || !(n_min > 0.0) ||
@@ -338,8 +434,11 @@ FieldEstimate EstimateField(std::span<const Measurement> measurements,
   std::vector<Cell> cells;
   Whitened wh;
   const std::vector<Correlation> correlations = DecomposeCorrelations(d);
+  std::tie(est.peak_x_m, est.peak_y_m) = SmoothedPeak(d, correlations);
+  std::vector<double> heights{settings.height_offset_m};
+  if (settings.fit_height) heights.assign(std::begin(kHeightsM), std::end(kHeightsM));
   for (int it = 0; it < settings.iterations; ++it) {
-    wh = FitCovariance(d, correlations, px, py, settings);
+    wh = FitCovariance(d, correlations, heights, px, py, settings, d.h2);
     if (wh.w.rows() != n) return est;  // no eigendecomposition succeeded
     cells = SearchPosition(d, wh, box, settings, coarse_m);
     const Cell& best = *std::max_element(cells.begin(), cells.end(),
@@ -356,6 +455,9 @@ FieldEstimate EstimateField(std::span<const Measurement> measurements,
   est.length_m = wh.length_m;
   est.signal_db = wh.signal_db;
   est.noise_db = wh.noise_db;
+  est.height_m = std::sqrt(d.h2);
+  est.posterior = Normalised(cells);
+  for (const PosteriorCell& c : est.posterior) est.near_probability += c.mass * c.near_share;
   est.area95_m2 = HighestPosteriorArea(std::move(cells));
   est.r95_m = std::sqrt(est.area95_m2 / M_PI);
   return est;

@@ -40,6 +40,7 @@
 
 #include <limits>
 #include <span>
+#include <vector>
 
 #include "apmap/core/measurement.h"
 
@@ -48,7 +49,8 @@ namespace apmap::locate {
 struct FieldSettings {
   double bin_m = 0.5;            // position bins, m, > 0
   std::size_t max_bins = 200;    // bins at most (bin_m grows beyond), ≥ 3
-  double height_offset_m = 1.0;  // h, m, ≥ 0 (as the joint method)
+  double height_offset_m = 1.0;  // h, m, ≥ 0 (as the joint method), when not fitted
+  bool fit_height = true;        // choose h in 0.5…2.5 m with the covariance (step 2)
   double n_min = 1.5, n_max = 6.0;
   double margin_m = 30.0;              // search box = bins' box + margin, m, ≥ 0
   double coarse_m = 2.0;               // coarse grid, m, > 0
@@ -63,15 +65,31 @@ struct FieldSettings {
   void Validate() const;  // throws std::invalid_argument
 };
 
+// One leaf of the position search with its share of the posterior mass (they tile the box).
+struct PosteriorCell {
+  double x_m = 0.0, y_m = 0.0, mass = 0.0;
+  double near_share = 0.0;  // share of the near-the-readings prior component here
+};
+
 struct FieldEstimate {
   bool ok = false;  // false with fewer than min_points bins
   double x_m = 0.0, y_m = 0.0;
   double c_dbm = 0.0, n = 0.0;                             // GLS (C, n) at the estimate
   double length_m = 0.0, signal_db = 0.0, noise_db = 0.0;  // ℓ, σ_f, σ_n
+  double height_m = 0.0;                                   // h used
+  double peak_x_m = 0.0, peak_y_m = 0.0;  // peak of the model-free smoothed field (a bin)
   double area95_m2 = 0.0, r95_m = 0.0;
   double log_likelihood = 0.0;  // L at the estimate
   int bins = 0;
+  std::vector<PosteriorCell> posterior;  // masses sum to 1
+  // Posterior probability of the prior's "near the reading places" component (step 2b).
+  double near_probability = 0.0;
 };
+
+// The radius of the disc about (x_m, y_m) that holds `mass` of the posterior. Unlike the
+// highest-posterior area it grows with the distance of the posterior from that point, and it
+// covers both modes of a mirror-ambiguous posterior (an AP beside a straight walk).
+double PosteriorRadius(const FieldEstimate& f, double x_m, double y_m, double mass = 0.95);
 
 // c_prior_dbm: an optional prior C ~ N(c_prior_dbm, c_prior_std_db²) (the site prior of
 // ap_locator.h; NaN: none).

@@ -1,5 +1,6 @@
 #include "apmap/locate/field_method.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -9,6 +10,17 @@
 
 namespace apmap::locate {
 namespace {
+
+// The position error of the readings that place the AP: the median e of the 10 strongest.
+// A walk's dead-reckoning error is mostly a coherent drift (heading, scale), so the AP placed
+// from its readings moves with them rather than averaging it away.
+double ReadingError(std::span<const Measurement> measurements) {
+  std::vector<double> e;
+  for (const Measurement& m : StrongestReadings(measurements, 10)) e.push_back(m.e_m);
+  if (e.empty()) return 0.0;
+  std::nth_element(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(e.size() / 2), e.end());
+  return e[e.size() / 2];
+}
 
 FieldMethodResult CentroidFallback(std::span<const Measurement> measurements, std::string why) {
   FieldMethodResult r;
@@ -21,7 +33,9 @@ FieldMethodResult CentroidFallback(std::span<const Measurement> measurements, st
   r.fallback = true;
   r.x_m = c.x_m;
   r.y_m = c.y_m;
-  r.r95_m = std::hypot(kVoteSpreadTo95 * spread, kHeightBlur95M);
+  const double r_e = kReadingError95 * ReadingError(measurements);
+  r.r95_m = std::sqrt(kVoteSpreadTo95 * kVoteSpreadTo95 * spread * spread +
+                      kHeightBlur95M * kHeightBlur95M + r_e * r_e);
   r.area95_m2 = M_PI * r.r95_m * r.r95_m;
   r.c_dbm = r.n = std::numeric_limits<double>::quiet_NaN();
   r.note = std::move(why) + ": centroid of the 10 strongest readings";
@@ -55,17 +69,18 @@ FieldMethodResult LocateFieldMethod(std::span<const Measurement> measurements,
     votes.push_back({c.x_m, c.y_m});
     note += ", centroid10 (joint: " + (j.reason.empty() ? std::string("no fit") : j.reason) + ")";
   }
-  const PointEstimate s = StrongestSample(measurements);
-  votes.push_back({s.x_m, s.y_m});
-  note += ", strongest";
+  votes.push_back({f.peak_x_m, f.peak_y_m});
+  note += ", smoothed peak";
   const Point2 g = GeometricMedian(votes);
   FieldMethodResult r;
   r.ok = true;
   r.x_m = g.x_m;
   r.y_m = g.y_m;
   const double spread = MaxDistance(votes, g);
-  r.r95_m = std::sqrt(f.r95_m * f.r95_m + kVoteSpreadTo95 * kVoteSpreadTo95 * spread * spread +
-                      kHeightBlur95M * kHeightBlur95M);
+  const double r_fit = PosteriorRadius(f, g.x_m, g.y_m);
+  const double r_e = kReadingError95 * ReadingError(measurements);
+  r.r95_m = std::sqrt(r_fit * r_fit + kVoteSpreadTo95 * kVoteSpreadTo95 * spread * spread +
+                      kHeightBlur95M * kHeightBlur95M + r_e * r_e);
   r.area95_m2 = M_PI * r.r95_m * r.r95_m;
   r.c_dbm = f.c_dbm;
   r.n = f.n;

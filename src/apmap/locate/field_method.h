@@ -12,9 +12,10 @@
 // follows them (two model fits that put a far AP outside the walked area keep it there), and
 // no single vote can drag it away.
 //
-// 95 % radius: r95² = r_fit² + (k·s)² + r_h², combined as independent errors:
-//   r_fit  the 95 % highest-posterior radius of vote 1 (statistical error with correlated
-//          shadowing);
+// 95 % radius: r95² = r_fit² + (k·s)² + r_h² + r_e², combined as independent errors:
+//   r_fit  the radius of the disc about the estimate that holds 95 % of vote 1's posterior
+//          (statistical error with correlated shadowing; it also spans both modes of a
+//          mirror-ambiguous posterior, an AP beside a straight walk);
 //   s      the largest distance of a vote from the estimate. For three independent 2-D
 //          Gaussian votes of per-axis σ its mean is 1.73σ (Monte Carlo), so k = 2.45/1.73 =
 //          1.42 turns it into a 95 % radius (2.45σ): the votes' disagreement is the
@@ -22,6 +23,9 @@
 //   r_h    2.0 m = 2.45 × 0.8 m: the AP–phone height difference is unknown (ceilings 2.5–3 m,
 //          shelves, phones at 1–1.5 m) around the assumed h = 1 m; the peak of the field is
 //          blurred horizontally by about that much.
+//   r_e    1.95·ē: ē the median e_m of the 10 strongest readings (their dead-reckoning error,
+//          0 for surveyed places). e(t, d) is a mean distance error (thesis §8.4); for a 2-D
+//          Gaussian the mean radial error is 1.25σ and the 95 % radius 2.45σ, so 1.95·ē.
 // Fewer than min_points bins: the centroid of the 10 strongest (flag fallback), with
 // r95² = (k·spread of those readings about it)² + r_h².
 #pragma once
@@ -47,6 +51,7 @@ struct FieldMethodResult {
 
 inline constexpr double kVoteSpreadTo95 = 1.42;  // k above
 inline constexpr double kHeightBlur95M = 2.0;    // r_h above
+inline constexpr double kReadingError95 = 1.95;  // r_e above, per metre of e
 
 // joint: settings of vote 2 (its c_prior_dbm/std also set vote 1's prior on C).
 FieldMethodResult LocateFieldMethod(std::span<const Measurement> measurements,
