@@ -20,9 +20,11 @@
 // 1. Bins: bin_m squares (mean position and RSSI), the bin growing by 1.5× until at most
 //    max_bins remain (cost O(N³)); coarser bins rather than the strongest ones, because
 //    choosing bins by their own RSSI biases the slope flat (issue 8).
-// 2. Covariance: (ℓ, σ_f, σ_n) maximise the REML likelihood on a log-spaced grid at the
-//    current position (one eigendecomposition of the correlation matrix per ℓ makes every
-//    (σ_f, σ_n) pair O(N)), starting at the strongest bin.
+// 2. Covariance and height: (ℓ, σ_f, σ_n) and h ∈ {0.5 … 2.5 m} maximise the REML likelihood
+//    on grids at the current position (one eigendecomposition of the correlation matrix per ℓ
+//    makes every (σ_f, σ_n, h) triple O(N)), starting at the strongest bin. h is fitted because
+//    a ceiling AP 2–2.5 m above the phone gives a flat top a fixed h = 1 m can only explain by
+//    moving the AP (issue 8's outward push near the AP); far away h does not matter.
 // 2b. Prior on the position: a mixture, weight place_prior_weight, of "near the reading
 //    places" (the bins blurred by a Gaussian of place_prior_m) and uniform over the search box.
 //    Issue 8's diagnosis of 185 real transmitters found about three quarters within 2 m of a
@@ -34,8 +36,10 @@
 //    level, down to res_m; then step 2 again at the new best and step 3 once more (one
 //    fixed-point iteration).
 // 4. Uncertainty: the 95 % highest-posterior region of the posterior (area95_m2,
-//    r95_m = √(area/π)), at least the fine cell. Because the residual correlation is modelled,
-//    this region already carries the model discrepancy; docs/locate.md reports its coverage.
+//    r95_m = √(area/π)), at least the fine cell, and the normalised leaves (`posterior`) for
+//    PosteriorRadius about another point (field_method.h uses the votes' median).
+// 5. Smoothed peak: the reading place where a constant-mean GP smooth of the bins (ℓ ≤ 3 m) is
+//    largest — the strongest reading without its single-scan noise, a model-free vote.
 #pragma once
 
 #include <limits>

@@ -7,7 +7,9 @@
 //   2. the joint fit with independent residuals (joint_estimator.h), when its refinement is
 //      well conditioned — else the ichnaea-weighted centroid of the 10 strongest readings
 //      (a rejected fit never votes with its grid cell: issue 8 measured those 3× worse);
-//   3. the strongest reading (model-free: the near regime, three quarters of real APs).
+//   3. the peak of the readings smoothed without a model (field_estimator.h step 5; the
+//      strongest reading without its single-scan noise): the near regime, three quarters of
+//      real APs.
 // The estimate is their geometric median (geometric_median.h): where two votes agree it
 // follows them (two model fits that put a far AP outside the walked area keep it there), and
 // no single vote can drag it away.
