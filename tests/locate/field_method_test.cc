@@ -313,7 +313,7 @@ TEST(FieldMethod, RealUjiGeotecExcerpt) {
     EXPECT_LE(err, it->r95_m) << t.bssid;
     worst = std::max(worst, err);
   }
-  EXPECT_LT(worst, 1.3);  // achieved 1.11 m (strongest reading: 1.44 m)
+  EXPECT_LT(worst, 1.3);  // achieved 1.09 m (strongest reading: 1.44 m)
 }
 
 }  // namespace
