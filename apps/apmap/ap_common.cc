@@ -20,8 +20,12 @@ std::vector<Measurement> ReadMeasurementFiles(const std::vector<std::string>& pa
     formats::ParseReport report;
     std::vector<Measurement> part = formats::ReadMeasurements(std::filesystem::path(p), &report);
     unusable_rows += report.SkippedTotal();
-    all.insert(all.end(), std::make_move_iterator(part.begin()),
-               std::make_move_iterator(part.end()));
+    if (all.empty()) {
+      all = std::move(part);  // one file (the usual case): no second buffer
+    } else {
+      all.insert(all.end(), std::make_move_iterator(part.begin()),
+                 std::make_move_iterator(part.end()));
+    }
   }
   return all;
 }

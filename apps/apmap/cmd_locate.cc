@@ -98,7 +98,7 @@ void RunLocate(const LocateOptions& o) {
   inputs.push_back(o.truth);
   RefuseToOverwriteInputs({.inputs = inputs, .outputs = {o.output, o.geojson}});
   std::size_t skipped_rows = 0;
-  const std::vector<Measurement> meas = ReadMeasurementFiles(o.inputs, skipped_rows);
+  std::vector<Measurement> meas = ReadMeasurementFiles(o.inputs, skipped_rows);
   if (meas.empty())
     throw CommandError("no measurements in " + fmt::format("{}", fmt::join(o.inputs, ", ")));
   locate::LocateSettings s;
@@ -137,7 +137,7 @@ void RunLocate(const LocateOptions& o) {
   }
   ProgressBar bar("locate", 1.0);
   const locate::LocateSummary summary =
-      locate::LocateAccessPoints(meas, s, [&bar](std::size_t done, std::size_t total) {
+      locate::LocateAccessPoints(std::move(meas), s, [&bar](std::size_t done, std::size_t total) {
         bar.Update(static_cast<double>(done) / static_cast<double>(total));
       });
   bar.Finish();

@@ -80,6 +80,25 @@ TEST(MeasurementFile, HeaderOnlyGivesNoMeasurementsAndBlankLinesAreSkipped) {
   EXPECT_EQ(report.skipped.at("blank line"), 2u);
 }
 
+TEST(MeasurementFile, StreamsTheSameRowsItReads) {
+  const std::string text = kHeader +
+                           "1,AA:BB:CC:DD:EE:01,x,2412,-50,1,2,0,,p\n"
+                           "2,aa:bb:cc:dd:ee:02,,,-60,3,4,0.5,2,\n";
+  std::istringstream in(text);
+  std::vector<Measurement> streamed;
+  ForEachMeasurement(in, "m.csv", nullptr, [&](Measurement&& m) { streamed.push_back(m); });
+  const std::vector<Measurement> read = Read(text);
+  ASSERT_EQ(streamed.size(), 2u);
+  ASSERT_EQ(read.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(streamed[k].bssid, read[k].bssid);
+    EXPECT_DOUBLE_EQ(streamed[k].y_m, read[k].y_m);
+    EXPECT_EQ(streamed[k].has_floor, read[k].has_floor);
+  }
+  EXPECT_EQ(streamed[0].bssid, "aa:bb:cc:dd:ee:01");
+  EXPECT_EQ(streamed[1].floor, 2);
+}
+
 TEST(MeasurementFile, ErrorsNameFileLineAndColumn) {
   const std::string ok = "1,00:11:22:33:44:55,,,-50,0,0,1,,\n";
   EXPECT_EQ(ErrorOf(""),

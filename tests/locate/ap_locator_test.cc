@@ -59,7 +59,21 @@ TEST(ApLocator, BadInputIsFlaggedNeverFatal) {
     EXPECT_FALSE(sum.aps[2].has_position);
     EXPECT_NE(sum.aps[2].flags & kFlagNoEstimate, 0u);
   }
-  EXPECT_TRUE(LocateAccessPoints({}, LocateSettings{}).aps.empty());
+  EXPECT_TRUE(LocateAccessPoints(std::span<const Measurement>{}, LocateSettings{}).aps.empty());
+  // The consuming overload (the CLI's path) gives the same rows and counts.
+  const LocateSummary viewed = LocateAccessPoints(all, LocateSettings{});
+  std::vector<Measurement> moved = all;
+  const LocateSummary consumed = LocateAccessPoints(std::move(moved), LocateSettings{});
+  ASSERT_EQ(consumed.aps.size(), viewed.aps.size());
+  EXPECT_EQ(consumed.measurements_unusable, viewed.measurements_unusable);
+  for (std::size_t k = 0; k < viewed.aps.size(); ++k) {
+    EXPECT_EQ(consumed.aps[k].bssid, viewed.aps[k].bssid);
+    EXPECT_EQ(consumed.aps[k].has_position, viewed.aps[k].has_position);
+    if (viewed.aps[k].has_position) {
+      EXPECT_EQ(consumed.aps[k].x_m, viewed.aps[k].x_m);
+    }
+    EXPECT_EQ(consumed.aps[k].flags, viewed.aps[k].flags);
+  }
 }
 
 TEST(ApLocator, NomapSkippedAndFloorOfStrongestSignal) {

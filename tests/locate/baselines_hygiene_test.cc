@@ -18,6 +18,30 @@ Measurement M(double x, double y, double rssi, double t = 0.0) {
   return m;
 }
 
+TEST(Baselines, StrongestReadingsSelectsWithoutSortingEverything) {
+  // RSSI −50 … −99 in a shuffled order, plus ties at −52: the 3 strongest in RSSI order, the
+  // earlier of two equal readings first (as a stable sort keeps them).
+  std::vector<Measurement> m;
+  for (int k = 0; k < 50; ++k) {
+    Measurement a;
+    a.rssi_dbm = -50.0 - static_cast<double>((k * 17) % 50);
+    a.x_m = static_cast<double>(k);
+    m.push_back(a);
+  }
+  Measurement tie;
+  tie.rssi_dbm = -52.0;
+  tie.x_m = 100.0;
+  m.push_back(tie);
+  const std::vector<Measurement> top = StrongestReadings(m, 3);
+  ASSERT_EQ(top.size(), 3u);
+  EXPECT_DOUBLE_EQ(top[0].rssi_dbm, -50.0);
+  EXPECT_DOUBLE_EQ(top[1].rssi_dbm, -51.0);
+  EXPECT_DOUBLE_EQ(top[2].rssi_dbm, -52.0);
+  EXPECT_NE(top[2].x_m, 100.0);  // the first −52 in input order, not the appended one
+  EXPECT_TRUE(StrongestReadings(m, 0).empty());
+  EXPECT_EQ(StrongestReadings(m, 100).size(), m.size());
+}
+
 TEST(Baselines, StrongestAveragesTies) {
   const std::vector<Measurement> v{M(0, 0, -70), M(2, 0, -50), M(4, 2, -50), M(9, 9, -80)};
   const PointEstimate p = StrongestSample(v);

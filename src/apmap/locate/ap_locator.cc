@@ -5,7 +5,9 @@
 #include <map>
 #include <mutex>
 #include <stdexcept>
+#include <string_view>
 #include <thread>
+#include <type_traits>
 #include <utility>
 
 #include "apmap/core/parallel_for.h"
@@ -284,7 +286,9 @@ class Passes {
 };
 
 // Step 1: usable measurements by BSSID (unusable and `_nomap` ones counted), one job each.
-std::vector<Job> MakeJobs(std::span<const Measurement> measurements, const LocateSettings& settings,
+// Rows: a span of const rows (copied into the jobs) or a vector the caller gave up (moved).
+template <class Rows>
+std::vector<Job> MakeJobs(Rows& measurements, const LocateSettings& settings,
                           LocateSummary& summary) {
   struct Group {
     std::string ssid;
@@ -292,7 +296,12 @@ std::vector<Job> MakeJobs(std::span<const Measurement> measurements, const Locat
     bool bad_rssi = false;
   };
   std::map<std::string, Group> groups;
-  for (const Measurement& m : measurements) {
+  // Exact sizes first: growing millions of rows by doubling would hold two buffers at once.
+  std::map<std::string_view, std::size_t> counts;
+  for (const Measurement& m : measurements) ++counts[m.bssid];
+  for (const auto& [bssid, count] : counts) groups[std::string(bssid)].usable.reserve(count);
+  counts.clear();
+  for (auto& m : measurements) {
     Group& g = groups[m.bssid];
     if (g.ssid.empty()) g.ssid = m.ssid;
     if (!IsUsableMeasurement(m)) {
@@ -300,7 +309,11 @@ std::vector<Job> MakeJobs(std::span<const Measurement> measurements, const Locat
       g.bad_rssi = true;
       continue;
     }
-    g.usable.push_back(m);
+    if constexpr (std::is_const_v<std::remove_reference_t<decltype(m)>>) {
+      g.usable.push_back(m);
+    } else {
+      g.usable.push_back(std::move(m));
+    }
   }
   std::vector<Job> jobs;
   for (auto& [bssid, g] : groups) {
@@ -327,15 +340,10 @@ void AddMisses(std::vector<Job>& jobs, const LocateSettings& settings, LocateSet
   }
 }
 
-}  // namespace
-
-LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
-                                 const LocateSettings& settings,
-                                 const std::function<void(std::size_t, std::size_t)>& progress) {
-  settings.Validate();
-  LocateSummary summary;
-  summary.measurements_in = measurements.size();
-  std::vector<Job> jobs = MakeJobs(measurements, settings, summary);
+// Steps 2–4 on the jobs of step 1.
+LocateSummary LocateJobs(std::vector<Job> jobs, LocateSummary summary,
+                         const LocateSettings& settings,
+                         const std::function<void(std::size_t, std::size_t)>& progress) {
   LocateSettings base = settings;
   if (UsesJoint(settings.method) && settings.joint.negative_information) {
     AddMisses(jobs, settings, base);
@@ -371,6 +379,29 @@ LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
       },
       true);
   return summary;
+}
+
+}  // namespace
+
+LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
+                                 const LocateSettings& settings,
+                                 const std::function<void(std::size_t, std::size_t)>& progress) {
+  settings.Validate();
+  LocateSummary summary;
+  summary.measurements_in = measurements.size();
+  std::vector<Job> jobs = MakeJobs(measurements, settings, summary);
+  return LocateJobs(std::move(jobs), std::move(summary), settings, progress);
+}
+
+LocateSummary LocateAccessPoints(std::vector<Measurement>&& measurements,
+                                 const LocateSettings& settings,
+                                 const std::function<void(std::size_t, std::size_t)>& progress) {
+  settings.Validate();
+  LocateSummary summary;
+  summary.measurements_in = measurements.size();
+  std::vector<Job> jobs = MakeJobs(measurements, settings, summary);
+  std::vector<Measurement>().swap(measurements);  // its rows now live in the jobs
+  return LocateJobs(std::move(jobs), std::move(summary), settings, progress);
 }
 
 }  // namespace apmap::locate

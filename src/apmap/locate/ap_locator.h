@@ -69,6 +69,11 @@ struct LocateSettings {
 LocateSummary LocateAccessPoints(
     std::span<const Measurement> measurements, const LocateSettings& settings,
     const std::function<void(std::size_t, std::size_t)>& progress = {});
+// The same, consuming the rows: they are moved into the per-BSSID jobs instead of copied, so
+// the peak memory is about one copy of the input (the CLI's path for large files).
+LocateSummary LocateAccessPoints(
+    std::vector<Measurement>&& measurements, const LocateSettings& settings,
+    const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 // One AP's measurements (already filtered to one BSSID and floor) with the given method.
 // misses: scanned places where it was never heard (joint only; see JointSettings).

@@ -52,14 +52,26 @@ PointEstimate WeightedCentroid(std::span<const Measurement> measurements) {
 
 std::vector<Measurement> StrongestReadings(std::span<const Measurement> measurements,
                                            std::size_t count) {
-  std::vector<Measurement> top(measurements.begin(), measurements.end());
-  if (top.size() > count) {
-    std::stable_sort(top.begin(), top.end(), [](const Measurement& a, const Measurement& b) {
-      return a.rssi_dbm > b.rssi_dbm;
+  // A bounded selection, O(N·count) time and O(count) memory: an AP can have millions of
+  // readings. `top` stays sorted by RSSI, descending; a later reading of equal RSSI never
+  // displaces an earlier one (ties by input order, as a stable sort would keep them).
+  if (count == 0) return {};
+  if (measurements.size() <= count) return {measurements.begin(), measurements.end()};
+  std::vector<std::size_t> top;
+  top.reserve(count + 1);
+  for (std::size_t i = 0; i < measurements.size(); ++i) {
+    const double rssi = measurements[i].rssi_dbm;
+    if (top.size() == count && !(rssi > measurements[top.back()].rssi_dbm)) continue;
+    auto at = std::upper_bound(top.begin(), top.end(), rssi, [&](double r, std::size_t k) {
+      return r > measurements[k].rssi_dbm;
     });
-    top.resize(count);
+    top.insert(at, i);
+    if (top.size() > count) top.pop_back();
   }
-  return top;
+  std::vector<Measurement> out;
+  out.reserve(top.size());
+  for (std::size_t k : top) out.push_back(measurements[k]);
+  return out;
 }
 
 PointEstimate TopWeightedCentroid(std::span<const Measurement> measurements, std::size_t count) {

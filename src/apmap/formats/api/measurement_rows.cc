@@ -8,6 +8,7 @@
 
 #include "apmap/formats/text/mac_address.h"
 #include "apmap/formats/text/text_fields.h"
+#include "apmap/formats/track/measurement_file.h"
 #include "apmap/locate/hygiene.h"
 
 namespace apmap::formats {
@@ -32,52 +33,6 @@ std::string RowProblem(const Measurement& m) {
   return {};
 }
 
-constexpr std::size_t kAbsent = std::numeric_limits<std::size_t>::max();
-
-struct Columns {
-  std::size_t t_s, bssid, rssi_dbm, x_m, y_m, e_m, ssid, freq_mhz, floor, device, count;
-};
-
-// Parses one CSV row; returns the reason it is rejected, or empty.
-std::string ParseCsvRow(const std::vector<std::string_view>& f, const Columns& c, Measurement& m) {
-  const auto number = [&](std::size_t col, const char* name, double& out) -> std::string {
-    if (!ParseDouble(f[col], out)) {
-      return std::string(name) + ": not a finite number: " + QuoteForMessage(f[col]);
-    }
-    return {};
-  };
-  const auto optional = [&](std::size_t col) {
-    return col == kAbsent ? std::string_view() : f[col];
-  };
-  std::string e;
-  if (!(e = number(c.t_s, "t_s", m.t_s)).empty()) return e;
-  if (!NormalizeMac(f[c.bssid], m.bssid)) {
-    return "bssid: not a MAC address (xx:xx:xx:xx:xx:xx): " + QuoteForMessage(f[c.bssid]);
-  }
-  if (!(e = number(c.rssi_dbm, "rssi_dbm", m.rssi_dbm)).empty()) return e;
-  if (!(e = number(c.x_m, "x_m", m.x_m)).empty()) return e;
-  if (!(e = number(c.y_m, "y_m", m.y_m)).empty()) return e;
-  if (!(e = number(c.e_m, "e_m", m.e_m)).empty()) return e;
-  if (m.e_m < 0.0) return "e_m: negative position error " + QuoteForMessage(f[c.e_m]);
-  m.ssid = optional(c.ssid);
-  if (const std::string_view freq = Trim(optional(c.freq_mhz)); !freq.empty()) {
-    if (!ParseDouble(freq, m.freq_mhz) || m.freq_mhz < 0.0) {
-      return "freq_mhz: not a frequency >= 0 in MHz: " + QuoteForMessage(freq);
-    }
-  }
-  if (const std::string_view floor = Trim(optional(c.floor)); !floor.empty()) {
-    std::int64_t value = 0;
-    if (!ParseInt64(floor, value) || value < std::numeric_limits<int>::min() ||
-        value > std::numeric_limits<int>::max()) {
-      return "floor: not an integer: " + QuoteForMessage(floor);
-    }
-    m.floor = static_cast<int>(value);
-    m.has_floor = true;
-  }
-  m.device = optional(c.device);
-  return RowProblem(m);
-}
-
 }  // namespace
 
 MeasurementRows ReadMeasurementCsvRows(std::string_view body, const std::string& name) {
@@ -91,19 +46,7 @@ MeasurementRows ReadMeasurementCsvRows(std::string_view body, const std::string&
   }
   if (!SplitCsvFields(line, fields, scratch)) reader.Fail("malformed quoting in the header");
   const CsvHeader header(fields, reader);
-  const auto optional = [&](std::string_view n) { return header.Find(n).value_or(kAbsent); };
-  Columns c{};
-  c.t_s = header.Require("t_s", reader);
-  c.bssid = header.Require("bssid", reader);
-  c.rssi_dbm = header.Require("rssi_dbm", reader);
-  c.x_m = header.Require("x_m", reader);
-  c.y_m = header.Require("y_m", reader);
-  c.e_m = header.Require("e_m", reader);
-  c.ssid = optional("ssid");
-  c.freq_mhz = optional("freq_mhz");
-  c.floor = optional("floor");
-  c.device = optional("device");
-  c.count = header.size();
+  const MeasurementColumns c = FindMeasurementColumns(header, reader);
 
   MeasurementRows rows;
   while (reader.Next(line)) {
@@ -121,7 +64,9 @@ MeasurementRows ReadMeasurementCsvRows(std::string_view body, const std::string&
       continue;
     }
     Measurement m;
-    if (std::string problem = ParseCsvRow(fields, c, m); !problem.empty()) {
+    std::string problem = ParseMeasurementRow(fields, c, m);
+    if (problem.empty()) problem = RowProblem(m);
+    if (!problem.empty()) {
       Reject(rows, n, problem);
       continue;
     }

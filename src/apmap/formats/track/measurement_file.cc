@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <system_error>
 
 #include "apmap/formats/text/file_io.h"
 #include "apmap/formats/text/mac_address.h"
@@ -13,17 +14,17 @@
 namespace apmap::formats {
 namespace {
 
-constexpr std::size_t kAbsent = std::numeric_limits<std::size_t>::max();
+std::string_view OptionalField(const std::vector<std::string_view>& fields, std::size_t column) {
+  return column == kAbsentColumn ? std::string_view() : fields[column];
+}
 
-struct Columns {
-  std::size_t t_s, bssid, rssi_dbm, x_m, y_m, e_m;  // required
-  std::size_t ssid, freq_mhz, floor, device;        // optional: kAbsent when missing
-  std::size_t count;
-};
+}  // namespace
 
-Columns FindColumns(const CsvHeader& header, const LineReader& reader) {
-  const auto optional = [&](std::string_view name) { return header.Find(name).value_or(kAbsent); };
-  Columns c{};
+MeasurementColumns FindMeasurementColumns(const CsvHeader& header, const LineReader& reader) {
+  const auto optional = [&](std::string_view name) {
+    return header.Find(name).value_or(kAbsentColumn);
+  };
+  MeasurementColumns c{};
   c.t_s = header.Require("t_s", reader);
   c.bssid = header.Require("bssid", reader);
   c.rssi_dbm = header.Require("rssi_dbm", reader);
@@ -38,23 +39,45 @@ Columns FindColumns(const CsvHeader& header, const LineReader& reader) {
   return c;
 }
 
-double RequireNumber(const LineReader& reader, const std::vector<std::string_view>& fields,
-                     std::size_t column, const char* name) {
-  double value = 0.0;
-  if (!ParseDouble(fields[column], value)) {
-    reader.Fail(std::string(name) + ": not a finite number: " + QuoteForMessage(fields[column]));
+std::string ParseMeasurementRow(const std::vector<std::string_view>& f, const MeasurementColumns& c,
+                                Measurement& m) {
+  const auto number = [&](std::size_t col, const char* name, double& out) -> std::string {
+    if (!ParseDouble(f[col], out)) {
+      return std::string(name) + ": not a finite number: " + QuoteForMessage(f[col]);
+    }
+    return {};
+  };
+  std::string e;
+  if (!(e = number(c.t_s, "t_s", m.t_s)).empty()) return e;
+  if (!NormalizeMac(f[c.bssid], m.bssid)) {
+    return "bssid: not a MAC address (xx:xx:xx:xx:xx:xx): " + QuoteForMessage(f[c.bssid]);
   }
-  return value;
+  if (!(e = number(c.rssi_dbm, "rssi_dbm", m.rssi_dbm)).empty()) return e;
+  if (!(e = number(c.x_m, "x_m", m.x_m)).empty()) return e;
+  if (!(e = number(c.y_m, "y_m", m.y_m)).empty()) return e;
+  if (!(e = number(c.e_m, "e_m", m.e_m)).empty()) return e;
+  if (m.e_m < 0.0) return "e_m: negative position error " + QuoteForMessage(f[c.e_m]);
+  m.ssid = OptionalField(f, c.ssid);
+  if (const std::string_view freq = Trim(OptionalField(f, c.freq_mhz)); !freq.empty()) {
+    if (!ParseDouble(freq, m.freq_mhz) || m.freq_mhz < 0.0) {
+      return "freq_mhz: not a frequency ≥ 0 in MHz: " + QuoteForMessage(freq);
+    }
+  }
+  if (const std::string_view floor = Trim(OptionalField(f, c.floor)); !floor.empty()) {
+    std::int64_t value = 0;
+    if (!ParseInt64(floor, value) || value < std::numeric_limits<int>::min() ||
+        value > std::numeric_limits<int>::max()) {
+      return "floor: not an integer: " + QuoteForMessage(floor);
+    }
+    m.floor = static_cast<int>(value);
+    m.has_floor = true;
+  }
+  m.device = OptionalField(f, c.device);
+  return {};
 }
 
-std::string_view OptionalField(const std::vector<std::string_view>& fields, std::size_t column) {
-  return column == kAbsent ? std::string_view() : fields[column];
-}
-
-}  // namespace
-
-std::vector<Measurement> ReadMeasurements(std::istream& in, const std::string& name,
-                                          ParseReport* report) {
+void ForEachMeasurement(std::istream& in, const std::string& name, ParseReport* report,
+                        const std::function<void(Measurement&&)>& sink) {
   ParseReport local_report;
   ParseReport& r = report != nullptr ? *report : local_report;
   LineReader reader(in, name);
@@ -66,9 +89,7 @@ std::vector<Measurement> ReadMeasurements(std::istream& in, const std::string& n
                      "empty file (expected the header '" + std::string(kMeasurementHeader) + "')");
   if (!SplitCsvFields(line, fields, scratch)) reader.Fail("malformed quoting in the header");
   const CsvHeader header(fields, reader);
-  const Columns columns = FindColumns(header, reader);
-
-  std::vector<Measurement> measurements;
+  const MeasurementColumns columns = FindMeasurementColumns(header, reader);
   while (reader.Next(line)) {
     if (Trim(line).empty()) {
       r.Skip("blank line");
@@ -82,44 +103,44 @@ std::vector<Measurement> ReadMeasurements(std::istream& in, const std::string& n
                   std::to_string(fields.size()) +
                   (fields.size() > columns.count ? " (an unquoted ',' in an SSID?)" : ""));
     }
-    Measurement& m = measurements.emplace_back();
-    m.t_s = RequireNumber(reader, fields, columns.t_s, "t_s");
-    if (!NormalizeMac(fields[columns.bssid], m.bssid)) {
-      reader.Fail("bssid: not a MAC address (xx:xx:xx:xx:xx:xx): " +
-                  QuoteForMessage(fields[columns.bssid]));
+    Measurement m;
+    if (const std::string problem = ParseMeasurementRow(fields, columns, m); !problem.empty()) {
+      reader.Fail(problem);
     }
-    m.rssi_dbm = RequireNumber(reader, fields, columns.rssi_dbm, "rssi_dbm");
-    m.x_m = RequireNumber(reader, fields, columns.x_m, "x_m");
-    m.y_m = RequireNumber(reader, fields, columns.y_m, "y_m");
-    m.e_m = RequireNumber(reader, fields, columns.e_m, "e_m");
-    if (m.e_m < 0.0)
-      reader.Fail("e_m: negative position error " + QuoteForMessage(fields[columns.e_m]));
-    m.ssid = OptionalField(fields, columns.ssid);
-    if (const std::string_view freq = Trim(OptionalField(fields, columns.freq_mhz));
-        !freq.empty()) {
-      if (!ParseDouble(freq, m.freq_mhz) || m.freq_mhz < 0.0) {
-        reader.Fail("freq_mhz: not a frequency ≥ 0 in MHz: " + QuoteForMessage(freq));
-      }
-    }
-    if (const std::string_view floor = Trim(OptionalField(fields, columns.floor)); !floor.empty()) {
-      std::int64_t value = 0;
-      if (!ParseInt64(floor, value) || value < std::numeric_limits<int>::min() ||
-          value > std::numeric_limits<int>::max()) {
-        reader.Fail("floor: not an integer: " + QuoteForMessage(floor));
-      }
-      m.floor = static_cast<int>(value);
-      m.has_floor = true;
-    }
-    m.device = OptionalField(fields, columns.device);
     ++r.records;
+    sink(std::move(m));
   }
   r.lines += reader.line_number();
+}
+
+std::vector<Measurement> ReadMeasurements(std::istream& in, const std::string& name,
+                                          ParseReport* report) {
+  std::vector<Measurement> measurements;
+  ForEachMeasurement(in, name, report,
+                     [&](Measurement&& m) { measurements.push_back(std::move(m)); });
   return measurements;
 }
 
 std::vector<Measurement> ReadMeasurements(const std::filesystem::path& path, ParseReport* report) {
   std::ifstream in = OpenForReading(path);
-  return ReadMeasurements(in, path.string(), report);
+  // Reserve once the first rows tell the mean row length: growing a vector of millions of
+  // rows by doubling holds up to 2.5 copies at the last reallocation.
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  std::vector<Measurement> measurements;
+  constexpr std::size_t kSampleRows = 1000;
+  ForEachMeasurement(in, path.string(), report, [&](Measurement&& m) {
+    measurements.push_back(std::move(m));
+    if (measurements.size() == kSampleRows && !ec) {
+      const std::streamoff read = in.tellg();
+      if (read > 0) {
+        const double rows = static_cast<double>(size) / static_cast<double>(read) *
+                            static_cast<double>(kSampleRows);
+        measurements.reserve(static_cast<std::size_t>(1.05 * rows) + kSampleRows);
+      }
+    }
+  });
+  return measurements;
 }
 
 void WriteMeasurements(std::ostream& out, const std::vector<Measurement>& measurements) {

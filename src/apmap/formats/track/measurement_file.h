@@ -23,6 +23,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <istream>
 #include <ostream>
 #include <string>
@@ -36,6 +37,30 @@ namespace apmap::formats {
 
 inline constexpr std::string_view kMeasurementHeader =
     "t_s,bssid,ssid,freq_mhz,rssi_dbm,x_m,y_m,e_m,floor,device";
+
+class CsvHeader;
+class LineReader;
+
+// The columns of a measurement CSV header (kAbsentColumn: an optional column not given).
+inline constexpr std::size_t kAbsentColumn = static_cast<std::size_t>(-1);
+struct MeasurementColumns {
+  std::size_t t_s, bssid, rssi_dbm, x_m, y_m, e_m;  // required
+  std::size_t ssid, freq_mhz, floor, device;        // optional
+  std::size_t count;                                // fields per row
+};
+// Throws ParseError (through reader) when a required column is missing.
+MeasurementColumns FindMeasurementColumns(const CsvHeader& header, const LineReader& reader);
+
+// One data row (fields as split from the line, fields.size() == c.count) into m. Returns why
+// the row is not a measurement ("x_m: not a finite number: 'abc'"), or empty. The one set of
+// row rules: the file reader fails with file:line, the server's CSV body rejects the line.
+std::string ParseMeasurementRow(const std::vector<std::string_view>& fields,
+                                const MeasurementColumns& c, Measurement& m);
+
+// Reads one measurement file row by row, handing each measurement to sink (so a caller can
+// group or reduce millions of rows without holding them twice); name is used in messages.
+void ForEachMeasurement(std::istream& in, const std::string& name, ParseReport* report,
+                        const std::function<void(Measurement&&)>& sink);
 
 // Reads one measurement file; name is used in messages. When report is given, it receives the
 // line and record counts and what was skipped. Reading several files as one input is the
