@@ -248,9 +248,10 @@ void Evaluate(const Data& d, const Whitened& wh, const FieldSettings& s, std::ve
   Eigen::MatrixXd cols(d.pos.rows(), static_cast<Eigen::Index>(kChunk));
   for (std::size_t start = 0; start < cells.size(); start += kChunk) {
     const std::size_t count = std::min(kChunk, cells.size() - start);
-    for (std::size_t k = 0; k < count; ++k)
+    for (std::size_t k = 0; k < count; ++k) {
       cols.col(static_cast<Eigen::Index>(k)) =
           LogColumn(d, cells[start + k].x, cells[start + k].y, d.h2);
+    }
     const Eigen::MatrixXd lw = wh.w * cols.leftCols(static_cast<Eigen::Index>(count));
     for (std::size_t k = 0; k < count; ++k) {
       const auto col = lw.col(static_cast<Eigen::Index>(k));

@@ -84,9 +84,10 @@ void ForEachMeasurement(std::istream& in, const std::string& name, ParseReport* 
   std::string_view line;
   std::vector<std::string_view> fields;
   std::string scratch;
-  if (!reader.Next(line))
+  if (!reader.Next(line)) {
     throw ParseError(name, 0,
                      "empty file (expected the header '" + std::string(kMeasurementHeader) + "')");
+  }
   if (!SplitCsvFields(line, fields, scratch)) reader.Fail("malformed quoting in the header");
   const CsvHeader header(fields, reader);
   const MeasurementColumns columns = FindMeasurementColumns(header, reader);
