@@ -26,8 +26,10 @@ apmap_add_test(apmap_formats_ap_tests
   SOURCES
     ap_files_test.cc
     ap_map_file_test.cc
+    ap_result_files_test.cc
     ble_datasets_test.cc
-  DEPS apmap::formats)
+    geodetic_origin_text_test.cc
+  DEPS apmap::formats apmap::locate)
 
 # --- `apmap eval` report (issue 8) -------------------------------------------------------------
 apmap_add_test(apmap_formats_eval_report_tests

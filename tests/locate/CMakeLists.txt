@@ -28,12 +28,9 @@ apmap_add_test(apmap_locate_real_data_tests
     dual_band_real_data_test.cc
   DEPS apmap::locate apmap::formats)
 
-# Moved out of the CLI (issue 9): fit-pathloss's pairing, heatmap normalisation, --origin, and
-# locate's results as AP file rows and heatmaps (the last two are formats; kept here while
-# tests/formats is being reorganised).
+# Moved out of the CLI (issue 9): fit-pathloss's pairing and the heatmap normalisation (the
+# --origin parser and locate's results as AP rows are in tests/formats).
 apmap_add_test(apmap_locate_cli_parts_tests
   SOURCES
     path_loss_pairs_test.cc
-    geodetic_origin_text_test.cc
-    ap_result_files_test.cc
   DEPS apmap::locate apmap::formats)

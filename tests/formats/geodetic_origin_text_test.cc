@@ -1,5 +1,4 @@
-// formats/text/geodetic_origin_text.h (`apmap locate --origin`); kept with the locate tests while
-// tests/formats is being reorganised.
+// formats/text/geodetic_origin_text.h (`apmap locate --origin LAT,LON[,H]`).
 #include "apmap/formats/text/geodetic_origin_text.h"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // formats/aps/ap_result_files.h and formats/plots/ap_result_heatmap.h: locate's results as AP file
-// rows and heatmap figures (kept with the locate tests while tests/formats is being reorganised).
+// rows and heatmap figures.
 #include "apmap/formats/aps/ap_result_files.h"
 
 #include <gtest/gtest.h>
