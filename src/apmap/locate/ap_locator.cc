@@ -381,27 +381,33 @@ LocateSummary LocateJobs(std::vector<Job> jobs, LocateSummary summary,
   return summary;
 }
 
+// Step 1 from the rows (copied from a span, moved from a vector), then the rest; a moved-from
+// vector is released before the estimation starts.
+template <class Rows>
+LocateSummary LocateRows(Rows& measurements, const LocateSettings& settings,
+                         const std::function<void(std::size_t, std::size_t)>& progress) {
+  settings.Validate();
+  LocateSummary summary;
+  summary.measurements_in = measurements.size();
+  std::vector<Job> jobs = MakeJobs(measurements, settings, summary);
+  if constexpr (!std::is_const_v<std::remove_reference_t<decltype(*measurements.begin())>>) {
+    Rows().swap(measurements);
+  }
+  return LocateJobs(std::move(jobs), std::move(summary), settings, progress);
+}
+
 }  // namespace
 
 LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
                                  const LocateSettings& settings,
                                  const std::function<void(std::size_t, std::size_t)>& progress) {
-  settings.Validate();
-  LocateSummary summary;
-  summary.measurements_in = measurements.size();
-  std::vector<Job> jobs = MakeJobs(measurements, settings, summary);
-  return LocateJobs(std::move(jobs), std::move(summary), settings, progress);
+  return LocateRows(measurements, settings, progress);
 }
 
 LocateSummary LocateAccessPoints(std::vector<Measurement>&& measurements,
                                  const LocateSettings& settings,
                                  const std::function<void(std::size_t, std::size_t)>& progress) {
-  settings.Validate();
-  LocateSummary summary;
-  summary.measurements_in = measurements.size();
-  std::vector<Job> jobs = MakeJobs(measurements, settings, summary);
-  std::vector<Measurement>().swap(measurements);  // its rows now live in the jobs
-  return LocateJobs(std::move(jobs), std::move(summary), settings, progress);
+  return LocateRows(measurements, settings, progress);
 }
 
 }  // namespace apmap::locate
