@@ -37,3 +37,9 @@ apmap_add_test(apmap_locate_cli_parts_tests
     geodetic_origin_text_test.cc
     ap_result_files_test.cc
   DEPS apmap::locate apmap::formats)
+
+# The server's poisoning guard (issue 11): honest phones lose nothing, a shifted one is outvoted.
+apmap_add_test(apmap_locate_consensus_tests
+  SOURCES
+    contributor_consensus_test.cc
+  DEPS apmap::locate)

@@ -450,6 +450,57 @@ TEST_F(ServerTest, ServedMapEqualsLocateOnTheStoredMeasurements) {
           "apmap_http_requests_total{route=\"POST /v1/sites/{site}/measurements\",code=\"202\"}"),
       std::string::npos);
   EXPECT_NE(m->body.find("apmap_pending_jobs{site=\"office\"} 0"), std::string::npos);
+  EXPECT_NE(m->body.find("apmap_aps_outvoted{site=\"office\"} 0"), std::string::npos);
+}
+
+// The poisoning guard in the served map: three phones walk the simulated office (its 18 walks
+// dealt among them), a fourth submits a survey of its own with every reading 30 m east of
+// where it was taken. The worker outvotes the fourth on every AP (contributor_consensus.h):
+// the served map is `apmap locate` on the three honest phones' stored rows, every AP flagged
+// `outvoted`, and /metrics counts them.
+TEST_F(ServerTest, ShiftedContributorIsOutvotedInTheServedMap) {
+  CreateSite("office");
+  const locate::Survey survey = locate::SimulateSurvey({});
+  const std::vector<std::string> phones = {alice_, bob_,
+                                           AddKey("carol", storage::Role::kContributor)};
+  std::vector<std::vector<Measurement>> walks_of(phones.size());
+  int walk = 0;
+  for (std::size_t k = 0; k < survey.measurements.size(); ++k) {
+    if (k > 0 && survey.measurements[k].t_s - survey.measurements[k - 1].t_s > 60.0) ++walk;
+    walks_of[static_cast<std::size_t>(walk) % phones.size()].push_back(survey.measurements[k]);
+  }
+  for (std::size_t p = 0; p < phones.size(); ++p) {
+    ASSERT_EQ(PostCsv(phones[p], Csv(walks_of[p]))->status, 202);
+  }
+  const std::string mallory = AddKey("mallory", storage::Role::kContributor);
+  std::vector<Measurement> shifted = locate::SimulateSurvey({.seed = 7}).measurements;
+  for (Measurement& m : shifted) m.x_m += 30.0;
+  ASSERT_EQ(PostCsv(mallory, Csv(shifted))->status, 202);
+  WaitForMap();
+
+  const storage::SiteRows stored = store_->SiteMeasurementRows("office");
+  std::vector<Measurement> honest;
+  for (std::size_t k = 0; k < stored.measurements.size(); ++k) {
+    if (stored.contributor_ids[k] != contributor_of_[mallory]) {
+      honest.push_back(stored.measurements[k]);
+    }
+  }
+  ASSERT_EQ(honest.size(), survey.measurements.size());
+  const std::vector<formats::ApRecord> expected =
+      formats::ToApRecords(locate::LocateAccessPoints(honest, locate::LocateSettings{}).aps);
+  const std::vector<formats::ApRecord> served = store_->Map("office");
+  ASSERT_EQ(served.size(), expected.size());
+  ASSERT_EQ(served.size(), survey.aps.size());
+  for (std::size_t i = 0; i < served.size(); ++i) {
+    EXPECT_EQ(served[i].bssid, expected[i].bssid);
+    EXPECT_NEAR(served[i].x_m, expected[i].x_m, 0.01) << served[i].bssid;
+    EXPECT_NEAR(served[i].y_m, expected[i].y_m, 0.01) << served[i].bssid;
+    EXPECT_EQ(served[i].n_meas, expected[i].n_meas) << served[i].bssid;
+    EXPECT_NE(served[i].flags.find("outvoted"), std::string::npos) << served[i].bssid;
+    EXPECT_NE(served[i].note.find("left out"), std::string::npos) << served[i].bssid;
+  }
+  auto m = Client().Get("/metrics");
+  EXPECT_NE(m->body.find("apmap_aps_outvoted{site=\"office\"} 6"), std::string::npos) << m->body;
 }
 
 // geosubmit (WGS84 reports) → the map → geolocate, on a rotated site.

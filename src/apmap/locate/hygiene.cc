@@ -9,9 +9,11 @@
 namespace apmap::locate {
 namespace {
 constexpr std::pair<ApFlag, const char*> kNames[] = {
-    {kFlagBadRssi, "bad_rssi"},       {kFlagFewScans, "few_scans"},     {kFlagSpread, "spread"},
-    {kFlagLocalMac, "local_mac"},     {kFlagMultiFloor, "multi_floor"}, {kFlagFallback, "fallback"},
-    {kFlagNoEstimate, "no_estimate"}, {kFlagMerged, "merged"}};
+    {kFlagBadRssi, "bad_rssi"},       {kFlagFewScans, "few_scans"},
+    {kFlagSpread, "spread"},          {kFlagLocalMac, "local_mac"},
+    {kFlagMultiFloor, "multi_floor"}, {kFlagFallback, "fallback"},
+    {kFlagNoEstimate, "no_estimate"}, {kFlagMerged, "merged"},
+    {kFlagOutvoted, "outvoted"}};
 
 int HexDigit(char c) {
   if (c >= '0' && c <= '9') return c - '0';

@@ -14,6 +14,8 @@
 //   no_estimate nothing usable remained (no position written).
 //   merged      one physical AP with other BSSIDs (dual_band.h): they share one position,
 //               each keeps its own C and n; the note names the others.
+//   outvoted    the readings of a contributor whose own estimate disagreed with everyone
+//               else's were left out (contributor_consensus.h; set by the server's worker).
 #pragma once
 
 #include <cstdint>
@@ -35,6 +37,7 @@ enum ApFlag : std::uint32_t {
   kFlagFallback = 1u << 5,
   kFlagNoEstimate = 1u << 6,
   kFlagMerged = 1u << 7,
+  kFlagOutvoted = 1u << 8,
 };
 
 struct HygieneSettings {

@@ -24,10 +24,20 @@ std::size_t MapWorker::RunOnce() {
     const std::vector<storage::ClaimedJob> jobs =
         store_.ClaimJobs(site, settings_.owner, UnixNowS(), settings_.lease_s);
     if (jobs.empty()) continue;  // another worker holds them
-    const std::vector<Measurement> measurements = store_.SiteMeasurements(site);
+    const storage::SiteRows rows = store_.SiteMeasurementRows(site);
     locate::LocateSettings s;  // `apmap locate`'s defaults (see the header)
     s.threads = settings_.locate_threads;
-    const locate::LocateSummary summary = locate::LocateAccessPoints(measurements, s);
+    locate::ConsensusResult consensus;
+    if (settings_.consensus) {
+      consensus = locate::CheckContributorConsensus(rows.measurements, rows.contributor_ids, s,
+                                                    settings_.consensus_settings);
+    }
+    locate::LocateSummary summary =
+        consensus.readings_left_out == 0
+            ? locate::LocateAccessPoints(rows.measurements, s)
+            : locate::LocateAccessPoints(
+                  locate::KeptMeasurements(rows.measurements, consensus.keep), s);
+    locate::MarkOutvoted(summary.aps, consensus.aps);
     store_.PublishMap(site, formats::ToApRecords(summary.aps), settings_.owner, jobs);
     ++published;
     if (on_publish_) on_publish_(site);

@@ -12,6 +12,13 @@
 // tests/server). The dirty marks still bound the work: sites without dirty BSSIDs are not
 // touched, and a burst of batches is one re-estimation.
 //
+// Poisoning (issue 11, Privacy): before locating, the contributors' readings are checked
+// against each other (locate/contributor_consensus.h): a contributor whose own estimate of an
+// AP is far from the other contributors' consensus has its readings of that AP left out (and
+// of every AP, when it is outvoted on most of them); those APs are flagged `outvoted`. With
+// fewer than three contributors per AP, or when nobody disagrees, nothing is left out and the
+// served map is exactly `apmap locate` on the stored measurements.
+//
 // A worker that dies keeps its lease until lease_s has passed; then any worker claims the jobs
 // again. A batch that dirties a BSSID during a re-estimation resets its lease and bumps its
 // generation, so that job stays pending and the next round includes the batch.
@@ -25,6 +32,7 @@
 #include <string>
 #include <thread>
 
+#include "apmap/locate/contributor_consensus.h"
 #include "apmap/storage/store.h"
 
 namespace apmap::server {
@@ -34,6 +42,8 @@ struct WorkerSettings {
   double lease_s = 600.0;       // > a site's re-estimation time, s
   double poll_s = 2.0;          // idle wait between looks at the store, s (Wake() cuts it short)
   int locate_threads = 0;       // LocateSettings::threads (0: all cores)
+  bool consensus = true;        // the poisoning guard (off: every reading counts, tests only)
+  locate::ConsensusSettings consensus_settings{};
 };
 
 class MapWorker {

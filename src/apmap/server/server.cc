@@ -66,16 +66,18 @@ bool ValidSiteId(std::string_view id) {
   return true;
 }
 
-// Whether the '|'-separated flag names hold "spread" (locate/hygiene.h).
-bool IsMoved(std::string_view flags) {
+// Whether the '|'-separated flag names (locate/hygiene.h) hold name.
+bool HasFlag(std::string_view flags, std::string_view name) {
   while (!flags.empty()) {
     const std::size_t bar = flags.find('|');
-    if (flags.substr(0, bar) == "spread") return true;
+    if (flags.substr(0, bar) == name) return true;
     if (bar == std::string_view::npos) break;
     flags.remove_prefix(bar + 1);
   }
   return false;
 }
+
+bool IsMoved(std::string_view flags) { return HasFlag(flags, "spread"); }
 
 position::Scan ToScan(const std::vector<formats::IchnaeaWifi>& wifi) {
   position::Scan scan;
@@ -692,14 +694,23 @@ void Server::Impl::GetMetrics(const Request&, Response& res) {
   std::string measurements =
       "# HELP apmap_measurements Stored measurements, by site.\n# TYPE apmap_measurements gauge\n";
   std::string aps = "# HELP apmap_aps APs in the served map, by site.\n# TYPE apmap_aps gauge\n";
+  std::string outvoted =
+      "# HELP apmap_aps_outvoted APs of the served map with a contributor's readings left out "
+      "as disagreeing with the others (poisoning guard), by site.\n"
+      "# TYPE apmap_aps_outvoted gauge\n";
   for (const storage::Site& site : store.Sites()) {
     const storage::SiteStatus s = store.Status(site.id);
     text += "apmap_pending_jobs{site=\"" + site.id + "\"} " + std::to_string(s.pending_jobs) + "\n";
     measurements +=
         "apmap_measurements{site=\"" + site.id + "\"} " + std::to_string(s.measurements) + "\n";
     aps += "apmap_aps{site=\"" + site.id + "\"} " + std::to_string(s.aps) + "\n";
+    std::size_t n_outvoted = 0;
+    for (const formats::ApRecord& r : store.Map(site.id)) {
+      n_outvoted += HasFlag(r.flags, "outvoted") ? 1 : 0;
+    }
+    outvoted += "apmap_aps_outvoted{site=\"" + site.id + "\"} " + std::to_string(n_outvoted) + "\n";
   }
-  res.set_content(text + measurements + aps, "text/plain; version=0.0.4");
+  res.set_content(text + measurements + aps + outvoted, "text/plain; version=0.0.4");
 }
 
 Server::Server(storage::Store& store, ServerOptions options)

@@ -369,17 +369,19 @@ class PostgresStore final : public Store {
     });
   }
 
-  std::vector<Measurement> SiteMeasurements(std::string_view site_id) override {
+  SiteRows SiteMeasurementRows(std::string_view site_id) override {
     return Transact([&](pqxx::work& tx) {
       const pqxx::result r =
           Exec(tx,
-               "SELECT t_s, bssid, ssid, freq_mhz, rssi_dbm, x_m, y_m, e_m, floor, device "
-               "FROM measurements WHERE site_id = $1 ORDER BY id",
+               "SELECT m.t_s, m.bssid, m.ssid, m.freq_mhz, m.rssi_dbm, m.x_m, m.y_m, m.e_m, "
+               "m.floor, m.device, m.contributor_id, m.batch_id, b.created_s "
+               "FROM measurements m JOIN batches b ON b.id = m.batch_id "
+               "WHERE m.site_id = $1 ORDER BY m.id",
                Params().Text(site_id));
-      std::vector<Measurement> out;
-      out.reserve(r.size());
+      SiteRows out;
+      out.measurements.reserve(r.size());
       for (const pqxx::row& row : r) {
-        Measurement& m = out.emplace_back();
+        Measurement& m = out.measurements.emplace_back();
         m.t_s = Real(row[0]);
         m.bssid = Text(row[1]);
         m.ssid = Text(row[2]);
@@ -391,6 +393,9 @@ class PostgresStore final : public Store {
         m.has_floor = !row[8].is_null();
         m.floor = m.has_floor ? static_cast<int>(Int(row[8])) : 0;
         m.device = Text(row[9]);
+        out.contributor_ids.push_back(Int(row[10]));
+        out.batch_ids.push_back(Int(row[11]));
+        out.received_s.push_back(Real(row[12]));
       }
       return out;
     });

@@ -381,15 +381,17 @@ class SqliteStore final : public Store {
     return info;
   }
 
-  std::vector<Measurement> SiteMeasurements(std::string_view site_id) override {
+  SiteRows SiteMeasurementRows(std::string_view site_id) override {
     Reader r(*this);
     Statement s(r.db(),
-                "SELECT t_s, bssid, ssid, freq_mhz, rssi_dbm, x_m, y_m, e_m, floor, device "
-                "FROM measurements WHERE site_id = ?1 ORDER BY id");
+                "SELECT m.t_s, m.bssid, m.ssid, m.freq_mhz, m.rssi_dbm, m.x_m, m.y_m, m.e_m, "
+                "m.floor, m.device, m.contributor_id, m.batch_id, b.created_s "
+                "FROM measurements m JOIN batches b ON b.id = m.batch_id "
+                "WHERE m.site_id = ?1 ORDER BY m.id");
     s.Bind(1, site_id);
-    std::vector<Measurement> out;
+    SiteRows out;
     while (s.Step()) {
-      Measurement& m = out.emplace_back();
+      Measurement& m = out.measurements.emplace_back();
       m.t_s = s.Real(0);
       m.bssid = s.Text(1);
       m.ssid = s.Text(2);
@@ -401,6 +403,9 @@ class SqliteStore final : public Store {
       m.has_floor = !s.IsNull(8);
       m.floor = m.has_floor ? static_cast<int>(s.Int(8)) : 0;
       m.device = s.Text(9);
+      out.contributor_ids.push_back(s.Int(10));
+      out.batch_ids.push_back(s.Int(11));
+      out.received_s.push_back(s.Real(12));
     }
     return out;
   }

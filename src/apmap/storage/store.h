@@ -91,6 +91,15 @@ struct BatchInfo {
   bool processed = false;        // none of its BSSIDs has a pending job
 };
 
+// Every stored measurement of a site with where it came from, in storage order (the order
+// they were accepted); the four vectors have one entry per row.
+struct SiteRows {
+  std::vector<Measurement> measurements;
+  std::vector<std::int64_t> contributor_ids;  // who sent it (its batch's contributor)
+  std::vector<std::int64_t> batch_ids;        // its batch; ids grow in commit order
+  std::vector<double> received_s;             // Unix time its batch was stored
+};
+
 struct SiteStatus {
   std::size_t measurements = 0, aps = 0, pending_jobs = 0, batches = 0;
 };
@@ -126,7 +135,10 @@ class Store {
   virtual BatchOutcome AddBatch(const NewBatch& batch) = 0;
   virtual std::optional<BatchInfo> FindBatch(std::string_view site_id, std::int64_t batch_id) = 0;
   // Every stored measurement of the site in storage order (the order they were accepted).
-  virtual std::vector<Measurement> SiteMeasurements(std::string_view site_id) = 0;
+  virtual SiteRows SiteMeasurementRows(std::string_view site_id) = 0;
+  std::vector<Measurement> SiteMeasurements(std::string_view site_id) {
+    return SiteMeasurementRows(site_id).measurements;
+  }
   virtual SiteStatus Status(std::string_view site_id) = 0;
   // Erases every measurement and batch of the contributor and marks the BSSIDs they touched
   // dirty (so that the map is re-estimated without them). Keys stay (revoke separately).
