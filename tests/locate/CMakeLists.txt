@@ -38,8 +38,10 @@ apmap_add_test(apmap_locate_cli_parts_tests
     ap_result_files_test.cc
   DEPS apmap::locate apmap::formats)
 
-# The server's poisoning guard (issue 11): honest phones lose nothing, a shifted one is outvoted.
+# The server's poisoning guard and moved-AP rule (issue 11): honest phones lose nothing, a
+# shifted one is outvoted; ichnaea's blocklist in a local frame.
 apmap_add_test(apmap_locate_consensus_tests
   SOURCES
     contributor_consensus_test.cc
+    moved_ap_test.cc
   DEPS apmap::locate)

@@ -606,36 +606,53 @@ TEST_F(ServerTest, GeosubmitThenGeolocateRoundTrip) {
   EXPECT_EQ(e["error"]["code"], 400);
 }
 
-// An AP heard 1 km apart is flagged `spread` in the served map and blocked from positioning:
+// Readings of one AP along a corridor from (x0_m, 0), RSSI from a log-distance model around
+// (ap_x_m, ap_y_m); four phones (devices) take turns.
+std::vector<Measurement> Corridor(const std::string& bssid, double ap_x_m, double ap_y_m,
+                                  double x0_m, double t0_s = 100.0) {
+  std::vector<Measurement> rows;
+  for (int i = 0; i < 20; ++i) {
+    Measurement m;
+    m.t_s = t0_s + i;
+    m.bssid = bssid;
+    m.x_m = x0_m + 0.5 * i;
+    m.y_m = 0.3 * i;
+    m.rssi_dbm = -40.0 - 30.0 * std::log10(1.0 + std::hypot(m.x_m - ap_x_m, m.y_m - ap_y_m));
+    m.e_m = 0.5;
+    m.device = std::array<const char*, 4>{"p0", "p1", "p2", "p3"}[static_cast<std::size_t>(i % 4)];
+    rows.push_back(m);
+  }
+  return rows;
+}
+
+void Append(std::vector<Measurement>& to, const std::vector<Measurement>& rows) {
+  to.insert(to.end(), rows.begin(), rows.end());
+}
+
+// An AP heard 1 km apart is blocked as moved (ichnaea's rule, locate/moved_ap.h): in the served
+// map without a position, flagged `moved`, counted in /metrics, and not used for positioning:
 // one real AP plus the moved one is below the two known APs geolocate needs.
 TEST_F(ServerTest, MovedApIsFlaggedAndBlocked) {
   CreateSite("office");
   std::vector<Measurement> rows;
-  const auto add = [&rows](const std::string& bssid, double ap_x, double ap_y, double x0_m) {
-    for (int i = 0; i < 20; ++i) {
-      Measurement m;
-      m.t_s = 100.0 + i;
-      m.bssid = bssid;
-      m.x_m = x0_m + 0.5 * i;
-      m.y_m = 0.3 * i;
-      m.rssi_dbm = -40.0 - 30.0 * std::log10(1.0 + std::hypot(m.x_m - ap_x, m.y_m - ap_y));
-      m.e_m = 0.5;
-      m.device =
-          std::array<const char*, 4>{"p0", "p1", "p2", "p3"}[static_cast<std::size_t>(i % 4)];
-      rows.push_back(m);
-    }
-  };
-  add("00:1a:1e:00:20:01", 2.0, 3.0, 0.0);
-  add("00:1a:1e:00:20:02", 8.0, 1.0, 0.0);
-  add("00:1a:1e:00:20:03", 5.0, 5.0, 0.0);
-  add("00:1a:1e:00:20:03", 1005.0, 5.0, 1000.0);  // the same BSSID 1 km away: moved
+  Append(rows, Corridor("00:1a:1e:00:20:01", 2.0, 3.0, 0.0));
+  Append(rows, Corridor("00:1a:1e:00:20:02", 8.0, 1.0, 0.0));
+  Append(rows, Corridor("00:1a:1e:00:20:03", 5.0, 5.0, 0.0));
+  Append(rows, Corridor("00:1a:1e:00:20:03", 1005.0, 5.0, 1000.0));  // the same BSSID 1 km away
   ASSERT_EQ(PostCsv(alice_, Csv(rows))->status, 202);
   WaitForMap();
   bool flagged = false;
   for (const formats::ApRecord& r : store_->Map("office")) {
-    if (r.bssid == "00:1a:1e:00:20:03") flagged = r.flags.find("spread") != std::string::npos;
+    if (r.bssid != "00:1a:1e:00:20:03") continue;
+    flagged = r.flags.find("moved") != std::string::npos;
+    EXPECT_FALSE(r.has_position());
+    EXPECT_NE(r.note.find("blocked until"), std::string::npos) << r.note;
   }
   EXPECT_TRUE(flagged);
+  const std::vector<locate::ApBlock> blocks = store_->ApBlocks("office");
+  ASSERT_EQ(blocks.size(), 1u);
+  EXPECT_EQ(blocks[0].bssid, "00:1a:1e:00:20:03");
+  EXPECT_EQ(blocks[0].block_count, 1);
   auto c = Client();
   const auto query = [&](const char* a, const char* b) {
     const json q = {{"wifiAccessPoints",
@@ -645,6 +662,69 @@ TEST_F(ServerTest, MovedApIsFlaggedAndBlocked) {
   };
   EXPECT_EQ(query("00:1a:1e:00:20:01", "00:1a:1e:00:20:02"), 200);
   EXPECT_EQ(query("00:1a:1e:00:20:01", "00:1a:1e:00:20:03"), 404);
+  auto m = c.Get("/metrics");
+  EXPECT_NE(m->body.find("apmap_aps_moved{site=\"office\"} 1"), std::string::npos) << m->body;
+}
+
+// The block's life cycle through the worker and the store, on the worker's clock: a fixed AP,
+// then heard 400 m away (blocked, its old readings forgotten), readings during the 48 h
+// forgotten too, then re-admitted at its new place from the readings after the block.
+TEST(MovedApWorker, BlockedFor48HoursThenLearntAtItsNewPlace) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("apmap_moved_worker_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  {
+    auto store = storage::OpenSqliteStore(dir / "apmap.db");
+    store->CreateSite({.id = "office"});
+    const auto key =
+        store->AddKey(storage::Sha256Hex("k"), "phone", storage::Role::kContributor, 0);
+    double now_s = 1.7e9;
+    const auto submit = [&](const std::vector<Measurement>& rows) {
+      storage::NewBatch b;
+      b.site_id = "office";
+      b.contributor_id = key.contributor_id;
+      b.body_sha256 = storage::Sha256Hex(std::to_string(now_s));
+      b.accepted = rows;
+      b.errors_json = "[]";
+      b.now_s = now_s;
+      store->AddBatch(b);
+    };
+    MapWorker worker(*store, {.owner = "w", .locate_threads = 1, .clock = [&] { return now_s; }});
+    const std::string ap = "00:1a:1e:00:20:03";
+    const auto row_of = [&]() {
+      for (const formats::ApRecord& r : store->Map("office")) {
+        if (r.bssid == ap) return r;
+      }
+      ADD_FAILURE() << "no row for " << ap;
+      return formats::ApRecord{};
+    };
+    submit(Corridor(ap, 5.0, 5.0, 0.0));
+    ASSERT_EQ(worker.RunOnce(), 1u);
+    EXPECT_TRUE(row_of().has_position());
+    EXPECT_LT(row_of().x_m, 20.0);
+    now_s += 86400.0;
+    submit(Corridor(ap, 405.0, 5.0, 400.0));  // moved 400 m
+    ASSERT_EQ(worker.RunOnce(), 1u);
+    EXPECT_NE(row_of().flags.find("moved"), std::string::npos);
+    EXPECT_FALSE(row_of().has_position());
+    ASSERT_EQ(store->ApBlocks("office").size(), 1u);
+    EXPECT_EQ(store->ApBlocks("office")[0].block_last_s, now_s);
+    now_s += 3600.0;
+    submit(Corridor(ap, 405.0, 5.0, 400.0));  // during the block: forgotten
+    ASSERT_EQ(worker.RunOnce(), 1u);
+    EXPECT_FALSE(row_of().has_position());
+    now_s += 48 * 3600.0;
+    submit(Corridor(ap, 405.0, 5.0, 400.0));  // after it: the AP at its new place
+    ASSERT_EQ(worker.RunOnce(), 1u);
+    const formats::ApRecord after = row_of();
+    ASSERT_TRUE(after.has_position());
+    EXPECT_EQ(after.flags.find("moved"), std::string::npos) << after.flags;
+    EXPECT_NEAR(after.x_m, 405.0, 10.0);
+    EXPECT_EQ(after.n_meas, 20u);  // only the readings after the block
+    EXPECT_EQ(store->ApBlocks("office")[0].block_count, 1);
+  }
+  std::filesystem::remove_all(dir);
 }
 
 // The web map's hook: --web-root is served under /map/ (nothing else from disk).

@@ -249,6 +249,46 @@ TEST_P(StoreContract, JobsAreLeasedReclaimedAndCompleted) {
   EXPECT_TRUE(store->SitesWithPendingJobs().empty());
 }
 
+// The moved-AP block state (locate/moved_ap.h) is stored with the map: a publish upserts the
+// blocks it carries by BSSID and leaves the others; migration 2 made the table.
+TEST_P(StoreContract, ApBlocksAreStoredWithTheMap) {
+  auto store = Open();
+  store->CreateSite({.id = "office"});
+  store->CreateSite({.id = "lab"});
+  const KeyInfo k = store->AddKey(Sha256Hex("k"), "a", Role::kContributor, 1.0);
+  store->AddBatch(Batch(k.contributor_id, {Row("00:11:22:33:44:55", -50, 1.0)}));
+  EXPECT_TRUE(store->ApBlocks("office").empty());
+  auto jobs = store->ClaimJobs("office", "w", 10.0, 60.0);
+  const locate::ApBlock a{"00:11:22:33:44:55", 1, 1.7e9, 1.7e9, 3};
+  const locate::ApBlock b{"00:11:22:33:44:66", 2, 1.6e9 + 0.25, 1.7e9 + 0.5, 7};
+  store->PublishMap("office", {}, "w", jobs, {a, b});
+  std::vector<locate::ApBlock> got = store->ApBlocks("office");
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].bssid, a.bssid);
+  EXPECT_EQ(got[1].bssid, b.bssid);
+  EXPECT_EQ(got[1].block_count, 2);
+  EXPECT_EQ(got[1].block_first_s, 1.6e9 + 0.25);  // bit-exact
+  EXPECT_EQ(got[1].block_last_s, 1.7e9 + 0.5);
+  EXPECT_EQ(got[1].forget_through_batch, 7);
+  EXPECT_TRUE(store->ApBlocks("lab").empty());
+  // A later publish replaces a's state and leaves b's.
+  store->AddBatch(Batch(k.contributor_id, {Row("00:11:22:33:44:55", -51, 1.0)}));
+  jobs = store->ClaimJobs("office", "w", 20.0, 60.0);
+  store->PublishMap("office", {}, "w", jobs, {{a.bssid, 2, 1.7e9, 1.8e9, 9}});
+  got = store->ApBlocks("office");
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].block_count, 2);
+  EXPECT_EQ(got[0].block_last_s, 1.8e9);
+  EXPECT_EQ(got[0].forget_through_batch, 9);
+  EXPECT_EQ(got[1].forget_through_batch, 7);
+  // A block breaking its CHECK (no blocks counted) is refused, and nothing of that publish stays.
+  store->AddBatch(Batch(k.contributor_id, {Row("00:11:22:33:44:55", -52, 1.0)}));
+  jobs = store->ClaimJobs("office", "w", 30.0, 60.0);
+  EXPECT_THROW(store->PublishMap("office", {}, "w", jobs, {{a.bssid, 0, 1.0, 1.0, 0}}), StoreError);
+  EXPECT_EQ(store->ApBlocks("office")[0].block_count, 2);
+  EXPECT_EQ(store->Status("office").pending_jobs, 1u);
+}
+
 TEST_P(StoreContract, EraseContributorRemovesRowsAndDirtiesTheirAps) {
   auto store = Open();
   store->CreateSite({.id = "office"});

@@ -24,6 +24,7 @@ apmap_add_library(locate
     incremental_grid.cc
     path_loss_pairs.cc
     contributor_consensus.cc
+    moved_ap.cc
     grid_normalisation.cc
   DEPS apmap::radio apmap::core Ceres::ceres Threads::Threads)
 # The kernel's loops vectorise only when sqrt need not set errno (its inputs are ≥ 0) and

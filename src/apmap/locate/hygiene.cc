@@ -13,7 +13,7 @@ constexpr std::pair<ApFlag, const char*> kNames[] = {
     {kFlagSpread, "spread"},          {kFlagLocalMac, "local_mac"},
     {kFlagMultiFloor, "multi_floor"}, {kFlagFallback, "fallback"},
     {kFlagNoEstimate, "no_estimate"}, {kFlagMerged, "merged"},
-    {kFlagOutvoted, "outvoted"}};
+    {kFlagOutvoted, "outvoted"},      {kFlagMoved, "moved"}};
 
 int HexDigit(char c) {
   if (c >= '0' && c <= '9') return c - '0';

@@ -16,6 +16,8 @@
 //               each keeps its own C and n; the note names the others.
 //   outvoted    the readings of a contributor whose own estimate disagreed with everyone
 //               else's were left out (contributor_consensus.h; set by the server's worker).
+//   moved       blocked as moved: its readings spread too far for one fixed AP; no position
+//               until it is re-admitted (moved_ap.h; set by the server's worker).
 #pragma once
 
 #include <cstdint>
@@ -38,6 +40,7 @@ enum ApFlag : std::uint32_t {
   kFlagNoEstimate = 1u << 6,
   kFlagMerged = 1u << 7,
   kFlagOutvoted = 1u << 8,
+  kFlagMoved = 1u << 9,
 };
 
 struct HygieneSettings {

@@ -19,6 +19,11 @@
 // fewer than three contributors per AP, or when nobody disagrees, nothing is left out and the
 // served map is exactly `apmap locate` on the stored measurements.
 //
+// Moved APs (ichnaea's blocklist, locate/moved_ap.h): readings of one BSSID spread beyond
+// 250 m block it for 48 h (long-term after repeated moves); what was stored of it is
+// forgotten and it is served without a position, flagged `moved`, until readings after the
+// block give it a new one. The block state is stored with the map (Store::PublishMap).
+//
 // A worker that dies keeps its lease until lease_s has passed; then any worker claims the jobs
 // again. A batch that dirties a BSSID during a re-estimation resets its lease and bumps its
 // generation, so that job stays pending and the next round includes the batch.
@@ -33,6 +38,7 @@
 #include <thread>
 
 #include "apmap/locate/contributor_consensus.h"
+#include "apmap/locate/moved_ap.h"
 #include "apmap/storage/store.h"
 
 namespace apmap::server {
@@ -44,6 +50,8 @@ struct WorkerSettings {
   int locate_threads = 0;       // LocateSettings::threads (0: all cores)
   bool consensus = true;        // the poisoning guard (off: every reading counts, tests only)
   locate::ConsensusSettings consensus_settings{};
+  locate::MovedApSettings moved{};     // ichnaea's moved-AP rule (locate/moved_ap.h)
+  std::function<double()> clock = {};  // Unix s for leases and blocks; empty: system clock
 };
 
 class MapWorker {

@@ -77,7 +77,9 @@ bool HasFlag(std::string_view flags, std::string_view name) {
   return false;
 }
 
-bool IsMoved(std::string_view flags) { return HasFlag(flags, "spread"); }
+// Blocked from positioning: moved (moved_ap.h; such a row has no position anyway) or spread
+// (locate's own flag for readings too far apart, which the moved rule leaves none of).
+bool IsMoved(std::string_view flags) { return HasFlag(flags, "moved") || HasFlag(flags, "spread"); }
 
 position::Scan ToScan(const std::vector<formats::IchnaeaWifi>& wifi) {
   position::Scan scan;
@@ -131,9 +133,9 @@ struct Server::Impl {
       std::lock_guard lock(cache_mutex);
       if (auto it = maps.find(site); it != maps.end()) return it->second;
     }
-    // Moved APs are blocked (ichnaea's rule, with locate's threshold): an AP flagged `spread`
-    // was heard at places further apart than one fixed transmitter reaches (hygiene.h), so it
-    // stays in the served map with its flag but is not used to position anyone.
+    // Moved APs are blocked (ichnaea's rule, locate/moved_ap.h): an AP flagged `moved` was
+    // heard at places further apart than one fixed transmitter reaches, so it stays in the
+    // served map with its flag but is not used to position anyone.
     std::vector<formats::ApRecord> records = store.Map(site);
     std::erase_if(records, [](const formats::ApRecord& r) { return IsMoved(r.flags); });
     auto map = std::make_shared<const position::ApMap>(formats::ApMapRows(records));
@@ -698,19 +700,24 @@ void Server::Impl::GetMetrics(const Request&, Response& res) {
       "# HELP apmap_aps_outvoted APs of the served map with a contributor's readings left out "
       "as disagreeing with the others (poisoning guard), by site.\n"
       "# TYPE apmap_aps_outvoted gauge\n";
+  std::string moved =
+      "# HELP apmap_aps_moved APs of the served map blocked as moved (ichnaea's rule), by site.\n"
+      "# TYPE apmap_aps_moved gauge\n";
   for (const storage::Site& site : store.Sites()) {
     const storage::SiteStatus s = store.Status(site.id);
     text += "apmap_pending_jobs{site=\"" + site.id + "\"} " + std::to_string(s.pending_jobs) + "\n";
     measurements +=
         "apmap_measurements{site=\"" + site.id + "\"} " + std::to_string(s.measurements) + "\n";
     aps += "apmap_aps{site=\"" + site.id + "\"} " + std::to_string(s.aps) + "\n";
-    std::size_t n_outvoted = 0;
+    std::size_t n_outvoted = 0, n_moved = 0;
     for (const formats::ApRecord& r : store.Map(site.id)) {
       n_outvoted += HasFlag(r.flags, "outvoted") ? 1 : 0;
+      n_moved += HasFlag(r.flags, "moved") ? 1 : 0;
     }
     outvoted += "apmap_aps_outvoted{site=\"" + site.id + "\"} " + std::to_string(n_outvoted) + "\n";
+    moved += "apmap_aps_moved{site=\"" + site.id + "\"} " + std::to_string(n_moved) + "\n";
   }
-  res.set_content(text + measurements + aps + outvoted, "text/plain; version=0.0.4");
+  res.set_content(text + measurements + aps + outvoted + moved, "text/plain; version=0.0.4");
 }
 
 Server::Server(storage::Store& store, ServerOptions options)

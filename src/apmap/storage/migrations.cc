@@ -88,7 +88,21 @@ CREATE TABLE aps (
 );
 )sql";
 
-constexpr std::array<std::string_view, 1> kMigrations = {kMigration1};
+// 2: the moved-AP block state of ichnaea's rule (locate/moved_ap.h), one row per BSSID of a
+// site once it has been blocked.
+constexpr std::string_view kMigration2 = R"sql(
+CREATE TABLE ap_blocks (
+  site_id TEXT NOT NULL REFERENCES sites(id),
+  bssid TEXT NOT NULL CHECK (length(bssid) = 17),
+  block_count BIGINT NOT NULL CHECK (block_count >= 1),
+  block_first_s DOUBLE PRECISION NOT NULL,
+  block_last_s DOUBLE PRECISION NOT NULL CHECK (block_last_s >= block_first_s),
+  forget_through_batch BIGINT NOT NULL CHECK (forget_through_batch >= 0),
+  PRIMARY KEY (site_id, bssid)
+);
+)sql";
+
+constexpr std::array<std::string_view, 2> kMigrations = {kMigration1, kMigration2};
 
 }  // namespace
 

@@ -491,7 +491,8 @@ class PostgresStore final : public Store {
   }
 
   void PublishMap(std::string_view site_id, const std::vector<formats::ApRecord>& aps,
-                  std::string_view owner, const std::vector<ClaimedJob>& jobs) override {
+                  std::string_view owner, const std::vector<ClaimedJob>& jobs,
+                  const std::vector<locate::ApBlock>& blocks) override {
     Transact([&](pqxx::work& tx) {
       // The owner's leases, locked: no claim can take them until this commits.
       std::map<std::string, std::int64_t, std::less<>> held;
@@ -532,6 +533,27 @@ class PostgresStore final : public Store {
                  ValuesList(n, 15),
              p);
       }
+      for (std::size_t at = 0; at < blocks.size(); at += kRowsPerStatement) {
+        const std::size_t n = std::min(kRowsPerStatement, blocks.size() - at);
+        Params p;
+        for (std::size_t i = at; i < at + n; ++i) {
+          const locate::ApBlock& b = blocks[i];
+          p.Text(site_id)
+              .Text(b.bssid)
+              .Int(b.block_count)
+              .Real(b.block_first_s)
+              .Real(b.block_last_s)
+              .Int(b.forget_through_batch);
+        }
+        Exec(tx,
+             "INSERT INTO ap_blocks (site_id, bssid, block_count, block_first_s, block_last_s, "
+             "forget_through_batch) VALUES " +
+                 ValuesList(n, 6) +
+                 " ON CONFLICT (site_id, bssid) DO UPDATE SET block_count = "
+                 "excluded.block_count, block_first_s = excluded.block_first_s, block_last_s = "
+                 "excluded.block_last_s, forget_through_batch = excluded.forget_through_batch",
+             p);
+      }
       for (std::size_t at = 0; at < jobs.size(); at += kRowsPerStatement) {
         const std::size_t n = std::min(kRowsPerStatement, jobs.size() - at);
         Params p;
@@ -557,6 +579,25 @@ class PostgresStore final : public Store {
            "WHERE site_id = $1 AND lease_owner = $2",
            Params().Text(site_id).Text(owner));
       return 0;
+    });
+  }
+
+  std::vector<locate::ApBlock> ApBlocks(std::string_view site_id) override {
+    return Transact([&](pqxx::work& tx) {
+      std::vector<locate::ApBlock> out;
+      for (const pqxx::row& row :
+           Exec(tx,
+                "SELECT bssid, block_count, block_first_s, block_last_s, forget_through_batch "
+                "FROM ap_blocks WHERE site_id = $1 ORDER BY bssid",
+                Params().Text(site_id))) {
+        locate::ApBlock& b = out.emplace_back();
+        b.bssid = Text(row[0]);
+        b.block_count = static_cast<int>(Int(row[1]));
+        b.block_first_s = Real(row[2]);
+        b.block_last_s = Real(row[3]);
+        b.forget_through_batch = Int(row[4]);
+      }
+      return out;
     });
   }
 

@@ -490,7 +490,8 @@ class SqliteStore final : public Store {
   }
 
   void PublishMap(std::string_view site_id, const std::vector<formats::ApRecord>& aps,
-                  std::string_view owner, const std::vector<ClaimedJob>& jobs) override {
+                  std::string_view owner, const std::vector<ClaimedJob>& jobs,
+                  const std::vector<locate::ApBlock>& blocks) override {
     std::lock_guard lock(write_mutex_);
     sqlite3* db = writer_->db;
     Transaction tx(db);
@@ -523,6 +524,23 @@ class SqliteStore final : public Store {
     }
     {
       Statement s(db,
+                  "INSERT INTO ap_blocks (site_id, bssid, block_count, block_first_s, "
+                  "block_last_s, forget_through_batch) VALUES (?1, ?2, ?3, ?4, ?5, ?6) "
+                  "ON CONFLICT (site_id, bssid) DO UPDATE SET block_count = excluded.block_count, "
+                  "block_first_s = excluded.block_first_s, block_last_s = excluded.block_last_s, "
+                  "forget_through_batch = excluded.forget_through_batch");
+      for (const locate::ApBlock& b : blocks) {
+        s.Bind(1, site_id)
+            .Bind(2, b.bssid)
+            .Bind(3, static_cast<std::int64_t>(b.block_count))
+            .Bind(4, b.block_first_s)
+            .Bind(5, b.block_last_s)
+            .Bind(6, b.forget_through_batch);
+        s.Run();
+      }
+    }
+    {
+      Statement s(db,
                   "DELETE FROM jobs WHERE site_id = ?1 AND bssid = ?2 AND generation = ?3 AND "
                   "lease_owner = ?4");
       for (const ClaimedJob& j : jobs) {
@@ -531,6 +549,24 @@ class SqliteStore final : public Store {
       }
     }
     tx.Commit();
+  }
+
+  std::vector<locate::ApBlock> ApBlocks(std::string_view site_id) override {
+    Reader r(*this);
+    Statement s(r.db(),
+                "SELECT bssid, block_count, block_first_s, block_last_s, forget_through_batch "
+                "FROM ap_blocks WHERE site_id = ?1 ORDER BY bssid");
+    s.Bind(1, site_id);
+    std::vector<locate::ApBlock> out;
+    while (s.Step()) {
+      locate::ApBlock& b = out.emplace_back();
+      b.bssid = s.Text(0);
+      b.block_count = static_cast<int>(s.Int(1));
+      b.block_first_s = s.Real(2);
+      b.block_last_s = s.Real(3);
+      b.forget_through_batch = s.Int(4);
+    }
+    return out;
   }
 
   std::vector<formats::ApRecord> Map(std::string_view site_id) override {

@@ -12,10 +12,11 @@
 //   nothing and returns the first call's outcome (replayed = true), also when the two calls
 //   race; a different body under the same key is a conflict (idempotency_conflict = true).
 // * Jobs with leases: ClaimJobs hands every pending dirty BSSID of a site whose lease is free
-//   or expired to one owner until lease_until_s; PublishMap replaces the site's served map and
-//   completes exactly the claimed jobs whose generation is unchanged (a batch that dirtied a
-//   BSSID again after the claim leaves its job pending). A crashed worker's jobs become
-//   claimable again when the lease expires.
+//   or expired to one owner until lease_until_s; PublishMap replaces the site's served map,
+//   stores the given moved-AP block states and completes exactly the claimed jobs whose
+//   generation is unchanged (a batch that dirtied a BSSID again after the claim leaves its job
+//   pending), in one transaction. A crashed worker's jobs become claimable again when the
+//   lease expires.
 // * Thread safety: every method may be called from any thread concurrently; reads do not wait
 //   for each other (SQLite: a pool of reader connections in WAL mode).
 // * Keys are stored only as SHA-256 hashes (key_hash.h); a key itself is never stored.
@@ -32,6 +33,7 @@
 
 #include "apmap/core/measurement.h"
 #include "apmap/formats/aps/ap_files.h"
+#include "apmap/locate/moved_ap.h"
 
 namespace apmap::storage {
 
@@ -152,9 +154,18 @@ class Store {
   virtual void ReleaseLeases(std::string_view owner) = 0;
   virtual std::vector<ClaimedJob> ClaimJobs(std::string_view site_id, std::string_view owner,
                                             double now_s, double lease_s) = 0;
-  // Replaces the site's whole served map with aps and completes the claimed jobs (see above).
+  // Replaces the site's whole served map with aps, stores blocks (each replaces the stored
+  // state of its BSSID; BSSIDs not given keep theirs) and completes the claimed jobs (see
+  // above) in one transaction.
   virtual void PublishMap(std::string_view site_id, const std::vector<formats::ApRecord>& aps,
-                          std::string_view owner, const std::vector<ClaimedJob>& jobs) = 0;
+                          std::string_view owner, const std::vector<ClaimedJob>& jobs,
+                          const std::vector<locate::ApBlock>& blocks) = 0;
+  void PublishMap(std::string_view site_id, const std::vector<formats::ApRecord>& aps,
+                  std::string_view owner, const std::vector<ClaimedJob>& jobs) {
+    PublishMap(site_id, aps, owner, jobs, {});
+  }
+  // The moved-AP block state of every BSSID of the site blocked at least once, by BSSID.
+  virtual std::vector<locate::ApBlock> ApBlocks(std::string_view site_id) = 0;
   virtual std::vector<formats::ApRecord> Map(std::string_view site_id) = 0;
 };
 
