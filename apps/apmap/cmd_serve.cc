@@ -1,15 +1,20 @@
-// apmap serve, apmap keys add: the crowdsourcing server (issue 11; docs/server.md). Thin: parse
-// the options, open the store, run apmap::server::Server until SIGTERM or SIGINT.
+// apmap serve, apmap keys add|list|revoke: the crowdsourcing server (issue 11; docs/server.md).
+// Thin: parse the options, open the store, run apmap::server::Server until SIGTERM or SIGINT.
 #include <pthread.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
+#include <cstdint>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "apmap/server/map_worker.h"
 #include "apmap/server/server.h"
@@ -110,6 +115,8 @@ void RunServe(ServeOptions o) {
 
 struct KeyOptions {
   std::string db, postgres, name, role;
+  std::int64_t key_id = 0;
+  bool json = false;
 };
 
 void RunKeysAdd(const KeyOptions& o) {
@@ -123,6 +130,42 @@ void RunKeysAdd(const KeyOptions& o) {
   std::cerr << "apmap keys: key " << info.key_id << " for contributor " << info.contributor_id
             << " (" << o.name << ", " << o.role << "); shown once, store it now\n";
   std::cout << key << '\n';
+}
+
+std::string TimeText(double t_s) {
+  return std::isfinite(t_s) ? std::to_string(std::llround(t_s)) : std::string("-");
+}
+
+void RunKeysList(const KeyOptions& o) {
+  std::unique_ptr<storage::Store> store = OpenServerStore(o.db, o.postgres);
+  const std::vector<storage::KeyInfo> keys = store->Keys();
+  if (o.json) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const storage::KeyInfo& k : keys) {
+      list.push_back({{"id", k.key_id},
+                      {"contributor", k.contributor_id},
+                      {"name", k.name},
+                      {"role", storage::RoleName(k.role)},
+                      {"created_s", k.created_s},
+                      {"revoked_s", k.revoked() ? nlohmann::json(k.revoked_s) : nullptr}});
+    }
+    PrintJson({{"keys", list}});
+    return;
+  }
+  std::cout << "id\tcontributor\trole\tcreated_s\trevoked_s\tname\n";
+  for (const storage::KeyInfo& k : keys) {
+    std::cout << k.key_id << '\t' << k.contributor_id << '\t' << storage::RoleName(k.role) << '\t'
+              << TimeText(k.created_s) << '\t' << TimeText(k.revoked_s) << '\t' << k.name << '\n';
+  }
+}
+
+void RunKeysRevoke(const KeyOptions& o) {
+  std::unique_ptr<storage::Store> store = OpenServerStore(o.db, o.postgres);
+  const std::optional<storage::KeyInfo> k = store->RevokeKey(o.key_id, server::UnixNowS());
+  if (!k) throw CommandError("keys revoke: no key " + std::to_string(o.key_id), 1);
+  std::cerr << "apmap keys: key " << k->key_id << " (" << k->name << ", "
+            << storage::RoleName(k->role) << ") revoked at " << TimeText(k->revoked_s)
+            << " (Unix s); it gets 401 from now on\n";
 }
 
 }  // namespace
@@ -182,6 +225,17 @@ void RegisterServeCommands(CLI::App& app) {
       ->required()
       ->check(CLI::IsMember({"contributor", "reader", "admin"}));
   add->callback([k]() { RunKeysAdd(*k); });
+  CLI::App* list = keys->add_subcommand("list", "List every key (never the key itself)");
+  list->add_option("--db", k->db, "SQLite database file");
+  list->add_option("--postgres", k->postgres, "PostgreSQL conninfo instead of --db");
+  list->add_flag("--json", k->json, "print one JSON document");
+  list->callback([k]() { RunKeysList(*k); });
+  CLI::App* revoke =
+      keys->add_subcommand("revoke", "Revoke a key by its id (`keys list`): it gets 401");
+  revoke->add_option("--db", k->db, "SQLite database file");
+  revoke->add_option("--postgres", k->postgres, "PostgreSQL conninfo instead of --db");
+  revoke->add_option("id", k->key_id, "key id")->required()->check(InRange(1, 1e18));
+  revoke->callback([k]() { RunKeysRevoke(*k); });
 }
 
 }  // namespace apmap::cli

@@ -362,3 +362,17 @@ apmap_add_cli_test(keys_bad_role EXIT 2 STDERR "role"
   COMMAND keys add --db keys_bad_role.db --name x --role root)
 apmap_add_cli_test(keys_add EXIT 0 STDOUT "^[0-9a-f]{64}$"
   COMMAND keys add --db keys_add.db --name phone --role contributor)
+apmap_add_cli_test(keys_list EXIT 0 STDOUT "^id.contributor.role.created_s.revoked_s.name$"
+  COMMAND keys list --db keys_list.db)
+apmap_add_cli_test(keys_list_json EXIT 0 STDOUT "\"keys\": \\[\\]"
+  COMMAND keys list --db keys_list.db --json)
+apmap_add_cli_test(keys_revoke_unknown EXIT 1 STDERR "no key 9"
+  COMMAND keys revoke --db keys_list.db 9)
+apmap_add_cli_test(keys_revoke_bad_id EXIT 2 STDERR "id: 0 is not in"
+  COMMAND keys revoke --db keys_list.db 0)
+apmap_add_cli_test(keys_revoke_needs_id EXIT 2 STDERR "id is required"
+  COMMAND keys revoke --db keys_list.db)
+# add, list, revoke on one database; the revoked key's row says when
+add_test(NAME cli.keys_add_list_revoke
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/keys_cycle.sh $<TARGET_FILE:apmap>
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -194,6 +194,75 @@ TEST_F(ServerTest, KeysAndRoles) {
   EXPECT_EQ(r->status, 200);
 }
 
+// Key listing and revocation, site listing (admin routes; docs/server.md "Keys and sites").
+TEST_F(ServerTest, KeysAreListedAndRevokedAndSitesListed) {
+  CreateSite("office");
+  CreateSite("lab", 55.70, 13.19, 15.0);
+  auto c = Client();
+  // Sites: any key; the frames as POST /v1/sites took them.
+  EXPECT_EQ(c.Get("/v1/sites")->status, 401);
+  for (const std::string& key : {reader_, alice_, admin_}) {
+    auto r = c.Get("/v1/sites", Auth(key));
+    ASSERT_EQ(r->status, 200) << r->body;
+    const json sites = json::parse(r->body)["sites"];
+    ASSERT_EQ(sites.size(), 2u);
+    EXPECT_EQ(sites[0]["id"], "lab");  // by id
+    EXPECT_EQ(sites[0]["rotation_deg"], 15.0);
+    EXPECT_EQ(sites[0]["origin"]["lat"], 55.70);
+    EXPECT_EQ(sites[1]["id"], "office");
+    EXPECT_EQ(sites[1]["extent_m"], 5000.0);
+  }
+  // Keys: admins only, never the key or its hash.
+  EXPECT_EQ(c.Get("/v1/keys", Auth(reader_))->status, 403);
+  EXPECT_EQ(c.Get("/v1/keys", Auth(alice_))->status, 403);
+  auto r = c.Get("/v1/keys", Auth(admin_));
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(r->body.find(bob_), std::string::npos);
+  EXPECT_EQ(r->body.find(storage::Sha256Hex(bob_)), std::string::npos);
+  json keys = json::parse(r->body)["keys"];
+  ASSERT_EQ(keys.size(), 4u);
+  std::int64_t bob_key = 0;
+  for (const json& k : keys) {
+    EXPECT_TRUE(k["revoked_s"].is_null());
+    if (k["name"] == "bob") {
+      bob_key = k["id"].get<std::int64_t>();
+      EXPECT_EQ(k["role"], "contributor");
+      EXPECT_EQ(k["contributor"], contributor_of_[bob_]);
+    }
+  }
+  ASSERT_GT(bob_key, 0);
+  // Bob's key works, is revoked, and from then on gets 401 on every route and in both forms.
+  ASSERT_EQ(PostCsv(bob_, Csv(FewRows()))->status, 202);
+  const std::string path = "/v1/keys/" + std::to_string(bob_key);
+  EXPECT_EQ(c.Delete(path.c_str(), Auth(reader_))->status, 403);
+  EXPECT_EQ(c.Delete(path.c_str(), Auth(bob_))->status, 403);
+  auto d = c.Delete(path.c_str(), Auth(admin_));
+  ASSERT_EQ(d->status, 200) << d->body;
+  const json revoked = json::parse(d->body);
+  EXPECT_EQ(revoked["id"], bob_key);
+  ASSERT_TRUE(revoked["revoked_s"].is_number());
+  auto refused = PostCsv(bob_, Csv(FewRows()));
+  EXPECT_EQ(refused->status, 401);
+  EXPECT_EQ(refused->get_header_value("WWW-Authenticate"), "Bearer");
+  EXPECT_NE(refused->body.find("revoked"), std::string::npos) << refused->body;
+  EXPECT_EQ(c.Get(("/v1/sites?key=" + bob_).c_str())->status, 401);
+  auto ichnaea =
+      c.Post(("/v2/geosubmit?key=" + bob_).c_str(), R"({"items":[]})", "application/json");
+  EXPECT_EQ(ichnaea->status, 401);
+  EXPECT_EQ(json::parse(ichnaea->body)["error"]["code"], 401);
+  // Revoking again keeps the first time; an unknown id is 404; the list shows the revocation.
+  auto again = c.Delete(path.c_str(), Auth(admin_));
+  ASSERT_EQ(again->status, 200);
+  EXPECT_EQ(json::parse(again->body)["revoked_s"], revoked["revoked_s"]);
+  EXPECT_EQ(c.Delete("/v1/keys/999", Auth(admin_))->status, 404);
+  keys = json::parse(c.Get("/v1/keys", Auth(admin_))->body)["keys"];
+  for (const json& k : keys) {
+    EXPECT_EQ(k["revoked_s"].is_null(), k["id"] != bob_key) << k.dump();
+  }
+  // What bob sent stays (erasure is separate: DELETE /v1/contributors/{id}).
+  EXPECT_EQ(Status()["measurements"], 5);
+}
+
 TEST_F(ServerTest, BatchIsAcknowledgedAfterCommitAndIdempotent) {
   CreateSite("office");
   const std::string body = Csv(FewRows());

@@ -289,6 +289,36 @@ TEST_P(StoreContract, ApBlocksAreStoredWithTheMap) {
   EXPECT_EQ(store->Status("office").pending_jobs, 1u);
 }
 
+// Keys are listed (never the key itself) and revoked; a revoked key is still found, with its
+// revocation time (the server refuses it), and revoking it again keeps the first time.
+TEST_P(StoreContract, KeysAreListedAndRevoked) {
+  auto store = Open();
+  const KeyInfo a = store->AddKey(Sha256Hex("a"), "ops", Role::kAdmin, 10.0);
+  const KeyInfo b = store->AddKey(Sha256Hex("b"), "phone", Role::kContributor, 20.5);
+  EXPECT_EQ(a.created_s, 10.0);
+  EXPECT_FALSE(a.revoked());
+  std::vector<KeyInfo> keys = store->Keys();
+  ASSERT_EQ(keys.size(), 2u);
+  EXPECT_EQ(keys[0].key_id, a.key_id);
+  EXPECT_EQ(keys[1].name, "phone");
+  EXPECT_EQ(keys[1].role, Role::kContributor);
+  EXPECT_EQ(keys[1].created_s, 20.5);
+  EXPECT_FALSE(keys[1].revoked());
+  const std::optional<KeyInfo> revoked = store->RevokeKey(b.key_id, 30.25);
+  ASSERT_TRUE(revoked);
+  EXPECT_EQ(revoked->revoked_s, 30.25);
+  EXPECT_EQ(store->RevokeKey(b.key_id, 40.0)->revoked_s, 30.25);  // the first time stays
+  EXPECT_FALSE(store->RevokeKey(b.key_id + 100, 40.0));
+  const std::optional<KeyInfo> found = store->FindKey(Sha256Hex("b"));
+  ASSERT_TRUE(found);
+  EXPECT_TRUE(found->revoked());
+  EXPECT_FALSE(store->FindKey(Sha256Hex("a"))->revoked());
+  keys = store->Keys();
+  EXPECT_FALSE(keys[0].revoked());
+  EXPECT_EQ(keys[1].revoked_s, 30.25);
+  EXPECT_TRUE(store->ContributorExists(b.contributor_id));  // its contributor stays
+}
+
 TEST_P(StoreContract, EraseContributorRemovesRowsAndDirtiesTheirAps) {
   auto store = Open();
   store->CreateSite({.id = "office"});

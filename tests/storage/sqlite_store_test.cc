@@ -99,6 +99,35 @@ TEST_F(TempDb, FreshFileIsMigratedAndReopenKeepsData) {
   EXPECT_EQ(rows[0].device, "phone");
 }
 
+// A file made by an older apmap (migration 1 only) is brought up to date at open, its rows
+// kept: keys get no revocation, the moved-AP table appears empty.
+TEST_F(TempDb, OlderSchemaIsMigratedKeepingItsRows) {
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path_.c_str(), &db), SQLITE_OK);
+    const std::string v1 = MigrationSql(Migrations()[0], SqlDialect::kSqlite) +
+                           "INSERT INTO sites (id, origin_lat_deg, origin_lon_deg) VALUES "
+                           "('office', 55.7, 13.2);"
+                           "INSERT INTO contributors (name, created_s) VALUES ('old', 5);"
+                           "INSERT INTO api_keys (key_sha256, contributor_id, name, role, "
+                           "created_s) VALUES ('" +
+                           Sha256Hex("old") +
+                           "', 1, 'old', 'reader', 5);"
+                           "PRAGMA user_version = 1;";
+    ASSERT_EQ(sqlite3_exec(db, v1.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  }
+  ASSERT_EQ(SqliteSchemaVersion(path_), 1);
+  auto store = OpenSqliteStore(path_);
+  EXPECT_EQ(SqliteSchemaVersion(path_), KnownSchemaVersion());
+  const auto key = store->FindKey(Sha256Hex("old"));
+  ASSERT_TRUE(key);
+  EXPECT_EQ(key->created_s, 5.0);
+  EXPECT_FALSE(key->revoked());
+  EXPECT_TRUE(store->ApBlocks("office").empty());
+  EXPECT_TRUE(store->FindSite("office"));
+}
+
 TEST_F(TempDb, NewerSchemaIsRefused) {
   { auto store = OpenSqliteStore(path_); }
   sqlite3* db = nullptr;

@@ -81,6 +81,24 @@ bool HasFlag(std::string_view flags, std::string_view name) {
 // (locate's own flag for readings too far apart, which the moved rule leaves none of).
 bool IsMoved(std::string_view flags) { return HasFlag(flags, "moved") || HasFlag(flags, "spread"); }
 
+json SiteJson(const storage::Site& site) {
+  return {{"id", site.id},
+          {"origin",
+           {{"lat", site.origin_lat_deg},
+            {"lon", site.origin_lon_deg},
+            {"height_m", site.origin_height_m}}},
+          {"rotation_deg", site.rotation_deg},
+          {"extent_m", site.extent_m}};
+}
+
+// A key as the admin routes show it: never the key, nor its hash.
+json KeyJson(const storage::KeyInfo& k) {
+  return {
+      {"id", k.key_id},           {"contributor", k.contributor_id},
+      {"name", k.name},           {"role", storage::RoleName(k.role)},
+      {"created_s", k.created_s}, {"revoked_s", k.revoked() ? json(k.revoked_s) : json(nullptr)}};
+}
+
 position::Scan ToScan(const std::vector<formats::IchnaeaWifi>& wifi) {
   position::Scan scan;
   for (const formats::IchnaeaWifi& w : wifi) {
@@ -168,9 +186,9 @@ struct Server::Impl {
       return std::nullopt;
     }
     std::optional<storage::KeyInfo> info = store.FindKey(storage::Sha256Hex(key));
-    if (!info) {
+    if (!info || info->revoked()) {
       res.set_header("WWW-Authenticate", "Bearer");
-      fail(401, "keyInvalid", "unknown API key");
+      fail(401, "keyInvalid", info ? "revoked API key" : "unknown API key");
       return std::nullopt;
     }
     bool allowed = info->role == Role::kAdmin;
@@ -258,6 +276,9 @@ struct Server::Impl {
 
   void Routes();
   void PostSites(const Request& req, Response& res, const ContentReader& reader, bool& consumed);
+  void GetSites(const Request& req, Response& res);
+  void GetKeys(const Request& req, Response& res);
+  void DeleteKey(const Request& req, Response& res);
   void PostMeasurements(const Request& req, Response& res, const ContentReader& reader,
                         bool& consumed);
   void GetMeasurements(const Request& req, Response& res);
@@ -284,6 +305,10 @@ void Server::Impl::Routes() {
   using std::placeholders::_1, std::placeholders::_2, std::placeholders::_3, std::placeholders::_4;
   http.Post("/v1/sites",
             WrapBody("POST /v1/sites", std::bind(&Impl::PostSites, this, _1, _2, _3, _4)));
+  http.Get("/v1/sites", Wrap("GET /v1/sites", std::bind(&Impl::GetSites, this, _1, _2)));
+  http.Get("/v1/keys", Wrap("GET /v1/keys", std::bind(&Impl::GetKeys, this, _1, _2)));
+  http.Delete("/v1/keys/([0-9]{1,18})",
+              Wrap("DELETE /v1/keys/{id}", std::bind(&Impl::DeleteKey, this, _1, _2)));
   http.Post(site + "/measurements",
             WrapBody("POST /v1/sites/{site}/measurements",
                      std::bind(&Impl::PostMeasurements, this, _1, _2, _3, _4)));
@@ -382,14 +407,29 @@ void Server::Impl::PostSites(const Request& req, Response& res, const ContentRea
     return SendError(res, 400, "extent_m: a number > 0 required");
   }
   if (!store.CreateSite(site)) return SendError(res, 409, "site " + site.id + " exists");
-  SendJson(res, 201,
-           {{"id", site.id},
-            {"origin",
-             {{"lat", site.origin_lat_deg},
-              {"lon", site.origin_lon_deg},
-              {"height_m", site.origin_height_m}}},
-            {"rotation_deg", site.rotation_deg},
-            {"extent_m", site.extent_m}});
+  SendJson(res, 201, SiteJson(site));
+}
+
+void Server::Impl::GetSites(const Request& req, Response& res) {
+  if (!Authenticate(req, res, {Role::kContributor, Role::kReader})) return;
+  json sites = json::array();
+  for (const storage::Site& site : store.Sites()) sites.push_back(SiteJson(site));
+  SendJson(res, 200, {{"sites", sites}});
+}
+
+void Server::Impl::GetKeys(const Request& req, Response& res) {
+  if (!Authenticate(req, res, {Role::kAdmin})) return;
+  json keys = json::array();
+  for (const storage::KeyInfo& k : store.Keys()) keys.push_back(KeyJson(k));
+  SendJson(res, 200, {{"keys", keys}});
+}
+
+void Server::Impl::DeleteKey(const Request& req, Response& res) {
+  if (!Authenticate(req, res, {Role::kAdmin})) return;
+  const std::optional<storage::KeyInfo> key =
+      store.RevokeKey(std::stoll(req.matches[1].str()), UnixNowS());
+  if (!key) return SendError(res, 404, "no such key");
+  SendJson(res, 200, KeyJson(*key));
 }
 
 void Server::Impl::PostMeasurements(const Request& req, Response& res, const ContentReader& reader,

@@ -2,8 +2,12 @@
 // AP map is kept current by the re-estimation worker (map_worker.h), readers get the map and
 // positions. cpp-httplib (blocking, a thread pool: the store's calls are blocking too).
 //
-// Routes (roles: admin may do everything; 401 without a known key, 403 for a wrong role):
+// Routes (roles: admin may do everything; 401 without a known, unrevoked key, 403 for a wrong
+// role):
 //   POST   /v1/sites                              admin        create a site (local frame)
+//   GET    /v1/sites                              any key      the sites and their frames
+//   GET    /v1/keys                               admin        every key (never the key itself)
+//   DELETE /v1/keys/{id}                          admin        revoke a key (then 401)
 //   POST   /v1/sites/{site}/measurements          contributor  CSV or JSON rows → 202 batch
 //   GET    /v1/sites/{site}/measurements          admin        the raw rows (personal data)
 //   GET    /v1/sites/{site}/batches/{batch}       the contributor who sent it, admin

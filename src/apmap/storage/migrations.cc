@@ -102,7 +102,13 @@ CREATE TABLE ap_blocks (
 );
 )sql";
 
-constexpr std::array<std::string_view, 2> kMigrations = {kMigration1, kMigration2};
+// 3: key revocation. A revoked key stays listed (who had access, until when) but no longer
+// authenticates.
+constexpr std::string_view kMigration3 = R"sql(
+ALTER TABLE api_keys ADD COLUMN revoked_s DOUBLE PRECISION CHECK (revoked_s IS NULL OR revoked_s >= 0);
+)sql";
+
+constexpr std::array<std::string_view, 3> kMigrations = {kMigration1, kMigration2, kMigration3};
 
 }  // namespace
 

@@ -236,6 +236,7 @@ class PostgresStore final : public Store {
       KeyInfo info;
       info.name = name;
       info.role = role;
+      info.created_s = now_s;
       info.contributor_id =
           Int(Exec(tx, "INSERT INTO contributors (name, created_s) VALUES ($1, $2) RETURNING id",
                    Params().Text(name).Real(now_s))[0][0]);
@@ -251,18 +252,31 @@ class PostgresStore final : public Store {
 
   std::optional<KeyInfo> FindKey(std::string_view key_sha256_hex) override {
     return Transact([&](pqxx::work& tx) -> std::optional<KeyInfo> {
-      const pqxx::result r =
-          Exec(tx, "SELECT id, contributor_id, name, role FROM api_keys WHERE key_sha256 = $1",
-               Params().Text(key_sha256_hex));
+      const pqxx::result r = Exec(tx, std::string(kKeyColumns) + " WHERE key_sha256 = $1",
+                                  Params().Text(key_sha256_hex));
       if (r.empty()) return std::nullopt;
-      KeyInfo k;
-      k.key_id = Int(r[0][0]);
-      k.contributor_id = Int(r[0][1]);
-      k.name = Text(r[0][2]);
-      const std::optional<Role> role = RoleFromName(Text(r[0][3]));
-      if (!role) throw StoreError("postgres: unknown role in api_keys");
-      k.role = *role;
-      return k;
+      return KeyOf(r[0]);
+    });
+  }
+
+  std::vector<KeyInfo> Keys() override {
+    return Transact([&](pqxx::work& tx) {
+      std::vector<KeyInfo> out;
+      for (const pqxx::row& row : tx.exec(std::string(kKeyColumns) + " ORDER BY id")) {
+        out.push_back(KeyOf(row));
+      }
+      return out;
+    });
+  }
+
+  std::optional<KeyInfo> RevokeKey(std::int64_t key_id, double now_s) override {
+    return Transact([&](pqxx::work& tx) -> std::optional<KeyInfo> {
+      Exec(tx, "UPDATE api_keys SET revoked_s = $2 WHERE id = $1 AND revoked_s IS NULL",
+           Params().Int(key_id).Real(now_s));
+      const pqxx::result r =
+          Exec(tx, std::string(kKeyColumns) + " WHERE id = $1", Params().Int(key_id));
+      if (r.empty()) return std::nullopt;
+      return KeyOf(r[0]);
     });
   }
 
@@ -633,6 +647,21 @@ class PostgresStore final : public Store {
   }
 
  private:
+  static constexpr std::string_view kKeyColumns =
+      "SELECT id, contributor_id, name, role, created_s, revoked_s FROM api_keys";
+  static KeyInfo KeyOf(const pqxx::row& row) {
+    KeyInfo k;
+    k.key_id = Int(row[0]);
+    k.contributor_id = Int(row[1]);
+    k.name = Text(row[2]);
+    const std::optional<Role> role = RoleFromName(Text(row[3]));
+    if (!role) throw StoreError("postgres: unknown role in api_keys");
+    k.role = *role;
+    k.created_s = Real(row[4]);
+    k.revoked_s = Real(row[5]);
+    return k;
+  }
+
   static Site SiteOf(const pqxx::row& row) {
     Site site;
     site.id = Text(row[0]);

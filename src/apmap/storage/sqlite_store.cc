@@ -245,6 +245,7 @@ class SqliteStore final : public Store {
     KeyInfo info;
     info.name = name;
     info.role = role;
+    info.created_s = now_s;
     {
       Statement s(writer_->db,
                   "INSERT INTO contributors (name, created_s) VALUES (?1, ?2) RETURNING id");
@@ -270,18 +271,37 @@ class SqliteStore final : public Store {
 
   std::optional<KeyInfo> FindKey(std::string_view key_sha256_hex) override {
     Reader r(*this);
-    Statement s(r.db(),
-                "SELECT id, contributor_id, name, role FROM api_keys WHERE key_sha256 = ?1");
+    Statement s(r.db(), std::string(kKeyColumns) + " WHERE key_sha256 = ?1");
     s.Bind(1, key_sha256_hex);
     if (!s.Step()) return std::nullopt;
-    KeyInfo k;
-    k.key_id = s.Int(0);
-    k.contributor_id = s.Int(1);
-    k.name = s.Text(2);
-    const std::optional<Role> role = RoleFromName(s.Text(3));
-    if (!role) throw StoreError("sqlite: unknown role in api_keys");
-    k.role = *role;
-    return k;
+    return KeyOf(s);
+  }
+
+  std::vector<KeyInfo> Keys() override {
+    Reader r(*this);
+    Statement s(r.db(), std::string(kKeyColumns) + " ORDER BY id");
+    std::vector<KeyInfo> out;
+    while (s.Step()) out.push_back(KeyOf(s));
+    return out;
+  }
+
+  std::optional<KeyInfo> RevokeKey(std::int64_t key_id, double now_s) override {
+    std::lock_guard lock(write_mutex_);
+    Transaction tx(writer_->db);
+    {
+      Statement s(writer_->db,
+                  "UPDATE api_keys SET revoked_s = ?2 WHERE id = ?1 AND revoked_s IS NULL");
+      s.Bind(1, key_id).Bind(2, now_s);
+      s.Run();
+    }
+    std::optional<KeyInfo> key;
+    {
+      Statement s(writer_->db, std::string(kKeyColumns) + " WHERE id = ?1");
+      s.Bind(1, key_id);
+      if (s.Step()) key = KeyOf(s);
+    }
+    tx.Commit();
+    return key;
   }
 
   bool ContributorExists(std::int64_t contributor_id) override {
@@ -622,6 +642,21 @@ class SqliteStore final : public Store {
     SqliteStore& store_;
     Connection* connection_ = nullptr;
   };
+
+  static constexpr std::string_view kKeyColumns =
+      "SELECT id, contributor_id, name, role, created_s, revoked_s FROM api_keys";
+  static KeyInfo KeyOf(const Statement& s) {
+    KeyInfo k;
+    k.key_id = s.Int(0);
+    k.contributor_id = s.Int(1);
+    k.name = s.Text(2);
+    const std::optional<Role> role = RoleFromName(s.Text(3));
+    if (!role) throw StoreError("sqlite: unknown role in api_keys");
+    k.role = *role;
+    k.created_s = s.Real(4);
+    k.revoked_s = s.Real(5);
+    return k;
+  }
 
   static Site SiteOf(const Statement& s) {
     Site site;

@@ -19,11 +19,13 @@
 //   lease expires.
 // * Thread safety: every method may be called from any thread concurrently; reads do not wait
 //   for each other (SQLite: a pool of reader connections in WAL mode).
-// * Keys are stored only as SHA-256 hashes (key_hash.h); a key itself is never stored.
+// * Keys are stored only as SHA-256 hashes (key_hash.h); a key itself is never stored. A
+//   revoked key stays stored with its revocation time.
 //
 // Errors: StoreError (a message with the operation, the cause and for SQLite the file name).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -32,6 +34,7 @@
 #include <vector>
 
 #include "apmap/core/measurement.h"
+#include "apmap/core/no_value.h"
 #include "apmap/formats/aps/ap_files.h"
 #include "apmap/locate/moved_ap.h"
 
@@ -63,6 +66,10 @@ struct KeyInfo {
   std::int64_t contributor_id = 0;  // every key belongs to one contributor (its owner)
   std::string name;
   Role role = Role::kReader;
+  double created_s = 0.0;       // Unix s
+  double revoked_s = kNoValue;  // Unix s; NaN while the key is valid
+
+  bool revoked() const { return std::isfinite(revoked_s); }
 };
 
 // One submitted batch as the server hands it to AddBatch.
@@ -130,7 +137,13 @@ class Store {
   // Creates a contributor named name and a key (given by its SHA-256 hex) for it.
   virtual KeyInfo AddKey(std::string_view key_sha256_hex, std::string_view name, Role role,
                          double now_s) = 0;
+  // The key with this hash, also when revoked (the caller refuses it then).
   virtual std::optional<KeyInfo> FindKey(std::string_view key_sha256_hex) = 0;
+  // Every key, revoked ones included, by key id. Keys themselves are never stored.
+  virtual std::vector<KeyInfo> Keys() = 0;
+  // Revokes a key from now_s on: it no longer authenticates. Revoking a revoked key keeps its
+  // first revocation time. nullopt when there is no such key; else the key as stored now.
+  virtual std::optional<KeyInfo> RevokeKey(std::int64_t key_id, double now_s) = 0;
   virtual bool ContributorExists(std::int64_t contributor_id) = 0;
 
   // --- batches and measurements --------------------------------------------------------------
