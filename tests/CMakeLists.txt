@@ -1,8 +1,11 @@
 # apmap_add_test(<name> SOURCES ... DEPS ...): a GoogleTest executable registered with CTest.
 # Tests get APMAP_SHARED_DATA_DIR (real data, may be absent: skip with a message) and
 # APMAP_TEST_DATA_DIR (fixtures committed under tests/data).
+# apmap_add_test(<name> SOURCES ... DEPS ... [PREFIX <p>]): a GoogleTest binary, one CTest entry
+# per test; PREFIX puts "<p>" before each test's name (e.g. "storage." so that
+# `ctest -R storage` selects the storage tests).
 function(apmap_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "PREFIX" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main
@@ -10,7 +13,11 @@ function(apmap_add_test name)
   target_compile_definitions(${name} PRIVATE
     APMAP_SHARED_DATA_DIR="${APMAP_SHARED_DATA_DIR}"
     APMAP_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(ARG_PREFIX)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${ARG_PREFIX}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 # apmap_add_cli_test(<name> EXIT <code> [STDOUT <regex>] [STDERR <regex>] COMMAND <args...>):

@@ -3,7 +3,8 @@ pkg_check_modules(HTTPLIB_CLIENT REQUIRED IMPORTED_TARGET cpp-httplib)
 apmap_add_test(apmap_server_tests
   SOURCES
     server_test.cc
-  DEPS apmap::server apmap::storage apmap::locate PkgConfig::HTTPLIB_CLIENT)
+  DEPS apmap::server apmap::storage apmap::locate PkgConfig::HTTPLIB_CLIENT
+  PREFIX "server.")
 
 # kill -9 during concurrent ingest, restart: every acknowledged batch complete, none twice.
 add_test(NAME server.crash_durability

@@ -1,13 +1,19 @@
+# The SQLite store's own tests and the Store contract (store_contract_test.cc) on SQLite: always.
 apmap_add_test(apmap_storage_tests
   SOURCES
     sqlite_store_test.cc
-  DEPS apmap::storage SQLite::SQLite3)
+    store_contract_test.cc
+  DEPS apmap::storage SQLite::SQLite3
+  PREFIX "storage.")
+target_compile_definitions(apmap_storage_tests PRIVATE APMAP_CONTRACT_SQLITE=1)
 
-# The PostgreSQL store against a throwaway cluster (with_pg_cluster.sh: initdb in a temp dir,
-# unix socket only, stopped at the end; exit 77 = skipped when the server binaries are absent).
-# One CTest entry for the whole binary, since every test needs the cluster's environment.
+# The PostgreSQL store's own tests and the Store contract on PostgreSQL, against a throwaway
+# cluster (with_pg_cluster.sh: initdb in a temp dir, unix socket only, stopped at the end;
+# exit 77 = skipped when the server binaries are absent). One CTest entry for the whole
+# binary, since every test needs the cluster's environment.
 if(TARGET PkgConfig::PQXX)
-  add_executable(apmap_postgres_tests postgres_store_test.cc)
+  add_executable(apmap_postgres_tests postgres_store_test.cc store_contract_test.cc)
+  target_compile_definitions(apmap_postgres_tests PRIVATE APMAP_CONTRACT_POSTGRES=1)
   target_include_directories(apmap_postgres_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(apmap_postgres_tests PRIVATE apmap::storage apmap::server apmap::locate
     PkgConfig::PQXX GTest::gtest GTest::gtest_main apmap_warnings apmap_sanitize)

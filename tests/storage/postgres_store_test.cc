@@ -1,9 +1,11 @@
-// The PostgreSQL store against a throwaway cluster (run by tests/storage/with_pg_cluster.sh,
-// which sets APMAP_TEST_PG_SOCKET_DIR; without it every test skips): the Store contract that
-// both stores must keep (parameterised: SQLite and PostgreSQL), migrations and re-open,
-// idempotency under two concurrent submissions of one key, SKIP LOCKED claiming by concurrent
-// workers, lease expiry and reclaim, and the map of 1 worker against the map of 3 concurrent
-// workers (and against `apmap locate` on the stored measurements), positions within 1 cm.
+// What only the PostgreSQL store does, against a throwaway cluster (run by
+// tests/storage/with_pg_cluster.sh, which sets APMAP_TEST_PG_SOCKET_DIR; without it every test
+// skips): concurrent migrations, a bad conninfo, a session the server ended, idempotency under
+// two concurrent submissions of one key, SKIP LOCKED claiming by concurrent workers, lease
+// expiry and reclaim, and the map of 1 worker against the map of 3 concurrent workers (and
+// against `apmap locate` on the stored measurements), positions within 1 cm. The Store
+// contract both stores keep is store_contract_test.cc, compiled into this binary for
+// PostgreSQL (and into apmap_storage_tests for SQLite).
 #include "apmap/storage/postgres_store.h"
 
 #include <gtest/gtest.h>
@@ -30,340 +32,19 @@
 #include "apmap/storage/key_hash.h"
 #include "apmap/storage/migrations.h"
 #include "apmap/storage/sqlite_store.h"
+#include "pg_test_cluster.h"
+#include "store_test_rows.h"
 
 namespace apmap::storage {
 namespace {
 
-const char* SocketDir() { return std::getenv("APMAP_TEST_PG_SOCKET_DIR"); }
-
-std::string Conninfo(const std::string& dbname) {
-  return std::string("host=") + SocketDir() + " user=postgres dbname=" + dbname;
-}
-
-// A new, empty database in the test cluster; its conninfo.
-std::string FreshDatabase() {
-  static std::atomic<int> counter{0};
-  const std::string name =
-      "apmap_t" + std::to_string(getpid()) + "_" + std::to_string(counter.fetch_add(1));
-  pqxx::connection c(Conninfo("postgres"));
-  pqxx::nontransaction tx(c);
-  tx.exec("CREATE DATABASE " + name);
-  return Conninfo(name);
-}
-
-std::size_t Scalar(const std::string& conninfo, const std::string& sql) {
-  pqxx::connection c(conninfo);
-  pqxx::work tx(c);
-  return tx.exec(sql)[0][0].as<std::size_t>();
-}
-
-Measurement Row(const std::string& bssid, double rssi_dbm, double x_m) {
-  Measurement m;
-  m.t_s = 1.0;
-  m.bssid = bssid;
-  m.rssi_dbm = rssi_dbm;
-  m.x_m = x_m;
-  m.y_m = 2.0;
-  m.e_m = 1.0;
-  m.floor = 3;
-  m.has_floor = true;
-  m.device = "phone";
-  return m;
-}
-
-NewBatch Batch(std::int64_t contributor, std::vector<Measurement> rows, std::string key = {},
-               std::string body = "body", std::string site = "office") {
-  NewBatch b;
-  b.site_id = std::move(site);
-  b.contributor_id = contributor;
-  b.idempotency_key = std::move(key);
-  b.body_sha256 = Sha256Hex(body);
-  b.accepted = std::move(rows);
-  b.errors_json = "[]";
-  b.now_s = 100.0;
-  return b;
-}
-
-std::string SiteName(int i) {
-  std::string name = "site";
-  name.append(std::to_string(i));
-  return name;
-}
-
-// --- the contract, for both stores -------------------------------------------------------------
-
-class StoreContract : public ::testing::TestWithParam<std::string> {
- protected:
-  void SetUp() override {
-    if (GetParam() == "postgres") {
-      if (SocketDir() == nullptr) {
-        GTEST_SKIP() << "no test cluster: run through tests/storage/with_pg_cluster.sh";
-      }
-      conninfo_ = FreshDatabase();
-    } else {
-      dir_ = std::filesystem::temp_directory_path() /
-             ("apmap_contract_" + std::to_string(getpid()) + "_" +
-              ::testing::UnitTest::GetInstance()->current_test_info()->name());
-      std::filesystem::remove_all(dir_);
-      std::filesystem::create_directories(dir_);
-    }
-  }
-  void TearDown() override {
-    if (!dir_.empty()) std::filesystem::remove_all(dir_);
-  }
-  std::unique_ptr<Store> Open() {
-    if (GetParam() == "postgres") return OpenPostgresStore(conninfo_);
-    return OpenSqliteStore(dir_ / "apmap.db");
-  }
-  int SchemaVersion() {
-    if (GetParam() == "postgres") return PostgresSchemaVersion(conninfo_);
-    return SqliteSchemaVersion(dir_ / "apmap.db");
-  }
-  std::string conninfo_;
-  std::filesystem::path dir_;
-};
-
-TEST_P(StoreContract, FreshIsMigratedAndReopenKeepsData) {
-  {
-    auto store = Open();
-    ASSERT_TRUE(
-        store->CreateSite({.id = "office", .origin_lat_deg = 55.7, .origin_lon_deg = 13.2}));
-    EXPECT_FALSE(store->CreateSite({.id = "office"}));
-    const KeyInfo k = store->AddKey(Sha256Hex("k1"), "alice", Role::kContributor, 1.0);
-    Measurement m = Row("00:11:22:33:44:55", -50, 0.1 + 0.2);
-    m.t_s = 1.7e9 + 0.123456789;  // exact round trip of doubles through the store
-    store->AddBatch(Batch(k.contributor_id, {m}));
-  }
-  EXPECT_EQ(SchemaVersion(), KnownSchemaVersion());
-  auto store = Open();  // re-open: no migration runs twice
-  EXPECT_EQ(SchemaVersion(), KnownSchemaVersion());
-  if (GetParam() == "postgres") {
-    EXPECT_EQ(Scalar(conninfo_, "SELECT COUNT(*) FROM schema_migrations"),
-              static_cast<std::size_t>(KnownSchemaVersion()));
-  }
-  ASSERT_TRUE(store->FindSite("office"));
-  EXPECT_DOUBLE_EQ(store->FindSite("office")->origin_lat_deg, 55.7);
-  EXPECT_EQ(store->Sites().size(), 1u);
-  const auto key = store->FindKey(Sha256Hex("k1"));
-  ASSERT_TRUE(key);
-  EXPECT_EQ(key->role, Role::kContributor);
-  EXPECT_EQ(key->name, "alice");
-  EXPECT_TRUE(store->ContributorExists(key->contributor_id));
-  EXPECT_FALSE(store->ContributorExists(key->contributor_id + 1000));
-  EXPECT_FALSE(store->FindKey(Sha256Hex("k2")));
-  const std::vector<Measurement> rows = store->SiteMeasurements("office");
-  ASSERT_EQ(rows.size(), 1u);
-  EXPECT_EQ(rows[0].bssid, "00:11:22:33:44:55");
-  EXPECT_EQ(rows[0].x_m, 0.1 + 0.2);  // bit-exact
-  EXPECT_EQ(rows[0].t_s, 1.7e9 + 0.123456789);
-  EXPECT_TRUE(rows[0].has_floor);
-  EXPECT_EQ(rows[0].floor, 3);
-  EXPECT_EQ(rows[0].device, "phone");
-}
-
-TEST_P(StoreContract, CheckConstraintRollsBackTheWholeBatch) {
-  auto store = Open();
-  store->CreateSite({.id = "office"});
-  const KeyInfo k = store->AddKey(Sha256Hex("k"), "a", Role::kContributor, 1.0);
-  // The second row breaks CHECK (rssi_dbm < 0): nothing of the batch may remain.
-  EXPECT_THROW(store->AddBatch(Batch(k.contributor_id, {Row("00:11:22:33:44:55", -50, 1.0),
-                                                        Row("00:11:22:33:44:66", 5, 1.0)})),
-               StoreError);
-  const SiteStatus s = store->Status("office");
-  EXPECT_EQ(s.measurements, 0u);
-  EXPECT_EQ(s.batches, 0u);
-  EXPECT_EQ(s.pending_jobs, 0u);
-  // A site breaking its CHECK (latitude beyond 90°) is refused.
-  EXPECT_THROW(store->CreateSite({.id = "pole", .origin_lat_deg = 91.0}), StoreError);
-}
-
-TEST_P(StoreContract, SameIdempotencyKeyStoresOnce) {
-  auto store = Open();
-  store->CreateSite({.id = "office"});
-  const KeyInfo k = store->AddKey(Sha256Hex("k"), "a", Role::kContributor, 1.0);
-  const BatchOutcome first =
-      store->AddBatch(Batch(k.contributor_id, {Row("00:11:22:33:44:55", -50, 1.0)}, "abc"));
-  const BatchOutcome again =
-      store->AddBatch(Batch(k.contributor_id, {Row("00:11:22:33:44:55", -50, 1.0)}, "abc"));
-  EXPECT_FALSE(first.replayed);
-  EXPECT_TRUE(again.replayed);
-  EXPECT_FALSE(again.idempotency_conflict);
-  EXPECT_EQ(again.batch_id, first.batch_id);
-  EXPECT_EQ(again.accepted, 1u);
-  EXPECT_EQ(store->Status("office").measurements, 1u);
-  const BatchOutcome other = store->AddBatch(
-      Batch(k.contributor_id, {Row("00:11:22:33:44:55", -50, 1.0)}, "abc", "another body"));
-  EXPECT_TRUE(other.idempotency_conflict);
-  EXPECT_EQ(store->Status("office").measurements, 1u);
-  // The key is per contributor: another contributor's "abc" is a new batch.
-  const KeyInfo k2 = store->AddKey(Sha256Hex("k2"), "b", Role::kContributor, 1.0);
-  EXPECT_FALSE(
-      store->AddBatch(Batch(k2.contributor_id, {Row("00:11:22:33:44:55", -50, 1.0)}, "abc"))
-          .replayed);
-  // No key: every call is a new batch.
-  store->AddBatch(Batch(k.contributor_id, {Row("00:11:22:33:44:55", -50, 1.0)}));
-  store->AddBatch(Batch(k.contributor_id, {Row("00:11:22:33:44:55", -50, 1.0)}));
-  EXPECT_EQ(store->Status("office").batches, 4u);
-  const auto info = store->FindBatch("office", first.batch_id);
-  ASSERT_TRUE(info);
-  EXPECT_EQ(info->measurements, 1u);
-  EXPECT_FALSE(info->processed);
-  EXPECT_FALSE(store->FindBatch("elsewhere", first.batch_id));
-}
-
-TEST_P(StoreContract, JobsAreLeasedReclaimedAndCompleted) {
-  auto store = Open();
-  store->CreateSite({.id = "office"});
-  const KeyInfo k = store->AddKey(Sha256Hex("k"), "a", Role::kContributor, 1.0);
-  store->AddBatch(Batch(k.contributor_id,
-                        {Row("00:11:22:33:44:55", -50, 1.0), Row("00:11:22:33:44:66", -60, 1.0)}));
-  EXPECT_EQ(store->SitesWithPendingJobs(), std::vector<std::string>{"office"});
-  const auto claimed = store->ClaimJobs("office", "w1", 1000.0, 60.0);
-  ASSERT_EQ(claimed.size(), 2u);
-  EXPECT_TRUE(store->ClaimJobs("office", "w2", 1030.0, 60.0).empty());  // leased
-  // w1 "crashed": after the lease, w2 takes the jobs.
-  const auto reclaimed = store->ClaimJobs("office", "w2", 1061.0, 60.0);
-  ASSERT_EQ(reclaimed.size(), 2u);
-  // A batch dirties one BSSID again while w2 works: that job must stay pending.
-  store->AddBatch(Batch(k.contributor_id, {Row("00:11:22:33:44:66", -61, 2.0)}));
-  formats::ApRecord ap;
-  ap.bssid = "00:11:22:33:44:55";
-  ap.x_m = 1.0;
-  ap.y_m = 2.0;
-  ap.method = "field";
-  ap.n_meas = 1;
-  store->PublishMap("office", {ap}, "w1", reclaimed);  // w1 no longer owns them: no job done
-  EXPECT_EQ(store->Status("office").pending_jobs, 2u);
-  store->PublishMap("office", {ap}, "w2", reclaimed);
-  EXPECT_EQ(store->Status("office").pending_jobs, 1u);
-  ASSERT_EQ(store->Map("office").size(), 1u);
-  EXPECT_DOUBLE_EQ(store->Map("office")[0].x_m, 1.0);
-  EXPECT_FALSE(store->Map("office")[0].has_floor);
-  EXPECT_TRUE(std::isnan(store->Map("office")[0].r95_m));
-  store->ReleaseLeases("w2");
-  const auto last = store->ClaimJobs("office", "w3", 1062.0, 60.0);
-  ASSERT_EQ(last.size(), 1u);
-  EXPECT_EQ(last[0].bssid, "00:11:22:33:44:66");
-  store->PublishMap("office", {ap}, "w3", last);
-  EXPECT_EQ(store->Status("office").pending_jobs, 0u);
-  EXPECT_TRUE(store->SitesWithPendingJobs().empty());
-}
-
-// The moved-AP block state (locate/moved_ap.h) is stored with the map: a publish upserts the
-// blocks it carries by BSSID and leaves the others; migration 2 made the table.
-TEST_P(StoreContract, ApBlocksAreStoredWithTheMap) {
-  auto store = Open();
-  store->CreateSite({.id = "office"});
-  store->CreateSite({.id = "lab"});
-  const KeyInfo k = store->AddKey(Sha256Hex("k"), "a", Role::kContributor, 1.0);
-  store->AddBatch(Batch(k.contributor_id, {Row("00:11:22:33:44:55", -50, 1.0)}));
-  EXPECT_TRUE(store->ApBlocks("office").empty());
-  auto jobs = store->ClaimJobs("office", "w", 10.0, 60.0);
-  const locate::ApBlock a{"00:11:22:33:44:55", 1, 1.7e9, 1.7e9, 3};
-  const locate::ApBlock b{"00:11:22:33:44:66", 2, 1.6e9 + 0.25, 1.7e9 + 0.5, 7};
-  store->PublishMap("office", {}, "w", jobs, {a, b});
-  std::vector<locate::ApBlock> got = store->ApBlocks("office");
-  ASSERT_EQ(got.size(), 2u);
-  EXPECT_EQ(got[0].bssid, a.bssid);
-  EXPECT_EQ(got[1].bssid, b.bssid);
-  EXPECT_EQ(got[1].block_count, 2);
-  EXPECT_EQ(got[1].block_first_s, 1.6e9 + 0.25);  // bit-exact
-  EXPECT_EQ(got[1].block_last_s, 1.7e9 + 0.5);
-  EXPECT_EQ(got[1].forget_through_batch, 7);
-  EXPECT_TRUE(store->ApBlocks("lab").empty());
-  // A later publish replaces a's state and leaves b's.
-  store->AddBatch(Batch(k.contributor_id, {Row("00:11:22:33:44:55", -51, 1.0)}));
-  jobs = store->ClaimJobs("office", "w", 20.0, 60.0);
-  store->PublishMap("office", {}, "w", jobs, {{a.bssid, 2, 1.7e9, 1.8e9, 9}});
-  got = store->ApBlocks("office");
-  ASSERT_EQ(got.size(), 2u);
-  EXPECT_EQ(got[0].block_count, 2);
-  EXPECT_EQ(got[0].block_last_s, 1.8e9);
-  EXPECT_EQ(got[0].forget_through_batch, 9);
-  EXPECT_EQ(got[1].forget_through_batch, 7);
-  // A block breaking its CHECK (no blocks counted) is refused, and nothing of that publish stays.
-  store->AddBatch(Batch(k.contributor_id, {Row("00:11:22:33:44:55", -52, 1.0)}));
-  jobs = store->ClaimJobs("office", "w", 30.0, 60.0);
-  EXPECT_THROW(store->PublishMap("office", {}, "w", jobs, {{a.bssid, 0, 1.0, 1.0, 0}}), StoreError);
-  EXPECT_EQ(store->ApBlocks("office")[0].block_count, 2);
-  EXPECT_EQ(store->Status("office").pending_jobs, 1u);
-}
-
-// Keys are listed (never the key itself) and revoked; a revoked key is still found, with its
-// revocation time (the server refuses it), and revoking it again keeps the first time.
-TEST_P(StoreContract, KeysAreListedAndRevoked) {
-  auto store = Open();
-  const KeyInfo a = store->AddKey(Sha256Hex("a"), "ops", Role::kAdmin, 10.0);
-  const KeyInfo b = store->AddKey(Sha256Hex("b"), "phone", Role::kContributor, 20.5);
-  EXPECT_EQ(a.created_s, 10.0);
-  EXPECT_FALSE(a.revoked());
-  std::vector<KeyInfo> keys = store->Keys();
-  ASSERT_EQ(keys.size(), 2u);
-  EXPECT_EQ(keys[0].key_id, a.key_id);
-  EXPECT_EQ(keys[1].name, "phone");
-  EXPECT_EQ(keys[1].role, Role::kContributor);
-  EXPECT_EQ(keys[1].created_s, 20.5);
-  EXPECT_FALSE(keys[1].revoked());
-  const std::optional<KeyInfo> revoked = store->RevokeKey(b.key_id, 30.25);
-  ASSERT_TRUE(revoked);
-  EXPECT_EQ(revoked->revoked_s, 30.25);
-  EXPECT_EQ(store->RevokeKey(b.key_id, 40.0)->revoked_s, 30.25);  // the first time stays
-  EXPECT_FALSE(store->RevokeKey(b.key_id + 100, 40.0));
-  const std::optional<KeyInfo> found = store->FindKey(Sha256Hex("b"));
-  ASSERT_TRUE(found);
-  EXPECT_TRUE(found->revoked());
-  EXPECT_FALSE(store->FindKey(Sha256Hex("a"))->revoked());
-  keys = store->Keys();
-  EXPECT_FALSE(keys[0].revoked());
-  EXPECT_EQ(keys[1].revoked_s, 30.25);
-  EXPECT_TRUE(store->ContributorExists(b.contributor_id));  // its contributor stays
-}
-
-TEST_P(StoreContract, EraseContributorRemovesRowsAndDirtiesTheirAps) {
-  auto store = Open();
-  store->CreateSite({.id = "office"});
-  const KeyInfo a = store->AddKey(Sha256Hex("a"), "a", Role::kContributor, 1.0);
-  const KeyInfo b = store->AddKey(Sha256Hex("b"), "b", Role::kContributor, 1.0);
-  const auto batch_a = store->AddBatch(Batch(a.contributor_id, {Row("00:11:22:33:44:55", -50, 1)}));
-  store->AddBatch(Batch(b.contributor_id, {Row("00:11:22:33:44:66", -50, 1)}));
-  const auto jobs = store->ClaimJobs("office", "w", 10.0, 60.0);
-  store->PublishMap("office", {}, "w", jobs);
-  ASSERT_EQ(store->Status("office").pending_jobs, 0u);
-  const EraseOutcome out = store->EraseContributor(a.contributor_id, 11.0);
-  EXPECT_EQ(out.measurements, 1u);
-  EXPECT_EQ(out.batches, 1u);
-  EXPECT_EQ(store->Status("office").measurements, 1u);
-  EXPECT_EQ(store->Status("office").pending_jobs, 1u);  // a's BSSID is re-estimated
-  EXPECT_FALSE(store->FindBatch("office", batch_a.batch_id));
-  EXPECT_TRUE(store->ContributorExists(a.contributor_id));
-}
-
-TEST_P(StoreContract, EightRacingRetriesWithOneKeyStoreOnce) {
-  auto store = Open();
-  store->CreateSite({.id = "office"});
-  const KeyInfo k = store->AddKey(Sha256Hex("k"), "a", Role::kContributor, 1.0);
-  std::vector<BatchOutcome> outcomes(8);
-  std::barrier start(static_cast<std::ptrdiff_t>(outcomes.size()));
-  std::vector<std::thread> threads;
-  for (std::size_t t = 0; t < outcomes.size(); ++t) {
-    threads.emplace_back([&, t] {
-      start.arrive_and_wait();
-      outcomes[t] = store->AddBatch(
-          Batch(k.contributor_id, {Row("00:11:22:33:44:55", -50, 1.0)}, "same-key"));
-    });
-  }
-  for (auto& t : threads) t.join();
-  int fresh = 0;
-  for (const BatchOutcome& o : outcomes) {
-    fresh += o.replayed ? 0 : 1;
-    EXPECT_EQ(o.batch_id, outcomes[0].batch_id);
-  }
-  EXPECT_EQ(fresh, 1);
-  EXPECT_EQ(store->Status("office").measurements, 1u);
-}
-
-INSTANTIATE_TEST_SUITE_P(Stores, StoreContract, ::testing::Values("sqlite", "postgres"),
-                         [](const auto& p) { return p.param; });
+using test_util::Batch;
+using test_util::Conninfo;
+using test_util::FreshDatabase;
+using test_util::Row;
+using test_util::Scalar;
+using test_util::SiteName;
+using test_util::SocketDir;
 
 // --- PostgreSQL only -----------------------------------------------------------------------------
 
@@ -399,15 +80,8 @@ TEST_F(Postgres, ConcurrentStartsMigrateOnce) {
             15u);
 }
 
-TEST_F(Postgres, NewerSchemaAndBadConninfoAreRefused) {
-  { auto store = OpenPostgresStore(conninfo_); }
-  {
-    pqxx::connection c(conninfo_);
-    pqxx::work tx(c);
-    tx.exec("INSERT INTO schema_migrations (version, applied_s) VALUES (99, 0)");
-    tx.commit();
-  }
-  EXPECT_THROW(OpenPostgresStore(conninfo_), StoreError);
+// (A newer schema is refused: the contract's NewerSchemaIsRefused.)
+TEST_F(Postgres, BadConninfoIsRefused) {
   EXPECT_THROW(OpenPostgresStore(std::string("host=") + SocketDir() + " dbname=no_such_db"),
                StoreError);
 }
