@@ -46,23 +46,40 @@ LocateSettings Settings() {
   return s;
 }
 
+// The survey's readings cut into `phones` consecutive parts (each phone walked other routes,
+// to other desks, so its geometry differs from the others').
+std::vector<std::int64_t> ConsecutiveParts(const std::vector<Measurement>& rows, int phones) {
+  std::vector<std::int64_t> ids;
+  const std::size_t part =
+      (rows.size() + static_cast<std::size_t>(phones) - 1) / static_cast<std::size_t>(phones);
+  for (std::size_t k = 0; k < rows.size(); ++k)
+    ids.push_back(1 + static_cast<std::int64_t>(k / part));
+  return ids;
+}
+
 TEST(ContributorConsensus, HonestPhonesLoseNothing) {
-  // Five surveys (seeds), each walked by 3 and by 6 phones: nobody is outvoted, nothing is left
-  // out, so the map is exactly LocateAccessPoints on every reading.
+  // Five surveys (seeds), each walked by 3 and by 6 phones taking turns, and by 3 phones each
+  // walking a third of the routes: nobody is outvoted, nothing is left out, so the map is
+  // exactly LocateAccessPoints on every reading.
+  double largest_ratio = 0.0;
   for (unsigned seed : {2011u, 2012u, 2013u, 2014u, 2015u}) {
     const Survey survey = SimulateSurvey({.seed = seed});
-    for (int phones : {3, 6}) {
-      const std::vector<std::int64_t> ids = DealWalks(survey.measurements, phones, 1);
+    for (int split = 0; split < 3; ++split) {
+      const std::vector<std::int64_t> ids = split == 2
+                                                ? ConsecutiveParts(survey.measurements, 3)
+                                                : DealWalks(survey.measurements, 3 + 3 * split, 1);
       const ConsensusResult r = CheckContributorConsensus(survey.measurements, ids, Settings());
-      EXPECT_EQ(r.aps_checked, survey.aps.size()) << "seed " << seed << ", " << phones;
-      EXPECT_TRUE(r.aps.empty()) << "seed " << seed << ", " << phones
-                                 << " phones: " << r.aps[0].bssid << " contributor "
-                                 << r.aps[0].outvoted[0].contributor_id << " "
+      EXPECT_EQ(r.aps_checked, survey.aps.size()) << "seed " << seed << ", split " << split;
+      EXPECT_TRUE(r.aps.empty()) << "seed " << seed << ", split " << split << ": " << r.aps[0].bssid
+                                 << " contributor " << r.aps[0].outvoted[0].contributor_id << " "
                                  << r.aps[0].outvoted[0].distance_m << " m > "
                                  << r.aps[0].outvoted[0].threshold_m << " m";
       EXPECT_EQ(r.readings_left_out, 0u);
+      largest_ratio = std::max(largest_ratio, r.largest_kept_ratio);
     }
   }
+  std::cout << "largest d/T of an honest phone: " << largest_ratio << '\n';
+  EXPECT_LT(largest_ratio, 0.9);  // measured 0.68: honest phones are well inside the threshold
 }
 
 TEST(ContributorConsensus, FewerThanThreeVotersChangeNothing) {

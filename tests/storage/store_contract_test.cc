@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -109,6 +110,9 @@ struct StoreKind {
   const char* name;
   std::unique_ptr<StoreFactory> (*make)();
 };
+
+// What GoogleTest prints for the parameter (and so what ctest's test names end with).
+void PrintTo(const StoreKind& kind, std::ostream* out) { *out << kind.name; }
 
 class StoreContract : public ::testing::TestWithParam<StoreKind> {
  protected:

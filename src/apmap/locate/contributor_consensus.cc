@@ -53,6 +53,7 @@ struct GroupOutcome {
   OutvotedAp ap;
   std::vector<std::int64_t> voter_ids;  // ascending
   std::vector<double> distance_m;       // each voter's d in the last round it was tested
+  std::vector<double> ratio;            // ... and its d / T
 };
 
 // The outvoting rounds of one AP (see the header).
@@ -76,6 +77,7 @@ GroupOutcome CheckGroup(const Group& g, std::span<const Measurement> measurement
   out.voters = voters.size();
   for (const Voter& v : voters) outcome.voter_ids.push_back(v.contributor_id);
   outcome.distance_m.assign(voters.size(), std::numeric_limits<double>::quiet_NaN());
+  outcome.ratio.assign(voters.size(), std::numeric_limits<double>::quiet_NaN());
   std::vector<bool> outvoted(voters.size(), false);
   std::size_t n_outvoted = 0;
   for (;;) {
@@ -112,6 +114,7 @@ GroupOutcome CheckGroup(const Group& g, std::span<const Measurement> measurement
       if (outvoted[c]) continue;
       const double threshold = std::hypot(robust_m, s.radius_scale * r_pair[c]);
       const double ratio = threshold > 0.0 ? d[c] / threshold : 0.0;
+      outcome.ratio[c] = ratio;
       if (ratio > worst_ratio) {  // strict: ties keep the lower contributor id
         worst = c;
         worst_ratio = ratio;
@@ -120,6 +123,7 @@ GroupOutcome CheckGroup(const Group& g, std::span<const Measurement> measurement
     }
     if (worst == voters.size()) break;
     outvoted[worst] = true;
+    outcome.ratio[worst] = std::numeric_limits<double>::quiet_NaN();  // not kept
     ++n_outvoted;
     out.outvoted.push_back({voters[worst].contributor_id,
                             g.by_contributor.at(voters[worst].contributor_id).size(), d[worst],
@@ -183,6 +187,10 @@ ConsensusResult CheckContributorConsensus(std::span<const Measurement> measureme
     if (static_cast<int>(o.ap.voters) < settings.min_contributors) continue;
     ++result.aps_checked;
     for (std::int64_t id : o.voter_ids) ++tally[id].first;
+    for (double ratio : o.ratio) {
+      if (std::isfinite(ratio))
+        result.largest_kept_ratio = std::max(result.largest_kept_ratio, ratio);
+    }
     for (const OutvotedContributor& c : o.ap.outvoted) ++tally[c.contributor_id].second;
   }
   for (const auto& [id, counts] : tally) {

@@ -93,6 +93,9 @@ struct ConsensusResult {
   std::size_t aps_checked = 0;      // APs with at least min_contributors voters
   std::size_t readings_left_out = 0;
   std::vector<std::int64_t> left_out_site_wide;  // contributors left out on every AP (sorted)
+  // The largest d_c / T_c of a voter that was not outvoted (in the last round it was tested):
+  // how close the honest ones came to the threshold (0 without a checked AP).
+  double largest_kept_ratio = 0.0;
 };
 
 // contributor_ids[k] is who sent measurements[k] (same length, else std::invalid_argument).
