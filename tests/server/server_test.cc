@@ -194,6 +194,75 @@ TEST_F(ServerTest, KeysAndRoles) {
   EXPECT_EQ(r->status, 200);
 }
 
+// Key listing and revocation, site listing (admin routes; docs/server.md "Keys and sites").
+TEST_F(ServerTest, KeysAreListedAndRevokedAndSitesListed) {
+  CreateSite("office");
+  CreateSite("lab", 55.70, 13.19, 15.0);
+  auto c = Client();
+  // Sites: any key; the frames as POST /v1/sites took them.
+  EXPECT_EQ(c.Get("/v1/sites")->status, 401);
+  for (const std::string& key : {reader_, alice_, admin_}) {
+    auto r = c.Get("/v1/sites", Auth(key));
+    ASSERT_EQ(r->status, 200) << r->body;
+    const json sites = json::parse(r->body)["sites"];
+    ASSERT_EQ(sites.size(), 2u);
+    EXPECT_EQ(sites[0]["id"], "lab");  // by id
+    EXPECT_EQ(sites[0]["rotation_deg"], 15.0);
+    EXPECT_EQ(sites[0]["origin"]["lat"], 55.70);
+    EXPECT_EQ(sites[1]["id"], "office");
+    EXPECT_EQ(sites[1]["extent_m"], 5000.0);
+  }
+  // Keys: admins only, never the key or its hash.
+  EXPECT_EQ(c.Get("/v1/keys", Auth(reader_))->status, 403);
+  EXPECT_EQ(c.Get("/v1/keys", Auth(alice_))->status, 403);
+  auto r = c.Get("/v1/keys", Auth(admin_));
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(r->body.find(bob_), std::string::npos);
+  EXPECT_EQ(r->body.find(storage::Sha256Hex(bob_)), std::string::npos);
+  json keys = json::parse(r->body)["keys"];
+  ASSERT_EQ(keys.size(), 4u);
+  std::int64_t bob_key = 0;
+  for (const json& k : keys) {
+    EXPECT_TRUE(k["revoked_s"].is_null());
+    if (k["name"] == "bob") {
+      bob_key = k["id"].get<std::int64_t>();
+      EXPECT_EQ(k["role"], "contributor");
+      EXPECT_EQ(k["contributor"], contributor_of_[bob_]);
+    }
+  }
+  ASSERT_GT(bob_key, 0);
+  // Bob's key works, is revoked, and from then on gets 401 on every route and in both forms.
+  ASSERT_EQ(PostCsv(bob_, Csv(FewRows()))->status, 202);
+  const std::string path = "/v1/keys/" + std::to_string(bob_key);
+  EXPECT_EQ(c.Delete(path.c_str(), Auth(reader_))->status, 403);
+  EXPECT_EQ(c.Delete(path.c_str(), Auth(bob_))->status, 403);
+  auto d = c.Delete(path.c_str(), Auth(admin_));
+  ASSERT_EQ(d->status, 200) << d->body;
+  const json revoked = json::parse(d->body);
+  EXPECT_EQ(revoked["id"], bob_key);
+  ASSERT_TRUE(revoked["revoked_s"].is_number());
+  auto refused = PostCsv(bob_, Csv(FewRows()));
+  EXPECT_EQ(refused->status, 401);
+  EXPECT_EQ(refused->get_header_value("WWW-Authenticate"), "Bearer");
+  EXPECT_NE(refused->body.find("revoked"), std::string::npos) << refused->body;
+  EXPECT_EQ(c.Get(("/v1/sites?key=" + bob_).c_str())->status, 401);
+  auto ichnaea =
+      c.Post(("/v2/geosubmit?key=" + bob_).c_str(), R"({"items":[]})", "application/json");
+  EXPECT_EQ(ichnaea->status, 401);
+  EXPECT_EQ(json::parse(ichnaea->body)["error"]["code"], 401);
+  // Revoking again keeps the first time; an unknown id is 404; the list shows the revocation.
+  auto again = c.Delete(path.c_str(), Auth(admin_));
+  ASSERT_EQ(again->status, 200);
+  EXPECT_EQ(json::parse(again->body)["revoked_s"], revoked["revoked_s"]);
+  EXPECT_EQ(c.Delete("/v1/keys/999", Auth(admin_))->status, 404);
+  keys = json::parse(c.Get("/v1/keys", Auth(admin_))->body)["keys"];
+  for (const json& k : keys) {
+    EXPECT_EQ(k["revoked_s"].is_null(), k["id"] != bob_key) << k.dump();
+  }
+  // What bob sent stays (erasure is separate: DELETE /v1/contributors/{id}).
+  EXPECT_EQ(Status()["measurements"], 5);
+}
+
 TEST_F(ServerTest, BatchIsAcknowledgedAfterCommitAndIdempotent) {
   CreateSite("office");
   const std::string body = Csv(FewRows());
@@ -450,6 +519,57 @@ TEST_F(ServerTest, ServedMapEqualsLocateOnTheStoredMeasurements) {
           "apmap_http_requests_total{route=\"POST /v1/sites/{site}/measurements\",code=\"202\"}"),
       std::string::npos);
   EXPECT_NE(m->body.find("apmap_pending_jobs{site=\"office\"} 0"), std::string::npos);
+  EXPECT_NE(m->body.find("apmap_aps_outvoted{site=\"office\"} 0"), std::string::npos);
+}
+
+// The poisoning guard in the served map: three phones walk the simulated office (its 18 walks
+// dealt among them), a fourth submits a survey of its own with every reading 30 m east of
+// where it was taken. The worker outvotes the fourth on every AP (contributor_consensus.h):
+// the served map is `apmap locate` on the three honest phones' stored rows, every AP flagged
+// `outvoted`, and /metrics counts them.
+TEST_F(ServerTest, ShiftedContributorIsOutvotedInTheServedMap) {
+  CreateSite("office");
+  const locate::Survey survey = locate::SimulateSurvey({});
+  const std::vector<std::string> phones = {alice_, bob_,
+                                           AddKey("carol", storage::Role::kContributor)};
+  std::vector<std::vector<Measurement>> walks_of(phones.size());
+  int walk = 0;
+  for (std::size_t k = 0; k < survey.measurements.size(); ++k) {
+    if (k > 0 && survey.measurements[k].t_s - survey.measurements[k - 1].t_s > 60.0) ++walk;
+    walks_of[static_cast<std::size_t>(walk) % phones.size()].push_back(survey.measurements[k]);
+  }
+  for (std::size_t p = 0; p < phones.size(); ++p) {
+    ASSERT_EQ(PostCsv(phones[p], Csv(walks_of[p]))->status, 202);
+  }
+  const std::string mallory = AddKey("mallory", storage::Role::kContributor);
+  std::vector<Measurement> shifted = locate::SimulateSurvey({.seed = 7}).measurements;
+  for (Measurement& m : shifted) m.x_m += 30.0;
+  ASSERT_EQ(PostCsv(mallory, Csv(shifted))->status, 202);
+  WaitForMap();
+
+  const storage::SiteRows stored = store_->SiteMeasurementRows("office");
+  std::vector<Measurement> honest;
+  for (std::size_t k = 0; k < stored.measurements.size(); ++k) {
+    if (stored.contributor_ids[k] != contributor_of_[mallory]) {
+      honest.push_back(stored.measurements[k]);
+    }
+  }
+  ASSERT_EQ(honest.size(), survey.measurements.size());
+  const std::vector<formats::ApRecord> expected =
+      formats::ToApRecords(locate::LocateAccessPoints(honest, locate::LocateSettings{}).aps);
+  const std::vector<formats::ApRecord> served = store_->Map("office");
+  ASSERT_EQ(served.size(), expected.size());
+  ASSERT_EQ(served.size(), survey.aps.size());
+  for (std::size_t i = 0; i < served.size(); ++i) {
+    EXPECT_EQ(served[i].bssid, expected[i].bssid);
+    EXPECT_NEAR(served[i].x_m, expected[i].x_m, 0.01) << served[i].bssid;
+    EXPECT_NEAR(served[i].y_m, expected[i].y_m, 0.01) << served[i].bssid;
+    EXPECT_EQ(served[i].n_meas, expected[i].n_meas) << served[i].bssid;
+    EXPECT_NE(served[i].flags.find("outvoted"), std::string::npos) << served[i].bssid;
+    EXPECT_NE(served[i].note.find("left out"), std::string::npos) << served[i].bssid;
+  }
+  auto m = Client().Get("/metrics");
+  EXPECT_NE(m->body.find("apmap_aps_outvoted{site=\"office\"} 6"), std::string::npos) << m->body;
 }
 
 // geosubmit (WGS84 reports) → the map → geolocate, on a rotated site.
@@ -555,36 +675,53 @@ TEST_F(ServerTest, GeosubmitThenGeolocateRoundTrip) {
   EXPECT_EQ(e["error"]["code"], 400);
 }
 
-// An AP heard 1 km apart is flagged `spread` in the served map and blocked from positioning:
+// Readings of one AP along a corridor from (x0_m, 0), RSSI from a log-distance model around
+// (ap_x_m, ap_y_m); four phones (devices) take turns.
+std::vector<Measurement> Corridor(const std::string& bssid, double ap_x_m, double ap_y_m,
+                                  double x0_m, double t0_s = 100.0) {
+  std::vector<Measurement> rows;
+  for (int i = 0; i < 20; ++i) {
+    Measurement m;
+    m.t_s = t0_s + i;
+    m.bssid = bssid;
+    m.x_m = x0_m + 0.5 * i;
+    m.y_m = 0.3 * i;
+    m.rssi_dbm = -40.0 - 30.0 * std::log10(1.0 + std::hypot(m.x_m - ap_x_m, m.y_m - ap_y_m));
+    m.e_m = 0.5;
+    m.device = std::array<const char*, 4>{"p0", "p1", "p2", "p3"}[static_cast<std::size_t>(i % 4)];
+    rows.push_back(m);
+  }
+  return rows;
+}
+
+void Append(std::vector<Measurement>& to, const std::vector<Measurement>& rows) {
+  to.insert(to.end(), rows.begin(), rows.end());
+}
+
+// An AP heard 1 km apart is blocked as moved (ichnaea's rule, locate/moved_ap.h): in the served
+// map without a position, flagged `moved`, counted in /metrics, and not used for positioning:
 // one real AP plus the moved one is below the two known APs geolocate needs.
 TEST_F(ServerTest, MovedApIsFlaggedAndBlocked) {
   CreateSite("office");
   std::vector<Measurement> rows;
-  const auto add = [&rows](const std::string& bssid, double ap_x, double ap_y, double x0_m) {
-    for (int i = 0; i < 20; ++i) {
-      Measurement m;
-      m.t_s = 100.0 + i;
-      m.bssid = bssid;
-      m.x_m = x0_m + 0.5 * i;
-      m.y_m = 0.3 * i;
-      m.rssi_dbm = -40.0 - 30.0 * std::log10(1.0 + std::hypot(m.x_m - ap_x, m.y_m - ap_y));
-      m.e_m = 0.5;
-      m.device =
-          std::array<const char*, 4>{"p0", "p1", "p2", "p3"}[static_cast<std::size_t>(i % 4)];
-      rows.push_back(m);
-    }
-  };
-  add("00:1a:1e:00:20:01", 2.0, 3.0, 0.0);
-  add("00:1a:1e:00:20:02", 8.0, 1.0, 0.0);
-  add("00:1a:1e:00:20:03", 5.0, 5.0, 0.0);
-  add("00:1a:1e:00:20:03", 1005.0, 5.0, 1000.0);  // the same BSSID 1 km away: moved
+  Append(rows, Corridor("00:1a:1e:00:20:01", 2.0, 3.0, 0.0));
+  Append(rows, Corridor("00:1a:1e:00:20:02", 8.0, 1.0, 0.0));
+  Append(rows, Corridor("00:1a:1e:00:20:03", 5.0, 5.0, 0.0));
+  Append(rows, Corridor("00:1a:1e:00:20:03", 1005.0, 5.0, 1000.0));  // the same BSSID 1 km away
   ASSERT_EQ(PostCsv(alice_, Csv(rows))->status, 202);
   WaitForMap();
   bool flagged = false;
   for (const formats::ApRecord& r : store_->Map("office")) {
-    if (r.bssid == "00:1a:1e:00:20:03") flagged = r.flags.find("spread") != std::string::npos;
+    if (r.bssid != "00:1a:1e:00:20:03") continue;
+    flagged = r.flags.find("moved") != std::string::npos;
+    EXPECT_FALSE(r.has_position());
+    EXPECT_NE(r.note.find("blocked until"), std::string::npos) << r.note;
   }
   EXPECT_TRUE(flagged);
+  const std::vector<locate::ApBlock> blocks = store_->ApBlocks("office");
+  ASSERT_EQ(blocks.size(), 1u);
+  EXPECT_EQ(blocks[0].bssid, "00:1a:1e:00:20:03");
+  EXPECT_EQ(blocks[0].block_count, 1);
   auto c = Client();
   const auto query = [&](const char* a, const char* b) {
     const json q = {{"wifiAccessPoints",
@@ -594,6 +731,69 @@ TEST_F(ServerTest, MovedApIsFlaggedAndBlocked) {
   };
   EXPECT_EQ(query("00:1a:1e:00:20:01", "00:1a:1e:00:20:02"), 200);
   EXPECT_EQ(query("00:1a:1e:00:20:01", "00:1a:1e:00:20:03"), 404);
+  auto m = c.Get("/metrics");
+  EXPECT_NE(m->body.find("apmap_aps_moved{site=\"office\"} 1"), std::string::npos) << m->body;
+}
+
+// The block's life cycle through the worker and the store, on the worker's clock: a fixed AP,
+// then heard 400 m away (blocked, its old readings forgotten), readings during the 48 h
+// forgotten too, then re-admitted at its new place from the readings after the block.
+TEST(MovedApWorker, BlockedFor48HoursThenLearntAtItsNewPlace) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("apmap_moved_worker_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  {
+    auto store = storage::OpenSqliteStore(dir / "apmap.db");
+    store->CreateSite({.id = "office"});
+    const auto key =
+        store->AddKey(storage::Sha256Hex("k"), "phone", storage::Role::kContributor, 0);
+    double now_s = 1.7e9;
+    const auto submit = [&](const std::vector<Measurement>& rows) {
+      storage::NewBatch b;
+      b.site_id = "office";
+      b.contributor_id = key.contributor_id;
+      b.body_sha256 = storage::Sha256Hex(std::to_string(now_s));
+      b.accepted = rows;
+      b.errors_json = "[]";
+      b.now_s = now_s;
+      store->AddBatch(b);
+    };
+    MapWorker worker(*store, {.owner = "w", .locate_threads = 1, .clock = [&] { return now_s; }});
+    const std::string ap = "00:1a:1e:00:20:03";
+    const auto row_of = [&]() {
+      for (const formats::ApRecord& r : store->Map("office")) {
+        if (r.bssid == ap) return r;
+      }
+      ADD_FAILURE() << "no row for " << ap;
+      return formats::ApRecord{};
+    };
+    submit(Corridor(ap, 5.0, 5.0, 0.0));
+    ASSERT_EQ(worker.RunOnce(), 1u);
+    EXPECT_TRUE(row_of().has_position());
+    EXPECT_LT(row_of().x_m, 20.0);
+    now_s += 86400.0;
+    submit(Corridor(ap, 405.0, 5.0, 400.0));  // moved 400 m
+    ASSERT_EQ(worker.RunOnce(), 1u);
+    EXPECT_NE(row_of().flags.find("moved"), std::string::npos);
+    EXPECT_FALSE(row_of().has_position());
+    ASSERT_EQ(store->ApBlocks("office").size(), 1u);
+    EXPECT_EQ(store->ApBlocks("office")[0].block_last_s, now_s);
+    now_s += 3600.0;
+    submit(Corridor(ap, 405.0, 5.0, 400.0));  // during the block: forgotten
+    ASSERT_EQ(worker.RunOnce(), 1u);
+    EXPECT_FALSE(row_of().has_position());
+    now_s += 48 * 3600.0;
+    submit(Corridor(ap, 405.0, 5.0, 400.0));  // after it: the AP at its new place
+    ASSERT_EQ(worker.RunOnce(), 1u);
+    const formats::ApRecord after = row_of();
+    ASSERT_TRUE(after.has_position());
+    EXPECT_EQ(after.flags.find("moved"), std::string::npos) << after.flags;
+    EXPECT_NEAR(after.x_m, 405.0, 10.0);
+    EXPECT_EQ(after.n_meas, 20u);  // only the readings after the block
+    EXPECT_EQ(store->ApBlocks("office")[0].block_count, 1);
+  }
+  std::filesystem::remove_all(dir);
 }
 
 // The web map's hook: --web-root is served under /map/ (nothing else from disk).

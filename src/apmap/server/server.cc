@@ -66,15 +66,37 @@ bool ValidSiteId(std::string_view id) {
   return true;
 }
 
-// Whether the '|'-separated flag names hold "spread" (locate/hygiene.h).
-bool IsMoved(std::string_view flags) {
+// Whether the '|'-separated flag names (locate/hygiene.h) hold name.
+bool HasFlag(std::string_view flags, std::string_view name) {
   while (!flags.empty()) {
     const std::size_t bar = flags.find('|');
-    if (flags.substr(0, bar) == "spread") return true;
+    if (flags.substr(0, bar) == name) return true;
     if (bar == std::string_view::npos) break;
     flags.remove_prefix(bar + 1);
   }
   return false;
+}
+
+// Blocked from positioning: moved (moved_ap.h; such a row has no position anyway) or spread
+// (locate's own flag for readings too far apart, which the moved rule leaves none of).
+bool IsMoved(std::string_view flags) { return HasFlag(flags, "moved") || HasFlag(flags, "spread"); }
+
+json SiteJson(const storage::Site& site) {
+  return {{"id", site.id},
+          {"origin",
+           {{"lat", site.origin_lat_deg},
+            {"lon", site.origin_lon_deg},
+            {"height_m", site.origin_height_m}}},
+          {"rotation_deg", site.rotation_deg},
+          {"extent_m", site.extent_m}};
+}
+
+// A key as the admin routes show it: never the key, nor its hash.
+json KeyJson(const storage::KeyInfo& k) {
+  return {
+      {"id", k.key_id},           {"contributor", k.contributor_id},
+      {"name", k.name},           {"role", storage::RoleName(k.role)},
+      {"created_s", k.created_s}, {"revoked_s", k.revoked() ? json(k.revoked_s) : json(nullptr)}};
 }
 
 position::Scan ToScan(const std::vector<formats::IchnaeaWifi>& wifi) {
@@ -129,9 +151,9 @@ struct Server::Impl {
       std::lock_guard lock(cache_mutex);
       if (auto it = maps.find(site); it != maps.end()) return it->second;
     }
-    // Moved APs are blocked (ichnaea's rule, with locate's threshold): an AP flagged `spread`
-    // was heard at places further apart than one fixed transmitter reaches (hygiene.h), so it
-    // stays in the served map with its flag but is not used to position anyone.
+    // Moved APs are blocked (ichnaea's rule, locate/moved_ap.h): an AP flagged `moved` was
+    // heard at places further apart than one fixed transmitter reaches, so it stays in the
+    // served map with its flag but is not used to position anyone.
     std::vector<formats::ApRecord> records = store.Map(site);
     std::erase_if(records, [](const formats::ApRecord& r) { return IsMoved(r.flags); });
     auto map = std::make_shared<const position::ApMap>(formats::ApMapRows(records));
@@ -164,9 +186,9 @@ struct Server::Impl {
       return std::nullopt;
     }
     std::optional<storage::KeyInfo> info = store.FindKey(storage::Sha256Hex(key));
-    if (!info) {
+    if (!info || info->revoked()) {
       res.set_header("WWW-Authenticate", "Bearer");
-      fail(401, "keyInvalid", "unknown API key");
+      fail(401, "keyInvalid", info ? "revoked API key" : "unknown API key");
       return std::nullopt;
     }
     bool allowed = info->role == Role::kAdmin;
@@ -254,6 +276,9 @@ struct Server::Impl {
 
   void Routes();
   void PostSites(const Request& req, Response& res, const ContentReader& reader, bool& consumed);
+  void GetSites(const Request& req, Response& res);
+  void GetKeys(const Request& req, Response& res);
+  void DeleteKey(const Request& req, Response& res);
   void PostMeasurements(const Request& req, Response& res, const ContentReader& reader,
                         bool& consumed);
   void GetMeasurements(const Request& req, Response& res);
@@ -280,6 +305,10 @@ void Server::Impl::Routes() {
   using std::placeholders::_1, std::placeholders::_2, std::placeholders::_3, std::placeholders::_4;
   http.Post("/v1/sites",
             WrapBody("POST /v1/sites", std::bind(&Impl::PostSites, this, _1, _2, _3, _4)));
+  http.Get("/v1/sites", Wrap("GET /v1/sites", std::bind(&Impl::GetSites, this, _1, _2)));
+  http.Get("/v1/keys", Wrap("GET /v1/keys", std::bind(&Impl::GetKeys, this, _1, _2)));
+  http.Delete("/v1/keys/([0-9]{1,18})",
+              Wrap("DELETE /v1/keys/{id}", std::bind(&Impl::DeleteKey, this, _1, _2)));
   http.Post(site + "/measurements",
             WrapBody("POST /v1/sites/{site}/measurements",
                      std::bind(&Impl::PostMeasurements, this, _1, _2, _3, _4)));
@@ -378,14 +407,29 @@ void Server::Impl::PostSites(const Request& req, Response& res, const ContentRea
     return SendError(res, 400, "extent_m: a number > 0 required");
   }
   if (!store.CreateSite(site)) return SendError(res, 409, "site " + site.id + " exists");
-  SendJson(res, 201,
-           {{"id", site.id},
-            {"origin",
-             {{"lat", site.origin_lat_deg},
-              {"lon", site.origin_lon_deg},
-              {"height_m", site.origin_height_m}}},
-            {"rotation_deg", site.rotation_deg},
-            {"extent_m", site.extent_m}});
+  SendJson(res, 201, SiteJson(site));
+}
+
+void Server::Impl::GetSites(const Request& req, Response& res) {
+  if (!Authenticate(req, res, {Role::kContributor, Role::kReader})) return;
+  json sites = json::array();
+  for (const storage::Site& site : store.Sites()) sites.push_back(SiteJson(site));
+  SendJson(res, 200, {{"sites", sites}});
+}
+
+void Server::Impl::GetKeys(const Request& req, Response& res) {
+  if (!Authenticate(req, res, {Role::kAdmin})) return;
+  json keys = json::array();
+  for (const storage::KeyInfo& k : store.Keys()) keys.push_back(KeyJson(k));
+  SendJson(res, 200, {{"keys", keys}});
+}
+
+void Server::Impl::DeleteKey(const Request& req, Response& res) {
+  if (!Authenticate(req, res, {Role::kAdmin})) return;
+  const std::optional<storage::KeyInfo> key =
+      store.RevokeKey(std::stoll(req.matches[1].str()), UnixNowS());
+  if (!key) return SendError(res, 404, "no such key");
+  SendJson(res, 200, KeyJson(*key));
 }
 
 void Server::Impl::PostMeasurements(const Request& req, Response& res, const ContentReader& reader,
@@ -692,14 +736,28 @@ void Server::Impl::GetMetrics(const Request&, Response& res) {
   std::string measurements =
       "# HELP apmap_measurements Stored measurements, by site.\n# TYPE apmap_measurements gauge\n";
   std::string aps = "# HELP apmap_aps APs in the served map, by site.\n# TYPE apmap_aps gauge\n";
+  std::string outvoted =
+      "# HELP apmap_aps_outvoted APs of the served map with a contributor's readings left out "
+      "as disagreeing with the others (poisoning guard), by site.\n"
+      "# TYPE apmap_aps_outvoted gauge\n";
+  std::string moved =
+      "# HELP apmap_aps_moved APs of the served map blocked as moved (ichnaea's rule), by site.\n"
+      "# TYPE apmap_aps_moved gauge\n";
   for (const storage::Site& site : store.Sites()) {
     const storage::SiteStatus s = store.Status(site.id);
     text += "apmap_pending_jobs{site=\"" + site.id + "\"} " + std::to_string(s.pending_jobs) + "\n";
     measurements +=
         "apmap_measurements{site=\"" + site.id + "\"} " + std::to_string(s.measurements) + "\n";
     aps += "apmap_aps{site=\"" + site.id + "\"} " + std::to_string(s.aps) + "\n";
+    std::size_t n_outvoted = 0, n_moved = 0;
+    for (const formats::ApRecord& r : store.Map(site.id)) {
+      n_outvoted += HasFlag(r.flags, "outvoted") ? 1 : 0;
+      n_moved += HasFlag(r.flags, "moved") ? 1 : 0;
+    }
+    outvoted += "apmap_aps_outvoted{site=\"" + site.id + "\"} " + std::to_string(n_outvoted) + "\n";
+    moved += "apmap_aps_moved{site=\"" + site.id + "\"} " + std::to_string(n_moved) + "\n";
   }
-  res.set_content(text + measurements + aps, "text/plain; version=0.0.4");
+  res.set_content(text + measurements + aps + outvoted + moved, "text/plain; version=0.0.4");
 }
 
 Server::Server(storage::Store& store, ServerOptions options)

@@ -236,6 +236,7 @@ class PostgresStore final : public Store {
       KeyInfo info;
       info.name = name;
       info.role = role;
+      info.created_s = now_s;
       info.contributor_id =
           Int(Exec(tx, "INSERT INTO contributors (name, created_s) VALUES ($1, $2) RETURNING id",
                    Params().Text(name).Real(now_s))[0][0]);
@@ -251,18 +252,31 @@ class PostgresStore final : public Store {
 
   std::optional<KeyInfo> FindKey(std::string_view key_sha256_hex) override {
     return Transact([&](pqxx::work& tx) -> std::optional<KeyInfo> {
-      const pqxx::result r =
-          Exec(tx, "SELECT id, contributor_id, name, role FROM api_keys WHERE key_sha256 = $1",
-               Params().Text(key_sha256_hex));
+      const pqxx::result r = Exec(tx, std::string(kKeyColumns) + " WHERE key_sha256 = $1",
+                                  Params().Text(key_sha256_hex));
       if (r.empty()) return std::nullopt;
-      KeyInfo k;
-      k.key_id = Int(r[0][0]);
-      k.contributor_id = Int(r[0][1]);
-      k.name = Text(r[0][2]);
-      const std::optional<Role> role = RoleFromName(Text(r[0][3]));
-      if (!role) throw StoreError("postgres: unknown role in api_keys");
-      k.role = *role;
-      return k;
+      return KeyOf(r[0]);
+    });
+  }
+
+  std::vector<KeyInfo> Keys() override {
+    return Transact([&](pqxx::work& tx) {
+      std::vector<KeyInfo> out;
+      for (const pqxx::row& row : tx.exec(std::string(kKeyColumns) + " ORDER BY id")) {
+        out.push_back(KeyOf(row));
+      }
+      return out;
+    });
+  }
+
+  std::optional<KeyInfo> RevokeKey(std::int64_t key_id, double now_s) override {
+    return Transact([&](pqxx::work& tx) -> std::optional<KeyInfo> {
+      Exec(tx, "UPDATE api_keys SET revoked_s = $2 WHERE id = $1 AND revoked_s IS NULL",
+           Params().Int(key_id).Real(now_s));
+      const pqxx::result r =
+          Exec(tx, std::string(kKeyColumns) + " WHERE id = $1", Params().Int(key_id));
+      if (r.empty()) return std::nullopt;
+      return KeyOf(r[0]);
     });
   }
 
@@ -369,17 +383,19 @@ class PostgresStore final : public Store {
     });
   }
 
-  std::vector<Measurement> SiteMeasurements(std::string_view site_id) override {
+  SiteRows SiteMeasurementRows(std::string_view site_id) override {
     return Transact([&](pqxx::work& tx) {
       const pqxx::result r =
           Exec(tx,
-               "SELECT t_s, bssid, ssid, freq_mhz, rssi_dbm, x_m, y_m, e_m, floor, device "
-               "FROM measurements WHERE site_id = $1 ORDER BY id",
+               "SELECT m.t_s, m.bssid, m.ssid, m.freq_mhz, m.rssi_dbm, m.x_m, m.y_m, m.e_m, "
+               "m.floor, m.device, m.contributor_id, m.batch_id, b.created_s "
+               "FROM measurements m JOIN batches b ON b.id = m.batch_id "
+               "WHERE m.site_id = $1 ORDER BY m.id",
                Params().Text(site_id));
-      std::vector<Measurement> out;
-      out.reserve(r.size());
+      SiteRows out;
+      out.measurements.reserve(r.size());
       for (const pqxx::row& row : r) {
-        Measurement& m = out.emplace_back();
+        Measurement& m = out.measurements.emplace_back();
         m.t_s = Real(row[0]);
         m.bssid = Text(row[1]);
         m.ssid = Text(row[2]);
@@ -391,6 +407,9 @@ class PostgresStore final : public Store {
         m.has_floor = !row[8].is_null();
         m.floor = m.has_floor ? static_cast<int>(Int(row[8])) : 0;
         m.device = Text(row[9]);
+        out.contributor_ids.push_back(Int(row[10]));
+        out.batch_ids.push_back(Int(row[11]));
+        out.received_s.push_back(Real(row[12]));
       }
       return out;
     });
@@ -486,7 +505,8 @@ class PostgresStore final : public Store {
   }
 
   void PublishMap(std::string_view site_id, const std::vector<formats::ApRecord>& aps,
-                  std::string_view owner, const std::vector<ClaimedJob>& jobs) override {
+                  std::string_view owner, const std::vector<ClaimedJob>& jobs,
+                  const std::vector<locate::ApBlock>& blocks) override {
     Transact([&](pqxx::work& tx) {
       // The owner's leases, locked: no claim can take them until this commits.
       std::map<std::string, std::int64_t, std::less<>> held;
@@ -527,6 +547,27 @@ class PostgresStore final : public Store {
                  ValuesList(n, 15),
              p);
       }
+      for (std::size_t at = 0; at < blocks.size(); at += kRowsPerStatement) {
+        const std::size_t n = std::min(kRowsPerStatement, blocks.size() - at);
+        Params p;
+        for (std::size_t i = at; i < at + n; ++i) {
+          const locate::ApBlock& b = blocks[i];
+          p.Text(site_id)
+              .Text(b.bssid)
+              .Int(b.block_count)
+              .Real(b.block_first_s)
+              .Real(b.block_last_s)
+              .Int(b.forget_through_batch);
+        }
+        Exec(tx,
+             "INSERT INTO ap_blocks (site_id, bssid, block_count, block_first_s, block_last_s, "
+             "forget_through_batch) VALUES " +
+                 ValuesList(n, 6) +
+                 " ON CONFLICT (site_id, bssid) DO UPDATE SET block_count = "
+                 "excluded.block_count, block_first_s = excluded.block_first_s, block_last_s = "
+                 "excluded.block_last_s, forget_through_batch = excluded.forget_through_batch",
+             p);
+      }
       for (std::size_t at = 0; at < jobs.size(); at += kRowsPerStatement) {
         const std::size_t n = std::min(kRowsPerStatement, jobs.size() - at);
         Params p;
@@ -552,6 +593,25 @@ class PostgresStore final : public Store {
            "WHERE site_id = $1 AND lease_owner = $2",
            Params().Text(site_id).Text(owner));
       return 0;
+    });
+  }
+
+  std::vector<locate::ApBlock> ApBlocks(std::string_view site_id) override {
+    return Transact([&](pqxx::work& tx) {
+      std::vector<locate::ApBlock> out;
+      for (const pqxx::row& row :
+           Exec(tx,
+                "SELECT bssid, block_count, block_first_s, block_last_s, forget_through_batch "
+                "FROM ap_blocks WHERE site_id = $1 ORDER BY bssid",
+                Params().Text(site_id))) {
+        locate::ApBlock& b = out.emplace_back();
+        b.bssid = Text(row[0]);
+        b.block_count = static_cast<int>(Int(row[1]));
+        b.block_first_s = Real(row[2]);
+        b.block_last_s = Real(row[3]);
+        b.forget_through_batch = Int(row[4]);
+      }
+      return out;
     });
   }
 
@@ -587,6 +647,21 @@ class PostgresStore final : public Store {
   }
 
  private:
+  static constexpr std::string_view kKeyColumns =
+      "SELECT id, contributor_id, name, role, created_s, revoked_s FROM api_keys";
+  static KeyInfo KeyOf(const pqxx::row& row) {
+    KeyInfo k;
+    k.key_id = Int(row[0]);
+    k.contributor_id = Int(row[1]);
+    k.name = Text(row[2]);
+    const std::optional<Role> role = RoleFromName(Text(row[3]));
+    if (!role) throw StoreError("postgres: unknown role in api_keys");
+    k.role = *role;
+    k.created_s = Real(row[4]);
+    k.revoked_s = Real(row[5]);
+    return k;
+  }
+
   static Site SiteOf(const pqxx::row& row) {
     Site site;
     site.id = Text(row[0]);

@@ -245,6 +245,7 @@ class SqliteStore final : public Store {
     KeyInfo info;
     info.name = name;
     info.role = role;
+    info.created_s = now_s;
     {
       Statement s(writer_->db,
                   "INSERT INTO contributors (name, created_s) VALUES (?1, ?2) RETURNING id");
@@ -270,18 +271,37 @@ class SqliteStore final : public Store {
 
   std::optional<KeyInfo> FindKey(std::string_view key_sha256_hex) override {
     Reader r(*this);
-    Statement s(r.db(),
-                "SELECT id, contributor_id, name, role FROM api_keys WHERE key_sha256 = ?1");
+    Statement s(r.db(), std::string(kKeyColumns) + " WHERE key_sha256 = ?1");
     s.Bind(1, key_sha256_hex);
     if (!s.Step()) return std::nullopt;
-    KeyInfo k;
-    k.key_id = s.Int(0);
-    k.contributor_id = s.Int(1);
-    k.name = s.Text(2);
-    const std::optional<Role> role = RoleFromName(s.Text(3));
-    if (!role) throw StoreError("sqlite: unknown role in api_keys");
-    k.role = *role;
-    return k;
+    return KeyOf(s);
+  }
+
+  std::vector<KeyInfo> Keys() override {
+    Reader r(*this);
+    Statement s(r.db(), std::string(kKeyColumns) + " ORDER BY id");
+    std::vector<KeyInfo> out;
+    while (s.Step()) out.push_back(KeyOf(s));
+    return out;
+  }
+
+  std::optional<KeyInfo> RevokeKey(std::int64_t key_id, double now_s) override {
+    std::lock_guard lock(write_mutex_);
+    Transaction tx(writer_->db);
+    {
+      Statement s(writer_->db,
+                  "UPDATE api_keys SET revoked_s = ?2 WHERE id = ?1 AND revoked_s IS NULL");
+      s.Bind(1, key_id).Bind(2, now_s);
+      s.Run();
+    }
+    std::optional<KeyInfo> key;
+    {
+      Statement s(writer_->db, std::string(kKeyColumns) + " WHERE id = ?1");
+      s.Bind(1, key_id);
+      if (s.Step()) key = KeyOf(s);
+    }
+    tx.Commit();
+    return key;
   }
 
   bool ContributorExists(std::int64_t contributor_id) override {
@@ -381,15 +401,17 @@ class SqliteStore final : public Store {
     return info;
   }
 
-  std::vector<Measurement> SiteMeasurements(std::string_view site_id) override {
+  SiteRows SiteMeasurementRows(std::string_view site_id) override {
     Reader r(*this);
     Statement s(r.db(),
-                "SELECT t_s, bssid, ssid, freq_mhz, rssi_dbm, x_m, y_m, e_m, floor, device "
-                "FROM measurements WHERE site_id = ?1 ORDER BY id");
+                "SELECT m.t_s, m.bssid, m.ssid, m.freq_mhz, m.rssi_dbm, m.x_m, m.y_m, m.e_m, "
+                "m.floor, m.device, m.contributor_id, m.batch_id, b.created_s "
+                "FROM measurements m JOIN batches b ON b.id = m.batch_id "
+                "WHERE m.site_id = ?1 ORDER BY m.id");
     s.Bind(1, site_id);
-    std::vector<Measurement> out;
+    SiteRows out;
     while (s.Step()) {
-      Measurement& m = out.emplace_back();
+      Measurement& m = out.measurements.emplace_back();
       m.t_s = s.Real(0);
       m.bssid = s.Text(1);
       m.ssid = s.Text(2);
@@ -401,6 +423,9 @@ class SqliteStore final : public Store {
       m.has_floor = !s.IsNull(8);
       m.floor = m.has_floor ? static_cast<int>(s.Int(8)) : 0;
       m.device = s.Text(9);
+      out.contributor_ids.push_back(s.Int(10));
+      out.batch_ids.push_back(s.Int(11));
+      out.received_s.push_back(s.Real(12));
     }
     return out;
   }
@@ -485,7 +510,8 @@ class SqliteStore final : public Store {
   }
 
   void PublishMap(std::string_view site_id, const std::vector<formats::ApRecord>& aps,
-                  std::string_view owner, const std::vector<ClaimedJob>& jobs) override {
+                  std::string_view owner, const std::vector<ClaimedJob>& jobs,
+                  const std::vector<locate::ApBlock>& blocks) override {
     std::lock_guard lock(write_mutex_);
     sqlite3* db = writer_->db;
     Transaction tx(db);
@@ -518,6 +544,23 @@ class SqliteStore final : public Store {
     }
     {
       Statement s(db,
+                  "INSERT INTO ap_blocks (site_id, bssid, block_count, block_first_s, "
+                  "block_last_s, forget_through_batch) VALUES (?1, ?2, ?3, ?4, ?5, ?6) "
+                  "ON CONFLICT (site_id, bssid) DO UPDATE SET block_count = excluded.block_count, "
+                  "block_first_s = excluded.block_first_s, block_last_s = excluded.block_last_s, "
+                  "forget_through_batch = excluded.forget_through_batch");
+      for (const locate::ApBlock& b : blocks) {
+        s.Bind(1, site_id)
+            .Bind(2, b.bssid)
+            .Bind(3, static_cast<std::int64_t>(b.block_count))
+            .Bind(4, b.block_first_s)
+            .Bind(5, b.block_last_s)
+            .Bind(6, b.forget_through_batch);
+        s.Run();
+      }
+    }
+    {
+      Statement s(db,
                   "DELETE FROM jobs WHERE site_id = ?1 AND bssid = ?2 AND generation = ?3 AND "
                   "lease_owner = ?4");
       for (const ClaimedJob& j : jobs) {
@@ -526,6 +569,24 @@ class SqliteStore final : public Store {
       }
     }
     tx.Commit();
+  }
+
+  std::vector<locate::ApBlock> ApBlocks(std::string_view site_id) override {
+    Reader r(*this);
+    Statement s(r.db(),
+                "SELECT bssid, block_count, block_first_s, block_last_s, forget_through_batch "
+                "FROM ap_blocks WHERE site_id = ?1 ORDER BY bssid");
+    s.Bind(1, site_id);
+    std::vector<locate::ApBlock> out;
+    while (s.Step()) {
+      locate::ApBlock& b = out.emplace_back();
+      b.bssid = s.Text(0);
+      b.block_count = static_cast<int>(s.Int(1));
+      b.block_first_s = s.Real(2);
+      b.block_last_s = s.Real(3);
+      b.forget_through_batch = s.Int(4);
+    }
+    return out;
   }
 
   std::vector<formats::ApRecord> Map(std::string_view site_id) override {
@@ -581,6 +642,21 @@ class SqliteStore final : public Store {
     SqliteStore& store_;
     Connection* connection_ = nullptr;
   };
+
+  static constexpr std::string_view kKeyColumns =
+      "SELECT id, contributor_id, name, role, created_s, revoked_s FROM api_keys";
+  static KeyInfo KeyOf(const Statement& s) {
+    KeyInfo k;
+    k.key_id = s.Int(0);
+    k.contributor_id = s.Int(1);
+    k.name = s.Text(2);
+    const std::optional<Role> role = RoleFromName(s.Text(3));
+    if (!role) throw StoreError("sqlite: unknown role in api_keys");
+    k.role = *role;
+    k.created_s = s.Real(4);
+    k.revoked_s = s.Real(5);
+    return k;
+  }
 
   static Site SiteOf(const Statement& s) {
     Site site;

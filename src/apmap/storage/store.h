@@ -12,17 +12,20 @@
 //   nothing and returns the first call's outcome (replayed = true), also when the two calls
 //   race; a different body under the same key is a conflict (idempotency_conflict = true).
 // * Jobs with leases: ClaimJobs hands every pending dirty BSSID of a site whose lease is free
-//   or expired to one owner until lease_until_s; PublishMap replaces the site's served map and
-//   completes exactly the claimed jobs whose generation is unchanged (a batch that dirtied a
-//   BSSID again after the claim leaves its job pending). A crashed worker's jobs become
-//   claimable again when the lease expires.
+//   or expired to one owner until lease_until_s; PublishMap replaces the site's served map,
+//   stores the given moved-AP block states and completes exactly the claimed jobs whose
+//   generation is unchanged (a batch that dirtied a BSSID again after the claim leaves its job
+//   pending), in one transaction. A crashed worker's jobs become claimable again when the
+//   lease expires.
 // * Thread safety: every method may be called from any thread concurrently; reads do not wait
 //   for each other (SQLite: a pool of reader connections in WAL mode).
-// * Keys are stored only as SHA-256 hashes (key_hash.h); a key itself is never stored.
+// * Keys are stored only as SHA-256 hashes (key_hash.h); a key itself is never stored. A
+//   revoked key stays stored with its revocation time.
 //
 // Errors: StoreError (a message with the operation, the cause and for SQLite the file name).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -31,7 +34,9 @@
 #include <vector>
 
 #include "apmap/core/measurement.h"
+#include "apmap/core/no_value.h"
 #include "apmap/formats/aps/ap_files.h"
+#include "apmap/locate/moved_ap.h"
 
 namespace apmap::storage {
 
@@ -61,6 +66,10 @@ struct KeyInfo {
   std::int64_t contributor_id = 0;  // every key belongs to one contributor (its owner)
   std::string name;
   Role role = Role::kReader;
+  double created_s = 0.0;       // Unix s
+  double revoked_s = kNoValue;  // Unix s; NaN while the key is valid
+
+  bool revoked() const { return std::isfinite(revoked_s); }
 };
 
 // One submitted batch as the server hands it to AddBatch.
@@ -91,6 +100,15 @@ struct BatchInfo {
   bool processed = false;        // none of its BSSIDs has a pending job
 };
 
+// Every stored measurement of a site with where it came from, in storage order (the order
+// they were accepted); the four vectors have one entry per row.
+struct SiteRows {
+  std::vector<Measurement> measurements;
+  std::vector<std::int64_t> contributor_ids;  // who sent it (its batch's contributor)
+  std::vector<std::int64_t> batch_ids;        // its batch; ids grow in commit order
+  std::vector<double> received_s;             // Unix time its batch was stored
+};
+
 struct SiteStatus {
   std::size_t measurements = 0, aps = 0, pending_jobs = 0, batches = 0;
 };
@@ -119,14 +137,23 @@ class Store {
   // Creates a contributor named name and a key (given by its SHA-256 hex) for it.
   virtual KeyInfo AddKey(std::string_view key_sha256_hex, std::string_view name, Role role,
                          double now_s) = 0;
+  // The key with this hash, also when revoked (the caller refuses it then).
   virtual std::optional<KeyInfo> FindKey(std::string_view key_sha256_hex) = 0;
+  // Every key, revoked ones included, by key id. Keys themselves are never stored.
+  virtual std::vector<KeyInfo> Keys() = 0;
+  // Revokes a key from now_s on: it no longer authenticates. Revoking a revoked key keeps its
+  // first revocation time. nullopt when there is no such key; else the key as stored now.
+  virtual std::optional<KeyInfo> RevokeKey(std::int64_t key_id, double now_s) = 0;
   virtual bool ContributorExists(std::int64_t contributor_id) = 0;
 
   // --- batches and measurements --------------------------------------------------------------
   virtual BatchOutcome AddBatch(const NewBatch& batch) = 0;
   virtual std::optional<BatchInfo> FindBatch(std::string_view site_id, std::int64_t batch_id) = 0;
   // Every stored measurement of the site in storage order (the order they were accepted).
-  virtual std::vector<Measurement> SiteMeasurements(std::string_view site_id) = 0;
+  virtual SiteRows SiteMeasurementRows(std::string_view site_id) = 0;
+  std::vector<Measurement> SiteMeasurements(std::string_view site_id) {
+    return SiteMeasurementRows(site_id).measurements;
+  }
   virtual SiteStatus Status(std::string_view site_id) = 0;
   // Erases every measurement and batch of the contributor and marks the BSSIDs they touched
   // dirty (so that the map is re-estimated without them). Keys stay (revoke separately).
@@ -140,9 +167,18 @@ class Store {
   virtual void ReleaseLeases(std::string_view owner) = 0;
   virtual std::vector<ClaimedJob> ClaimJobs(std::string_view site_id, std::string_view owner,
                                             double now_s, double lease_s) = 0;
-  // Replaces the site's whole served map with aps and completes the claimed jobs (see above).
+  // Replaces the site's whole served map with aps, stores blocks (each replaces the stored
+  // state of its BSSID; BSSIDs not given keep theirs) and completes the claimed jobs (see
+  // above) in one transaction.
   virtual void PublishMap(std::string_view site_id, const std::vector<formats::ApRecord>& aps,
-                          std::string_view owner, const std::vector<ClaimedJob>& jobs) = 0;
+                          std::string_view owner, const std::vector<ClaimedJob>& jobs,
+                          const std::vector<locate::ApBlock>& blocks) = 0;
+  void PublishMap(std::string_view site_id, const std::vector<formats::ApRecord>& aps,
+                  std::string_view owner, const std::vector<ClaimedJob>& jobs) {
+    PublishMap(site_id, aps, owner, jobs, {});
+  }
+  // The moved-AP block state of every BSSID of the site blocked at least once, by BSSID.
+  virtual std::vector<locate::ApBlock> ApBlocks(std::string_view site_id) = 0;
   virtual std::vector<formats::ApRecord> Map(std::string_view site_id) = 0;
 };
 
