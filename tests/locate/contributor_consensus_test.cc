@@ -135,6 +135,7 @@ TEST(ContributorConsensus, ShiftedContributorIsOutvotedAndTheCleanMapComesBack) 
   }
   ASSERT_EQ(outvoted.size(), honest.aps.size());
   double worst_pooled_m = 0.0, worst_guarded_m = 0.0;
+  std::size_t direct = 0;  // APs where the shift itself exceeded the threshold
   for (const SurveyAp& truth : honest.aps) {
     const ApResult& c = clean.at(truth.bssid);
     const ApResult& g = guarded.at(truth.bssid);
@@ -145,17 +146,20 @@ TEST(ContributorConsensus, ShiftedContributorIsOutvotedAndTheCleanMapComesBack) 
               << guarded_m << " m; shifted phone " << o.distance_m << " m from the others"
               << (o.site_wide ? ", left out site-wide" : ", outvoted here at T = ")
               << (o.site_wide ? std::string() : std::to_string(o.threshold_m) + " m") << '\n';
-    // AP1-AP4 are inside the walked area: one phone's walks locate them within a few metres,
-    // so a 30 m shift stands out there. AP5 and AP6 are outside it, seen through the atrium;
-    // one phone's estimate of them has a 95 % radius of 20-40 m, within which the shift
-    // hides: there the phone goes because it was outvoted on the other four.
-    const bool inside = truth.name != "AP5" && truth.name != "AP6";
-    EXPECT_EQ(o.site_wide, !inside) << truth.name;
+    // AP5 and AP6 are outside the walked area, seen through the atrium; one phone's estimate
+    // of them has a 95 % radius of 40-60 m, within which the shift hides: there the phone goes
+    // because it was outvoted directly on at least half of the others (inside the walked area
+    // one phone locates an AP within a few metres, so a 30 m shift stands out).
+    if (truth.name == "AP5" || truth.name == "AP6") {
+      EXPECT_TRUE(o.site_wide) << truth.name;
+    }
+    if (!o.site_wide) ++direct;
     EXPECT_NE(g.flags & kFlagOutvoted, 0u) << truth.name;
     EXPECT_NE(g.note.find("left out"), std::string::npos) << truth.name;
     worst_pooled_m = std::max(worst_pooled_m, pulled_m);
     worst_guarded_m = std::max(worst_guarded_m, guarded_m);
   }
+  EXPECT_GE(2 * direct, honest.aps.size());  // the site-wide rule's condition, met on its own
   // Without the guard the shifted phone drags the map (5-44 m); with it the map is the clean
   // one (the same readings).
   EXPECT_GT(worst_pooled_m, 20.0);

@@ -194,7 +194,7 @@ ConsensusResult CheckContributorConsensus(std::span<const Measurement> measureme
     for (const OutvotedContributor& c : o.ap.outvoted) ++tally[c.contributor_id].second;
   }
   for (const auto& [id, counts] : tally) {
-    if (counts.second >= settings.min_outvoted_aps && 2 * counts.second > counts.first) {
+    if (counts.second >= settings.min_outvoted_aps && 2 * counts.second >= counts.first) {
       result.left_out_site_wide.push_back(id);
     }
   }

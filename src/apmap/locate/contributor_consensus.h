@@ -29,11 +29,13 @@
 //
 // Then per contributor, across the APs: a phone's readings share its position error (a wrong
 // start or a drifting heading shifts its whole track; a poisoner shifts whatever it likes), so
-// one outvoted on more than half of the APs it voted on, and on at least min_outvoted_aps of
+// one outvoted on at least half of the APs it voted on, and on at least min_outvoted_aps of
 // them, is systematically off and is left out on every AP — also on those where one phone's
 // estimate is too uncertain to show a shift (APs outside the walked area: a single phone's
-// 95 % radius there is 20-40 m on the simulated office, tests/locate). A phone outvoted on
-// fewer APs keeps its readings everywhere else.
+// 95 % radius there is 20-60 m on the simulated office, tests/locate; a phone shifted 30 m is
+// outvoted on the other half). An honest phone was outvoted on no AP of 5 simulated surveys
+// (largest d/T 0.67), so half is far from what honesty produces. A phone outvoted on fewer
+// APs keeps its readings everywhere else.
 //
 // When nobody disagrees nothing is left out, so the map is `apmap locate`'s on the same rows,
 // and a site surveyed by one or two phones is always mapped exactly as `apmap locate` maps it.
@@ -65,7 +67,7 @@ struct ConsensusSettings {
                                // one walk past an AP at a scan every 1.5 s gives tens
   double mad_k = 3.0;          // k above (Hampel), ≥ 0
   double radius_scale = 1.52;  // 95 % → 99.9 % radius of a 2-D Gaussian, ≥ 1
-  int min_outvoted_aps = 3;    // APs a contributor must be outvoted on (and on more than half
+  int min_outvoted_aps = 3;    // APs a contributor must be outvoted on (and on at least half
                                // of those it voted on) to be left out on every AP, ≥ 1
 
   void Validate() const;  // throws std::invalid_argument
