@@ -3,7 +3,7 @@ project(apmap VERSION 0.1.0 LANGUAGES C CXX)
 
 # apmap: WiFi access-point localisation from smartphone sensors (Hansson & Tufvesson 2011).
 # Layers (see ../shared/STYLE.md and docs/architecture.md); dependencies point down only:
-#   core -> nav, imu, radio, locate -> position -> formats -> capi/store/server -> apps/apmap
+#   core -> nav, imu, radio, locate -> position -> fusion -> formats -> capi/store/server -> apps/apmap
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -33,7 +33,7 @@ endif()
 include(cmake/Dependencies.cmake)
 
 # Layers in dependency order (docs/architecture.md).
-foreach(layer IN ITEMS core nav imu radio locate position formats capi storage server)
+foreach(layer IN ITEMS core nav imu radio locate position fusion formats capi storage server)
   add_subdirectory(src/apmap/${layer})
 endforeach()
 add_subdirectory(apps/apmap)

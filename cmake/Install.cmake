@@ -5,7 +5,7 @@
 #   lib/cmake/apmap/apmap{Config,ConfigVersion,Targets}.cmake
 #                                             find_package(apmap): targets apmap::core, apmap::nav,
 #                                             apmap::imu, apmap::radio, apmap::locate,
-#                                             apmap::position,
+#                                             apmap::position, apmap::fusion,
 #                                             apmap::formats, apmap::capi
 #   lib/pkgconfig/apmap.pc, apmap-nav.pc      the C++ layers; the C API alone (plain C callers)
 # Every installed file is relocatable: the CMake package and the .pc files find the prefix from

@@ -36,7 +36,7 @@ add_test(NAME layers.includes COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_layers
 
 # Test folders mirror src/apmap/<layer>, plus the CLI tests, the install consumer test and
 # the Debian package test.
-foreach(dir IN ITEMS core nav imu radio locate position formats capi storage server web cli
+foreach(dir IN ITEMS core nav imu radio locate position fusion formats capi storage server web cli
     consumer package)
   add_subdirectory(${dir})
 endforeach()

@@ -15,11 +15,10 @@ add_executable(apmap
   cmd_position.cc
   cmd_serve.cc
   cmd_position_walk.cc
-  position_fusion.cc
   cmd_worker.cc
   server_store.cc)
 target_include_directories(apmap PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(apmap PRIVATE apmap::formats apmap::nav apmap::imu apmap::locate apmap::position
-  apmap::server
+  apmap::fusion   apmap::server
   CLI11::CLI11 nlohmann_json::nlohmann_json
   fmt::fmt apmap_warnings apmap_sanitize)

@@ -1,8 +1,8 @@
 // apmap eval-position: position people with the AP map (issue 10). `--wifi-only` positions
 // every WiFi scan of each log alone (position::LocateScan) and scores it against the log's
 // ground truth interpolated in time (position/scan_evaluation.h); without it, each log runs
-// through the PDR + WiFi particle filter (position_fusion.h) and every ground-truth point but
-// the first is scored (position/fused_walk.h); docs/position.md.
+// through the PDR + WiFi particle filter (fusion/recorded_walk_fusion.h) and every ground-truth
+// point but the first is scored (position/fused_walk.h); docs/position.md.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -16,12 +16,12 @@
 #include "apmap/formats/logs/log_reader.h"
 #include "apmap/formats/plots/plot.h"
 #include "apmap/formats/site/floor_plan_file.h"
+#include "apmap/fusion/recorded_walk_fusion.h"
 #include "apmap/position/scan_evaluation.h"
 #include "cli_common.h"
 #include "cli_limits.h"
 #include "commands.h"
 #include "nav_options.h"
-#include "position_fusion.h"
 
 namespace apmap::cli {
 namespace {
@@ -55,9 +55,11 @@ WalkScore FuseAndScore(const EvalPositionOptions& o, const std::string& path,
                        const position::ApMap& map, const position::WallMap* walls) {
   const formats::SensorLog log = LoadLog(path);
   if (log.truth.size() < 2) throw CommandError(path + ": the log has fewer than two truth points");
-  std::optional<FusionStart> start;
+  const nav::NavigatorSettings nav_settings = o.nav.Settings();
+  RequireHeadingInput(log, nav_settings);
+  std::optional<fusion::FusionStart> start;
   if (o.known_start) {
-    start = StartFromTruth(log);
+    start = fusion::StartFromTruth(log.truth);
     if (!start) throw CommandError(path + ": no two distinct truth points for a known start");
   }
   position::ParticleFilterSettings settings;
@@ -65,7 +67,8 @@ WalkScore FuseAndScore(const EvalPositionOptions& o, const std::string& path,
   settings.seed = o.seed;
   settings.scan_exponent = o.scan_exponent;
   settings.scan.negative_information = !o.no_negative_info;
-  const auto trajectory = FuseLog(log, map, walls, start, o.nav.Settings(), settings);
+  const auto trajectory =
+      fusion::FuseRecordedWalk(Streams(log), map, walls, start, nav_settings, settings);
   const position::WalkFusionEvaluation e = position::EvaluateFusedWalk(trajectory, log.truth);
   return {path, e.points, 0, e.before_first_point, position::Summarise(e.points)};
 }

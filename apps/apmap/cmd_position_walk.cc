@@ -16,11 +16,11 @@
 #include "apmap/formats/plots/plot.h"
 #include "apmap/formats/site/floor_plan_file.h"
 #include "apmap/formats/track/fused_trajectory_file.h"
+#include "apmap/fusion/recorded_walk_fusion.h"
 #include "cli_common.h"
 #include "cli_limits.h"
 #include "commands.h"
 #include "nav_options.h"
-#include "position_fusion.h"
 
 namespace apmap::cli {
 namespace {
@@ -80,6 +80,7 @@ void RunPosition(const PositionOptions& o) {
                            .outputs = {csv.string()},
                            .plots = {o.floor_map.empty() ? std::string() : image.string()}});
   const formats::SensorLog log = LoadLog(o.log);
+  RequireHeadingInput(log, nav_settings);
   const position::ApMap map = formats::ReadApMap(o.aps);
   std::vector<position::WallSegment> wall_segments;
   std::optional<position::WallMap> walls;
@@ -87,17 +88,17 @@ void RunPosition(const PositionOptions& o) {
     wall_segments = formats::ReadFloorPlanWalls(o.floor_map);
     walls.emplace(wall_segments);
   }
-  std::optional<FusionStart> start;
+  std::optional<fusion::FusionStart> start;
   if (!o.start.empty()) {
-    start = FusionStart{o.start[0], o.start[1], DegToRad(o.heading_deg.value_or(0.0)),
-                        o.floor.value_or(0)};
+    start = fusion::FusionStart{o.start[0], o.start[1], DegToRad(o.heading_deg.value_or(0.0)),
+                                o.floor.value_or(0)};
   }
   position::ParticleFilterSettings settings;
   settings.particles = o.particles;
   settings.seed = o.seed;
   settings.scan.negative_information = !o.no_negative_info;
-  const std::vector<position::FusedPoint> points =
-      FuseLog(log, map, walls ? &*walls : nullptr, start, nav_settings, settings);
+  const std::vector<position::FusedPoint> points = fusion::FuseRecordedWalk(
+      Streams(log), map, walls ? &*walls : nullptr, start, nav_settings, settings);
   std::filesystem::create_directories(dir);
   formats::WriteFusedTrajectory(csv, points);
   if (walls) PlotOverFloor(wall_segments, points, log.truth, image);

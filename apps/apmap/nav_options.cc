@@ -81,6 +81,10 @@ formats::SensorLog LoadLog(const std::string& path) {
   return log;
 }
 
+nav::RecordedStreams Streams(const formats::SensorLog& log) {
+  return {log.accel, log.gyro, log.mag, log.rotation_vector, log.wifi};
+}
+
 void RequireHeadingInput(const formats::SensorLog& log, const nav::NavigatorSettings& settings) {
   if (settings.tracker.orientation.heading_source == nav::HeadingSource::kRotationVector &&
       log.rotation_vector.empty()) {

@@ -8,6 +8,7 @@
 
 #include "apmap/formats/logs/sensor_log.h"
 #include "apmap/nav/navigator.h"
+#include "apmap/nav/replay.h"
 
 namespace apmap::cli {
 
@@ -29,6 +30,9 @@ struct NavOptions {
 
 // The log at path; CommandError when it has no accelerometer samples.
 formats::SensorLog LoadLog(const std::string& path);
+
+// The log's streams as the replay reads them (views into log).
+nav::RecordedStreams Streams(const formats::SensorLog& log);
 
 // CommandError (exit 1) when settings need a stream the log lacks (the rotation vector).
 void RequireHeadingInput(const formats::SensorLog& log, const nav::NavigatorSettings& settings);

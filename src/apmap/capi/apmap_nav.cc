@@ -1,5 +1,6 @@
-// extern "C" implementation of apmap_nav.h over apmap::nav::Navigator. Every entry point
-// catches everything: no exception crosses the C boundary.
+// extern "C" implementation of apmap_nav.h over apmap::fusion::FusedNavigator (the navigator
+// and, with a map, the PDR + WiFi particle filter). Every entry point catches everything: no
+// exception crosses the C boundary.
 #include "apmap/capi/apmap_nav.h"
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "apmap/fusion/fused_navigator.h"
 #include "apmap/nav/navigator.h"
 #include "apmap/position/particle_filter.h"
 
@@ -40,8 +42,8 @@ std::string Lower(std::string s) {
 }  // namespace
 
 struct apmap_nav {
-  explicit apmap_nav(const apmap::nav::NavigatorSettings& settings) : navigator(settings) {
-    navigator.SetStepCallback([this](const apmap::nav::TrajectoryPoint& p) {
+  explicit apmap_nav(const apmap::nav::NavigatorSettings& settings) : fused(settings) {
+    fused.SetStepCallback([this](const apmap::nav::TrajectoryPoint& p) {
       apmap_track_point out;
       out.t_s = p.t_s;
       out.x_m = p.position_m.x();
@@ -51,20 +53,22 @@ struct apmap_nav {
       out.error_m = p.error_m;
       out.step_index = p.step_index;
       points.push_back(out);
-      if (filter) {
-        filter->Predict({p.t_s, p.step_length_m, p.heading_rad});
-        if (filter->estimate().initialised) fused.push_back(ToFused(filter->estimate()));
-      }
     });
+    // One fused position per step (apmap_nav.h); a scan only weights the cloud.
+    fused.SetFusedCallback(
+        [this](const apmap::position::FilterEstimate& e, apmap::fusion::FusedEvent event) {
+          if (event == apmap::fusion::FusedEvent::kStep) fused_points.push_back(ToFused(e));
+        });
   }
-  apmap::nav::Navigator navigator;
+  const apmap::nav::Navigator& navigator() const { return fused.navigator(); }
+
+  // The map is declared before the fused navigator whose filter refers to it.
+  std::unique_ptr<apmap::position::ApMap> map;
+  apmap::fusion::FusedNavigator fused;
   std::deque<apmap_measurement> measurements;
   std::deque<apmap_track_point> points;
   std::vector<apmap::Measurement> scratch;
-  // Fusion (apmap_nav_set_ap_map): the filter refers to the map, so it is declared after it.
-  std::unique_ptr<apmap::position::ApMap> map;
-  std::unique_ptr<apmap::position::ParticleFilter> filter;
-  std::deque<apmap_fused_position> fused;
+  std::deque<apmap_fused_position> fused_points;
 };
 
 namespace {
@@ -297,7 +301,7 @@ apmap_status apmap_nav_push_accelerometer(apmap_nav* nav, double t_s, double x, 
                                           double z) {
   if (nav == nullptr) return APMAP_ERROR_NULL_ARGUMENT;
   return Guard([&] {
-    nav->navigator.PushAccelerometer(t_s, Eigen::Vector3d(x, y, z));
+    nav->fused.PushAccelerometer(t_s, Eigen::Vector3d(x, y, z));
     return APMAP_OK;
   });
 }
@@ -305,7 +309,7 @@ apmap_status apmap_nav_push_accelerometer(apmap_nav* nav, double t_s, double x, 
 apmap_status apmap_nav_push_gyroscope(apmap_nav* nav, double t_s, double x, double y, double z) {
   if (nav == nullptr) return APMAP_ERROR_NULL_ARGUMENT;
   return Guard([&] {
-    nav->navigator.PushGyroscope(t_s, Eigen::Vector3d(x, y, z));
+    nav->fused.PushGyroscope(t_s, Eigen::Vector3d(x, y, z));
     return APMAP_OK;
   });
 }
@@ -313,7 +317,7 @@ apmap_status apmap_nav_push_gyroscope(apmap_nav* nav, double t_s, double x, doub
 apmap_status apmap_nav_push_magnetometer(apmap_nav* nav, double t_s, double x, double y, double z) {
   if (nav == nullptr) return APMAP_ERROR_NULL_ARGUMENT;
   return Guard([&] {
-    nav->navigator.PushMagnetometer(t_s, Eigen::Vector3d(x, y, z));
+    nav->fused.PushMagnetometer(t_s, Eigen::Vector3d(x, y, z));
     return APMAP_OK;
   });
 }
@@ -322,7 +326,7 @@ apmap_status apmap_nav_push_rotation_vector(apmap_nav* nav, double t_s, double x
                                             double z) {
   if (nav == nullptr) return APMAP_ERROR_NULL_ARGUMENT;
   return Guard([&] {
-    nav->navigator.PushRotationVector(t_s, Eigen::Vector3d(x, y, z));
+    nav->fused.PushRotationVector(t_s, Eigen::Vector3d(x, y, z));
     return APMAP_OK;
   });
 }
@@ -347,7 +351,7 @@ apmap_status apmap_nav_push_wifi_scan_aged(apmap_nav* nav, double t_s, size_t co
     for (size_t i = 0; i < count; ++i) {
       if (bssids[i] == nullptr) return APMAP_ERROR_NULL_ARGUMENT;
       apmap::WifiObservation obs;
-      obs.bssid = bssids[i];
+      obs.bssid = Lower(bssids[i]);  // the map's form (ApMap keys are lower-case)
       if (obs.bssid.size() > 31) return APMAP_ERROR_INVALID_ARGUMENT;
       if (ssids != nullptr && ssids[i] != nullptr) obs.ssid = ssids[i];
       obs.rssi_dbm = rssi_dbm[i];
@@ -359,7 +363,7 @@ apmap_status apmap_nav_push_wifi_scan_aged(apmap_nav* nav, double t_s, size_t co
       scan.observations.push_back(std::move(obs));
     }
     nav->scratch.clear();
-    nav->navigator.PushWifiScan(scan, &nav->scratch);
+    nav->fused.PushWifiScan(scan, &nav->scratch);
     for (const apmap::Measurement& m : nav->scratch) {
       apmap_measurement out{};
       out.t_s = m.t_s;
@@ -372,10 +376,6 @@ apmap_status apmap_nav_push_wifi_scan_aged(apmap_nav* nav, double t_s, size_t co
       out.e_m = m.e_m;
       nav->measurements.push_back(out);
     }
-    if (nav->filter) {
-      for (apmap::WifiObservation& o : scan.observations) o.bssid = Lower(std::move(o.bssid));
-      nav->filter->Update(scan);
-    }
     return APMAP_OK;
   });
 }
@@ -383,12 +383,12 @@ apmap_status apmap_nav_push_wifi_scan_aged(apmap_nav* nav, double t_s, size_t co
 apmap_status apmap_nav_get_state(const apmap_nav* nav, apmap_nav_state* out) {
   if (nav == nullptr || out == nullptr) return APMAP_ERROR_NULL_ARGUMENT;
   return Guard([&] {
-    const apmap::nav::TrackerStatus st = nav->navigator.status();
-    out->t_s = nav->navigator.tracker().t_latest_s();
-    out->x_m = nav->navigator.position_m().x();
-    out->y_m = nav->navigator.position_m().y();
-    out->heading_rad = nav->navigator.heading_rad();
-    out->error_m = nav->navigator.ErrorM();
+    const apmap::nav::TrackerStatus st = nav->navigator().status();
+    out->t_s = nav->navigator().tracker().t_latest_s();
+    out->x_m = nav->navigator().position_m().x();
+    out->y_m = nav->navigator().position_m().y();
+    out->heading_rad = nav->navigator().heading_rad();
+    out->error_m = nav->navigator().ErrorM();
     out->steps = st.steps;
     out->gyro_bias_found = st.gyro_bias_found ? 1 : 0;
     out->dropped_samples = st.dropped_samples;
@@ -446,9 +446,9 @@ apmap_status apmap_nav_set_ap_map(apmap_nav* nav, const apmap_map_ap* aps, size_
       return APMAP_ERROR_INVALID_OPTIONS;
     }
     if (count == 0) {
-      nav->filter.reset();
+      nav->fused.StopFusion();
       nav->map.reset();
-      nav->fused.clear();
+      nav->fused_points.clear();
       return APMAP_OK;
     }
     std::vector<apmap::position::MapAp> rows;
@@ -468,34 +468,30 @@ apmap_status apmap_nav_set_ap_map(apmap_nav* nav, const apmap_map_ap* aps, size_
       rows.push_back(std::move(a));
     }
     auto map = std::make_unique<apmap::position::ApMap>(std::move(rows));  // invalid: throws
-    auto filter = std::make_unique<apmap::position::ParticleFilter>(*map, settings);
-    if (o.known_start != 0) {
-      const Eigen::Vector2d& p = nav->navigator.position_m();
-      // The navigator's heading is the frame the steps come in: the offset starts at 0.
-      filter->StartKnown({p.x(), p.y(), o.start_floor, 0.0});
-    }
-    nav->filter = std::move(filter);  // the old filter (referring to the old map) goes first
+    // The old filter (referring to the old map) goes first; settings were validated above.
+    nav->fused.StopFusion();
     nav->map = std::move(map);
-    nav->fused.clear();
+    nav->fused.StartFusion(*nav->map, settings, nullptr, o.known_start != 0, o.start_floor);
+    nav->fused_points.clear();
     return APMAP_OK;
   });
 }
 
 apmap_status apmap_nav_get_fused_position(const apmap_nav* nav, apmap_fused_position* out) {
   if (nav == nullptr || out == nullptr) return APMAP_ERROR_NULL_ARGUMENT;
-  if (!nav->filter) return APMAP_ERROR_INVALID_ARGUMENT;
-  *out = ToFused(nav->filter->estimate());
+  if (nav->fused.filter() == nullptr) return APMAP_ERROR_INVALID_ARGUMENT;
+  *out = ToFused(nav->fused.filter()->estimate());
   return APMAP_OK;
 }
 
 size_t apmap_nav_fused_count(const apmap_nav* nav) {
-  return nav == nullptr ? 0 : nav->fused.size();
+  return nav == nullptr ? 0 : nav->fused_points.size();
 }
 
 apmap_status apmap_nav_read_fused(apmap_nav* nav, apmap_fused_position* out, size_t capacity,
                                   size_t* written) {
   if (nav == nullptr) return APMAP_ERROR_NULL_ARGUMENT;
-  return Guard([&] { return Drain(nav->fused, out, capacity, written); });
+  return Guard([&] { return Drain(nav->fused_points, out, capacity, written); });
 }
 
 }  // extern "C"

@@ -1,69 +1,53 @@
 #include "apmap/nav/replay.h"
 
 #include <cmath>
-#include <limits>
 
 namespace apmap::nav {
+
+namespace {
+
+// Pushes every sample into a navigator and records what ReplayResult holds.
+class RecordingSink {
+ public:
+  RecordingSink(const NavigatorSettings& settings, ReplayResult& result)
+      : navigator_(settings), result_(result) {}
+  void OnRotationVector(const Vec3Sample& s) { navigator_.PushRotationVector(s.t_s, s.value); }
+  void OnGyroscope(const Vec3Sample& s) { navigator_.PushGyroscope(s.t_s, s.value); }
+  void OnMagnetometer(const Vec3Sample& s) { navigator_.PushMagnetometer(s.t_s, s.value); }
+  void OnAccelerometer(std::size_t index, const Vec3Sample& s) {
+    const int new_steps = navigator_.PushAccelerometer(s.t_s, s.value);
+    for (int k = 0; k < new_steps; ++k) {
+      const TrajectoryPoint& p = navigator_.NewPoint(k);
+      result_.steps.push_back(p);
+      result_.step_accel_index.push_back(index);
+      result_.trajectory.push_back({p.t_s, p.position_m.x(), p.position_m.y()});
+    }
+  }
+  void OnWifiScan(const WifiScan& scan) { navigator_.PushWifiScan(scan, &result_.measurements); }
+  const Navigator& navigator() const { return navigator_; }
+
+ private:
+  Navigator navigator_;
+  ReplayResult& result_;
+};
+
+}  // namespace
 
 ReplayResult ReplayNavigator(const NavigatorSettings& settings,
                              const std::vector<Vec3Sample>& accel,
                              const std::vector<Vec3Sample>& gyro,
                              const std::vector<Vec3Sample>& mag, const std::vector<WifiScan>& wifi,
                              const std::vector<Vec3Sample>& rotation_vector) {
-  Navigator navigator(settings);
   ReplayResult result;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  std::size_t ia = 0, ig = 0, im = 0, iw = 0, ir = 0;
-  bool first = true;
-  while (ia < accel.size() || ig < gyro.size() || im < mag.size() || iw < wifi.size() ||
-         ir < rotation_vector.size()) {
-    // The rotation vector first at a tie, like the gyroscope: the heading of the instant.
-    if (ir < rotation_vector.size()) {
-      const double tr = rotation_vector[ir].t_s;
-      if ((ia >= accel.size() || tr <= accel[ia].t_s) &&
-          (ig >= gyro.size() || tr <= gyro[ig].t_s) && (im >= mag.size() || tr <= mag[im].t_s) &&
-          (iw >= wifi.size() || tr <= wifi[iw].t_s)) {
-        if (first) {
-          first = false;
-          result.trajectory.push_back(
-              {tr, settings.tracker.start_position_m.x(), settings.tracker.start_position_m.y()});
-        }
-        navigator.PushRotationVector(tr, rotation_vector[ir].value);
-        ++ir;
-        continue;
-      }
-    }
-    const double ta = ia < accel.size() ? accel[ia].t_s : kInf;
-    const double tg = ig < gyro.size() ? gyro[ig].t_s : kInf;
-    const double tm = im < mag.size() ? mag[im].t_s : kInf;
-    const double tw = iw < wifi.size() ? wifi[iw].t_s : kInf;
-    if (first) {
-      first = false;
-      const double t0 = std::min({ta, tg, tm, tw});
-      result.trajectory.push_back(
-          {t0, settings.tracker.start_position_m.x(), settings.tracker.start_position_m.y()});
-    }
-    if (tg <= ta && tg <= tm && tg <= tw) {
-      navigator.PushGyroscope(gyro[ig].t_s, gyro[ig].value);
-      ++ig;
-    } else if (ta <= tm && ta <= tw) {
-      const int new_steps = navigator.PushAccelerometer(accel[ia].t_s, accel[ia].value);
-      for (int k = 0; k < new_steps; ++k) {
-        const TrajectoryPoint& p = navigator.NewPoint(k);
-        result.steps.push_back(p);
-        result.step_accel_index.push_back(ia);
-        result.trajectory.push_back({p.t_s, p.position_m.x(), p.position_m.y()});
-      }
-      ++ia;
-    } else if (tm <= tw) {
-      navigator.PushMagnetometer(mag[im].t_s, mag[im].value);
-      ++im;
-    } else {
-      navigator.PushWifiScan(wifi[iw], &result.measurements);
-      ++iw;
-    }
+  const RecordedStreams streams{accel, gyro, mag, rotation_vector, wifi};
+  const double t0_s = streams.FirstTimeS();
+  if (std::isfinite(t0_s)) {
+    result.trajectory.push_back(
+        {t0_s, settings.tracker.start_position_m.x(), settings.tracker.start_position_m.y()});
   }
-  result.status = navigator.status();
+  RecordingSink sink(settings, result);
+  ReplayInTimeOrder(streams, sink);
+  result.status = sink.navigator().status();
   return result;
 }
 

@@ -9,6 +9,10 @@
 // first to the second truth point.
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
+#include <limits>
+#include <span>
 #include <vector>
 
 #include "apmap/core/measurement.h"
@@ -17,6 +21,57 @@
 #include "apmap/nav/trajectory_evaluation.h"
 
 namespace apmap::nav {
+
+// Recorded sensor streams, each in time order (views: the vectors must outlive their use).
+struct RecordedStreams {
+  std::span<const Vec3Sample> accel, gyro, mag, rotation_vector;
+  std::span<const WifiScan> wifi;
+
+  // The earliest sample of any stream (where a replay starts); +inf when every stream is empty.
+  double FirstTimeS() const {
+    double t = std::numeric_limits<double>::infinity();
+    for (const auto* s : {&accel, &gyro, &mag, &rotation_vector}) {
+      if (!s->empty()) t = std::min(t, s->front().t_s);
+    }
+    if (!wifi.empty()) t = std::min(t, wifi.front().t_s);
+    return t;
+  }
+};
+
+// Every sample of streams, in the replay order above, to sink: sink.OnRotationVector(sample),
+// sink.OnGyroscope(sample), sink.OnAccelerometer(index, sample), sink.OnMagnetometer(sample),
+// sink.OnWifiScan(scan). The one merge behind ReplayNavigator and fusion/recorded_walk_fusion.h.
+template <class Sink>
+void ReplayInTimeOrder(const RecordedStreams& streams, Sink& sink) {
+  const auto& accel = streams.accel;
+  const auto& gyro = streams.gyro;
+  const auto& mag = streams.mag;
+  const auto& rv = streams.rotation_vector;
+  const auto& wifi = streams.wifi;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::size_t ia = 0, ig = 0, im = 0, iw = 0, ir = 0;
+  while (ia < accel.size() || ig < gyro.size() || im < mag.size() || iw < wifi.size() ||
+         ir < rv.size()) {
+    const double ta = ia < accel.size() ? accel[ia].t_s : kInf;
+    const double tg = ig < gyro.size() ? gyro[ig].t_s : kInf;
+    const double tm = im < mag.size() ? mag[im].t_s : kInf;
+    const double tw = iw < wifi.size() ? wifi[iw].t_s : kInf;
+    // The rotation vector first at a tie, like the gyroscope: the heading of the instant.
+    if (ir < rv.size() && rv[ir].t_s <= ta && rv[ir].t_s <= tg && rv[ir].t_s <= tm &&
+        rv[ir].t_s <= tw) {
+      sink.OnRotationVector(rv[ir++]);
+    } else if (tg <= ta && tg <= tm && tg <= tw) {
+      sink.OnGyroscope(gyro[ig++]);
+    } else if (ta <= tm && ta <= tw) {
+      sink.OnAccelerometer(ia, accel[ia]);
+      ++ia;
+    } else if (tm <= tw) {
+      sink.OnMagnetometer(mag[im++]);
+    } else {
+      sink.OnWifiScan(wifi[iw++]);
+    }
+  }
+}
 
 struct ReplayResult {
   // The start point (at the first sample time) and the position after every step.

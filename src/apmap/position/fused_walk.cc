@@ -4,20 +4,16 @@
 #include <cmath>
 
 namespace apmap::position {
-namespace {
-
-FusedPoint PointOf(const FilterEstimate& e) {
+FusedPoint ToFusedPoint(const FilterEstimate& e) {
   return {e.t_s, e.x_m, e.y_m, e.floor, e.has_floor, e.r95_m};
 }
-
-}  // namespace
 
 std::vector<FusedPoint> FuseWalk(ParticleFilter& filter, const std::vector<PdrStep>& steps,
                                  const std::vector<Scan>& scans, double t_start_s) {
   std::vector<FusedPoint> out;
   out.reserve(steps.size() + scans.size() + 1);
   if (filter.estimate().initialised) {
-    FusedPoint p = PointOf(filter.estimate());
+    FusedPoint p = ToFusedPoint(filter.estimate());
     p.t_s = t_start_s;
     out.push_back(p);
   }
@@ -26,9 +22,9 @@ std::vector<FusedPoint> FuseWalk(ParticleFilter& filter, const std::vector<PdrSt
     const bool step_next = k == scans.size() || (i < steps.size() && steps[i].t_s <= scans[k].t_s);
     if (step_next) {
       filter.Predict(steps[i++]);
-      if (filter.estimate().initialised) out.push_back(PointOf(filter.estimate()));
+      if (filter.estimate().initialised) out.push_back(ToFusedPoint(filter.estimate()));
     } else if (filter.Update(scans[k++])) {
-      out.push_back(PointOf(filter.estimate()));
+      out.push_back(ToFusedPoint(filter.estimate()));
     }
   }
   return out;

@@ -30,6 +30,9 @@ struct FusedPoint {
   double r95_m = 0.0;
 };
 
+// The trajectory point of a filter estimate.
+FusedPoint ToFusedPoint(const FilterEstimate& estimate);
+
 // The filter must be started (StartKnown or StartUnknown) by the caller; a known start gives
 // a first point at t_start_s. steps and scans each in time order.
 std::vector<FusedPoint> FuseWalk(ParticleFilter& filter, const std::vector<PdrStep>& steps,
