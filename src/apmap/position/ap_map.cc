@@ -78,7 +78,7 @@ ApMap::ApMap(std::vector<MapAp> aps, const ApMapSettings& settings) {
 }
 
 std::optional<std::size_t> ApMap::Find(std::string_view bssid) const {
-  const auto it = index_.find(std::string(bssid));
+  const auto it = index_.find(bssid);
   if (it == index_.end()) return std::nullopt;
   return it->second;
 }

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -70,6 +71,7 @@ class ApMap {
   std::size_t size() const { return aps_.size(); }
   const ResolvedAp& ap(std::size_t index) const { return aps_[index]; }
   const std::string& bssid(std::size_t index) const { return bssids_[index]; }
+  // Never allocates (heterogeneous lookup: no key string is built).
   std::optional<std::size_t> Find(std::string_view bssid) const;
 
   std::size_t site_count() const { return site_members_.size(); }
@@ -86,7 +88,14 @@ class ApMap {
  private:
   std::vector<ResolvedAp> aps_;
   std::vector<std::string> bssids_;
-  std::unordered_map<std::string, std::size_t> index_;
+  // Transparent hash and equality: Find(string_view) looks up without building a std::string.
+  struct KeyHash {
+    using is_transparent = void;
+    std::size_t operator()(std::string_view key) const noexcept {
+      return std::hash<std::string_view>{}(key);
+    }
+  };
+  std::unordered_map<std::string, std::size_t, KeyHash, std::equal_to<>> index_;
   std::vector<std::vector<std::size_t>> site_members_;
   std::vector<int> floors_;
   double default_c_dbm_ = 0.0, default_n_ = 0.0;

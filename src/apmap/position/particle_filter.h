@@ -51,9 +51,10 @@
 // circular mean heading offset and the mean scale.
 //
 // Deterministic: one std::mt19937_64 seeded from settings.seed; the same inputs and seed give
-// bit-identical output (on one build). After construction Predict allocates nothing; Update's
-// buffers are reserved for the map's size at construction, so its only allocation is the
-// temporary key of ApMap::Find per reading (and LocateScan's, once, at an unknown start).
+// bit-identical output (on one build). After construction Predict allocates nothing and
+// Update's buffers are reserved for the map's size at construction (ApMap::Find builds no key),
+// so neither allocates; the one exception is the unknown start's first scan (a ScanLocator,
+// once).
 #pragma once
 
 #include <cstddef>

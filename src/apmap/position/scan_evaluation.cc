@@ -27,6 +27,7 @@ WalkScanEvaluation EvaluateScans(const ApMap& map, const std::vector<Scan>& scan
                                  const std::vector<TruthPoint>& truth,
                                  const ScanSettings& settings) {
   WalkScanEvaluation out;
+  ScanLocator locator(map, settings);
   for (const Scan& scan : scans) {
     const std::optional<TruthPoint> at = InterpolateTruth(truth, scan.t_s);
     if (!at) {
@@ -35,7 +36,7 @@ WalkScanEvaluation EvaluateScans(const ApMap& map, const std::vector<Scan>& scan
     }
     ScoredFix s;
     s.t_s = scan.t_s;
-    s.fix = LocateScan(map, scan, settings);
+    s.fix = locator.Locate(scan);
     if (!s.fix.ok) {
       ++out.no_fix;
       continue;

@@ -54,7 +54,7 @@ RingTerm MakeTerm(const ResolvedAp& a, const Floor& floor, const LikelihoodSetti
   return MakeRingTerm(a, floor.Separation(a), s, age_s);
 }
 
-// Everything one floor's search needs.
+// Everything one floor's search needs (its term vectors are the locator's buffers).
 struct FloorProblem {
   Floor floor;
   Box box;
@@ -62,12 +62,59 @@ struct FloorProblem {
   std::vector<RingTerm> heard, unheard;
 };
 
-// Unheard sites whose loudest BSSID could reach the box above the threshold (μ + 2σ at the
-// box's nearest point), the loudest first, at most max_unheard_sites.
-std::vector<RingTerm> UnheardTerms(const ApMap& map, const std::vector<char>& site_heard,
-                                   const FloorProblem& p, const ScanSettings& s) {
+double CellLogLikelihood(const FloorProblem& p, const ScanSettings& s, double log_inlier,
+                         double log_outlier, double x, double y) {
   const LikelihoodSettings& ls = s.likelihood;
+  double ll = 0.0;
+  for (const RingTerm& t : p.heard) ll += HeardLogLikelihood(t, x, y, log_inlier, log_outlier);
+  for (const RingTerm& t : p.unheard) {
+    ll += MissLogLikelihood(t, x, y, ls.detection_threshold_dbm, ls.miss_probability);
+  }
+  return ll;
+}
+
+double LogEvidence(const std::vector<Cell>& leaves, double prior_area_m2) {
+  double max_ll = -std::numeric_limits<double>::infinity();
+  for (const Cell& c : leaves) max_ll = std::max(max_ll, c.ll);
+  double sum = 0.0;
+  for (const Cell& c : leaves) sum += std::exp(c.ll - max_ll) * c.size_m * c.size_m;
+  return max_ll + std::log(sum) - std::log(prior_area_m2);
+}
+
+}  // namespace
+
+// The locator's buffers: cleared, never shrunk, between calls.
+struct ScanLocator::Workspace {
+  std::vector<Reading> readings;
+  std::vector<char> site_heard;
+  std::vector<int> heard_per_site;
+  std::vector<Floor> floors;
+  // Prior extent of each floor of the map (and of the unknown floor): fixed by the map.
+  std::vector<std::pair<Floor, Box>> extents;
+  FloorProblem problem;
   std::vector<std::pair<double, RingTerm>> candidates;
+  std::vector<Cell> level, next, leaves, best_leaves;
+  std::vector<double> mass, dist;
+  std::vector<std::size_t> order;
+  double log_inlier = 0.0, log_outlier = 0.0;
+
+  const Box& ExtentOf(const Floor& f) const {
+    for (const auto& [floor, box] : extents) {
+      if (floor.known == f.known && floor.number == f.number) return box;
+    }
+    return extents.front().second;  // not reached: every candidate floor is a map floor
+  }
+  void UnheardTerms(const ApMap& map, const ScanSettings& s);
+  void Search(const ScanSettings& s);
+  void Summarise(Fix& fix);
+};
+
+// Unheard sites whose loudest BSSID could reach the box above the threshold (μ + 2σ at the
+// box's nearest point), the loudest first, at most max_unheard_sites, into problem.unheard.
+void ScanLocator::Workspace::UnheardTerms(const ApMap& map, const ScanSettings& s) {
+  const LikelihoodSettings& ls = s.likelihood;
+  const FloorProblem& p = problem;
+  candidates.clear();
   for (std::size_t site = 0; site < map.site_count(); ++site) {
     if (site_heard[site]) continue;
     RingTerm best;
@@ -86,27 +133,14 @@ std::vector<RingTerm> UnheardTerms(const ApMap& map, const std::vector<char>& si
   std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(keep),
                     candidates.end(),
                     [](const auto& a, const auto& b) { return a.first > b.first; });
-  std::vector<RingTerm> out;
-  out.reserve(keep);
-  for (std::size_t k = 0; k < keep; ++k) out.push_back(candidates[k].second);
-  return out;
+  problem.unheard.clear();
+  for (std::size_t k = 0; k < keep; ++k) problem.unheard.push_back(candidates[k].second);
 }
 
-double CellLogLikelihood(const FloorProblem& p, const ScanSettings& s, double x, double y) {
-  const LikelihoodSettings& ls = s.likelihood;
-  const double log_inlier = std::log1p(-ls.outlier_fraction);
-  const double log_outlier = std::log(ls.outlier_fraction / ls.rssi_span_db);
-  double ll = 0.0;
-  for (const RingTerm& t : p.heard) ll += HeardLogLikelihood(t, x, y, log_inlier, log_outlier);
-  for (const RingTerm& t : p.unheard) {
-    ll += MissLogLikelihood(t, x, y, ls.detection_threshold_dbm, ls.miss_probability);
-  }
-  return ll;
-}
-
-// Coarse grid, then the keep_cells best cells split 4 × 4 per level down to res_m; returns the
-// leaves (they tile the box).
-std::vector<Cell> Search(const FloorProblem& p, const ScanSettings& s) {
+// Coarse grid, then the keep_cells best cells split 4 × 4 per level down to res_m; the leaves
+// (they tile the box) into leaves.
+void ScanLocator::Workspace::Search(const ScanSettings& s) {
+  const FloorProblem& p = problem;
   double size_m = s.coarse_m;
   const double w = p.box.x1 - p.box.x0, h = p.box.y1 - p.box.y0;
   while ((std::ceil(w / size_m)) * (std::ceil(h / size_m)) >
@@ -115,56 +149,46 @@ std::vector<Cell> Search(const FloorProblem& p, const ScanSettings& s) {
   }
   const int nx = std::max(1, static_cast<int>(std::ceil(w / size_m)));
   const int ny = std::max(1, static_cast<int>(std::ceil(h / size_m)));
-  std::vector<Cell> level;
-  level.reserve(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
+  level.clear();
   for (int j = 0; j < ny; ++j) {
     for (int i = 0; i < nx; ++i) {
       const double x = p.box.x0 + (i + 0.5) * size_m, y = p.box.y0 + (j + 0.5) * size_m;
-      level.push_back({x, y, size_m, CellLogLikelihood(p, s, x, y)});
+      level.push_back({x, y, size_m, CellLogLikelihood(p, s, log_inlier, log_outlier, x, y)});
     }
   }
-  std::vector<Cell> leaves;
+  leaves.clear();
   const auto by_ll = [](const Cell& a, const Cell& b) { return a.ll > b.ll; };
   while (size_m > s.res_m * (1.0 + 1e-9)) {
     const std::size_t keep = std::min(level.size(), s.keep_cells);
     std::partial_sort(level.begin(), level.begin() + static_cast<std::ptrdiff_t>(keep), level.end(),
                       by_ll);
     leaves.insert(leaves.end(), level.begin() + static_cast<std::ptrdiff_t>(keep), level.end());
-    std::vector<Cell> next;
-    next.reserve(keep * 16);
+    next.clear();
     const double child_m = size_m / 4.0;
     for (std::size_t k = 0; k < keep; ++k) {
       const Cell& c = level[k];
       for (int j = 0; j < 4; ++j) {
         for (int i = 0; i < 4; ++i) {
           const double x = c.x_m + (i - 1.5) * child_m, y = c.y_m + (j - 1.5) * child_m;
-          next.push_back({x, y, child_m, CellLogLikelihood(p, s, x, y)});
+          next.push_back({x, y, child_m, CellLogLikelihood(p, s, log_inlier, log_outlier, x, y)});
         }
       }
     }
-    level = std::move(next);
+    level.swap(next);
     size_m = child_m;
   }
   leaves.insert(leaves.end(), level.begin(), level.end());
-  return leaves;
 }
 
-double LogEvidence(const std::vector<Cell>& leaves, double prior_area_m2) {
+// Posterior mean, HPD area and the 95 % quantile of the distance from the mean, of best_leaves.
+void ScanLocator::Workspace::Summarise(Fix& fix) {
+  const std::vector<Cell>& cells = best_leaves;
   double max_ll = -std::numeric_limits<double>::infinity();
-  for (const Cell& c : leaves) max_ll = std::max(max_ll, c.ll);
-  double sum = 0.0;
-  for (const Cell& c : leaves) sum += std::exp(c.ll - max_ll) * c.size_m * c.size_m;
-  return max_ll + std::log(sum) - std::log(prior_area_m2);
-}
-
-// Posterior mean, HPD area and the 95 % quantile of the distance from the mean.
-void Summarise(std::vector<Cell> leaves, Fix& fix) {
-  double max_ll = -std::numeric_limits<double>::infinity();
-  for (const Cell& c : leaves) max_ll = std::max(max_ll, c.ll);
-  std::vector<double> mass(leaves.size());
+  for (const Cell& c : cells) max_ll = std::max(max_ll, c.ll);
+  mass.resize(cells.size());
   double total = 0.0, mx = 0.0, my = 0.0;
-  for (std::size_t k = 0; k < leaves.size(); ++k) {
-    const Cell& c = leaves[k];
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    const Cell& c = cells[k];
     mass[k] = std::exp(c.ll - max_ll) * c.size_m * c.size_m;
     total += mass[k];
     mx += mass[k] * c.x_m;
@@ -173,21 +197,21 @@ void Summarise(std::vector<Cell> leaves, Fix& fix) {
   fix.x_m = mx / total;
   fix.y_m = my / total;
 
-  std::vector<std::size_t> order(leaves.size());
+  order.resize(cells.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return leaves[a].ll > leaves[b].ll; });
+            [&](std::size_t a, std::size_t b) { return cells[a].ll > cells[b].ll; });
   double acc = 0.0, area = 0.0;
   for (std::size_t k : order) {
     if (acc >= 0.95 * total) break;
     acc += mass[k];
-    area += leaves[k].size_m * leaves[k].size_m;
+    area += cells[k].size_m * cells[k].size_m;
   }
   fix.area95_m2 = area;
 
-  std::vector<double> dist(leaves.size());
-  for (std::size_t k = 0; k < leaves.size(); ++k) {
-    dist[k] = std::hypot(leaves[k].x_m - fix.x_m, leaves[k].y_m - fix.y_m);
+  dist.resize(cells.size());
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    dist[k] = std::hypot(cells[k].x_m - fix.x_m, cells[k].y_m - fix.y_m);
   }
   std::sort(order.begin(), order.end(),
             [&](std::size_t a, std::size_t b) { return dist[a] < dist[b]; });
@@ -200,8 +224,6 @@ void Summarise(std::vector<Cell> leaves, Fix& fix) {
   }
   fix.r95_m = std::max(radial_m, std::sqrt(area / M_PI));
 }
-
-}  // namespace
 
 void Validate(const ScanSettings& s) {
   Validate(s.likelihood);
@@ -217,11 +239,55 @@ void Validate(const ScanSettings& s) {
   }
 }
 
-Fix LocateScan(const ApMap& map, const Scan& scan, const ScanSettings& settings) {
-  Validate(settings);
+ScanLocator::ScanLocator(const ApMap& map, const ScanSettings& settings)
+    : map_(map), settings_(settings), work_(std::make_unique<Workspace>()) {
+  Validate(settings_);
+  Workspace& w = *work_;
+  const LikelihoodSettings& ls = settings_.likelihood;
+  w.log_inlier = std::log1p(-ls.outlier_fraction);
+  w.log_outlier = std::log(ls.outlier_fraction / ls.rssi_span_db);
+  // Sized for the map and the settings' bounds: a coarse level, the split levels of the keep
+  // cells (16 per kept cell; ≤ 8 levels from a 2 m cell to a 0.5 m one and a box grown 4⁶ ×).
+  w.readings.reserve(map.size());
+  w.site_heard.assign(map.site_count(), 0);
+  w.heard_per_site.assign(map.site_count(), 0);
+  w.floors.reserve(map.floors().size() + 1);
+  w.problem.heard.reserve(map.size());
+  w.problem.unheard.reserve(settings_.max_unheard_sites);
+  w.candidates.reserve(map.site_count());
+  const std::size_t split = 16 * settings_.keep_cells;
+  const std::size_t cells = settings_.max_coarse_cells + 8 * split;
+  w.level.reserve(std::max(settings_.max_coarse_cells, split));
+  w.next.reserve(std::max(settings_.max_coarse_cells, split));
+  for (auto* v : {&w.leaves, &w.best_leaves}) v->reserve(cells);
+  w.mass.reserve(cells);
+  w.dist.reserve(cells);
+  w.order.reserve(cells);
+  // The prior area of each candidate floor: the floor's AP extent plus the margin.
+  std::vector<Floor> all_floors;
+  for (int f : map.floors()) all_floors.push_back({true, f});
+  if (all_floors.empty()) all_floors.push_back({});
+  for (const Floor& floor : all_floors) {
+    Box extent;
+    for (std::size_t k = 0; k < map.size(); ++k) {
+      if (floor.Holds(map.ap(k))) extent.Add(map.ap(k).x_m, map.ap(k).y_m);
+    }
+    extent.Grow(settings_.margin_m);
+    w.extents.emplace_back(floor, extent);
+  }
+}
+
+ScanLocator::~ScanLocator() = default;
+ScanLocator::ScanLocator(ScanLocator&&) noexcept = default;
+
+Fix ScanLocator::Locate(const Scan& scan) {
+  const ApMap& map = map_;
+  const ScanSettings& settings = settings_;
+  Workspace& w = *work_;
   Fix fix;
   // One reading per map AP (the strongest, should a scan list a BSSID twice).
-  std::vector<Reading> readings;
+  std::vector<Reading>& readings = w.readings;
+  readings.clear();
   for (const WifiObservation& o : scan.observations) {
     if (!std::isfinite(o.rssi_dbm) || o.rssi_dbm >= 0.0) continue;
     const auto index = map.Find(o.bssid);
@@ -242,8 +308,10 @@ Fix LocateScan(const ApMap& map, const Scan& scan, const ScanSettings& settings)
   std::sort(readings.begin(), readings.end(), [](const Reading& a, const Reading& b) {
     return a.rssi_dbm != b.rssi_dbm ? a.rssi_dbm > b.rssi_dbm : a.ap < b.ap;
   });
-  std::vector<char> site_heard(map.site_count(), 0);
-  std::vector<int> heard_per_site(map.site_count(), 0);
+  std::vector<char>& site_heard = w.site_heard;
+  std::vector<int>& heard_per_site = w.heard_per_site;
+  std::fill(site_heard.begin(), site_heard.end(), 0);
+  std::fill(heard_per_site.begin(), heard_per_site.end(), 0);
   std::size_t used_sites = 0, keep = 0;
   for (const Reading& r : readings) {
     const std::size_t site = map.ap(r.ap).site;
@@ -261,7 +329,8 @@ Fix LocateScan(const ApMap& map, const Scan& scan, const ScanSettings& settings)
   fix.used = readings.size();
   if (fix.sites == 1) fix.flags |= kFixSingleAp;
 
-  std::vector<Floor> floors;
+  std::vector<Floor>& floors = w.floors;
+  floors.clear();
   for (const Reading& r : readings) {
     const ResolvedAp& a = map.ap(r.ap);
     if (a.has_floor && std::none_of(floors.begin(), floors.end(),
@@ -272,12 +341,16 @@ Fix LocateScan(const ApMap& map, const Scan& scan, const ScanSettings& settings)
   if (floors.empty()) floors.push_back({});
   if (map.floors().empty()) fix.flags |= kFixUnknownFloor;
 
-  std::vector<double> evidence;
-  std::vector<std::vector<Cell>> leaves;
-  std::vector<std::size_t> unheard_counts;
-  for (const Floor& floor : floors) {
-    FloorProblem p;
+  // Each candidate floor searched in turn; the leaves of the best so far kept in best_leaves.
+  double best_evidence = -std::numeric_limits<double>::infinity(), norm = 0.0;
+  std::size_t best = 0, best_unheard = 0;
+  for (std::size_t f = 0; f < floors.size(); ++f) {
+    const Floor& floor = floors[f];
+    FloorProblem& p = w.problem;
     p.floor = floor;
+    p.box = Box{};
+    p.heard.clear();
+    p.unheard.clear();
     for (const Reading& r : readings) {
       const ResolvedAp& a = map.ap(r.ap);
       RingTerm t = MakeTerm(a, floor, settings.likelihood, r.age_s);
@@ -287,33 +360,37 @@ Fix LocateScan(const ApMap& map, const Scan& scan, const ScanSettings& settings)
       if (floor.Holds(a)) p.box.Add(a.x_m, a.y_m);
     }
     p.box.Grow(settings.margin_m);
-    Box extent;
-    for (std::size_t k = 0; k < map.size(); ++k) {
-      if (floor.Holds(map.ap(k))) extent.Add(map.ap(k).x_m, map.ap(k).y_m);
+    p.prior_area_m2 = std::max(w.ExtentOf(floor).area(), p.box.area());
+    if (settings.negative_information) w.UnheardTerms(map, settings);
+    w.Search(settings);
+    const double z = LogEvidence(w.leaves, p.prior_area_m2);
+    // Σ exp(z_f − z_best) accumulated with a running maximum (rescaled when it changes).
+    if (f == 0 || z > best_evidence) {
+      norm = (f == 0 ? 0.0 : norm * std::exp(best_evidence - z)) + 1.0;
+      best_evidence = z;
+      best = f;
+      best_unheard = p.unheard.size();
+      w.best_leaves.swap(w.leaves);
+    } else {
+      norm += std::exp(z - best_evidence);
     }
-    extent.Grow(settings.margin_m);
-    p.prior_area_m2 = std::max(extent.area(), p.box.area());
-    if (settings.negative_information) p.unheard = UnheardTerms(map, site_heard, p, settings);
-    leaves.push_back(Search(p, settings));
-    evidence.push_back(LogEvidence(leaves.back(), p.prior_area_m2));
-    unheard_counts.push_back(p.unheard.size());
   }
-  const std::size_t best = static_cast<std::size_t>(
-      std::max_element(evidence.begin(), evidence.end()) - evidence.begin());
-  double norm = 0.0;
-  for (double z : evidence) norm += std::exp(z - evidence[best]);
   fix.floor_probability = 1.0 / norm;
   if (fix.floor_probability < settings.ambiguous_floor_probability) {
     fix.flags |= kFixFloorAmbiguous;
   }
   fix.floor = floors[best].number;
   fix.has_floor = floors[best].known;
-  fix.unheard = unheard_counts[best];
-  Summarise(std::move(leaves[best]), fix);
+  fix.unheard = best_unheard;
+  w.Summarise(fix);
   const double r_discrepancy_m = kR95PerSigma * settings.discrepancy_sigma_m;
   fix.r95_m = std::hypot(fix.r95_m, r_discrepancy_m);
   fix.ok = true;
   return fix;
+}
+
+Fix LocateScan(const ApMap& map, const Scan& scan, const ScanSettings& settings) {
+  return ScanLocator(map, settings).Locate(scan);
 }
 
 std::string FixFlagNames(std::uint32_t flags) {

@@ -24,10 +24,12 @@
 // Cost: (used readings + unheard sites) × cells log/erfc evaluations, bounded by
 // max_heard_sites, max_unheard_sites and max_coarse_cells: 5–7 ms of CPU per scan on a
 // 1 800-BSSID map on a loaded 2-core box (bench/position_benchmark.cc, docs/performance.md).
+// ScanLocator (below) does it without allocating; LocateScan is the one-call form.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -85,8 +87,38 @@ struct Fix {
 // Throws std::invalid_argument naming the rule when a setting is outside its range.
 void Validate(const ScanSettings& settings);
 
-// Never fails for valid settings: a scan without map APs gives ok = false and kFixNoMapAps.
-// Throws std::invalid_argument only for invalid settings (checked on every call: cheap).
+// LocateScan with its working memory kept between calls: the readings, the likelihood terms of
+// every candidate floor, the search's cells and the posterior summary's buffers live in the
+// locator and are reused, sized at construction for the map and the settings' bounds, so a
+// Locate allocates nothing once they have grown to the largest scan seen (in practice from the
+// first call on: tests/position/scan_locator_alloc_test.cc). Settings are validated once, here.
+// The map must outlive the locator. One locator per thread (Locate changes its buffers).
+class ScanLocator {
+ public:
+  // Throws std::invalid_argument for invalid settings.
+  explicit ScanLocator(const ApMap& map, const ScanSettings& settings = {});
+  ~ScanLocator();
+  ScanLocator(ScanLocator&&) noexcept;
+  ScanLocator& operator=(ScanLocator&&) = delete;  // refers to its map
+  ScanLocator(const ScanLocator&) = delete;
+  ScanLocator& operator=(const ScanLocator&) = delete;
+
+  // Never fails: a scan without map APs gives ok = false and kFixNoMapAps.
+  Fix Locate(const Scan& scan);
+
+  const ScanSettings& settings() const { return settings_; }
+  const ApMap& map() const { return map_; }
+
+ private:
+  struct Workspace;
+  const ApMap& map_;
+  ScanSettings settings_;
+  std::unique_ptr<Workspace> work_;
+};
+
+// The convenience form: a ScanLocator for this one call (its buffers are allocated and freed
+// each time; callers that position many scans keep a ScanLocator). Never fails for valid
+// settings; throws std::invalid_argument only for invalid settings.
 Fix LocateScan(const ApMap& map, const Scan& scan, const ScanSettings& settings = {});
 
 // The flag names ("single_ap|floor_ambiguous"), '|'-separated, for files and --json.
