@@ -40,6 +40,7 @@ struct EvalPositionOptions {
   NavOptions nav;
   bool json = false;
   bool no_negative_info = false;
+  double shadowing_correlation = position::LikelihoodSettings{}.shadowing_correlation;
   std::string plot_dir;
 };
 
@@ -67,6 +68,7 @@ WalkScore FuseAndScore(const EvalPositionOptions& o, const std::string& path,
   settings.seed = o.seed;
   settings.scan_exponent = o.scan_exponent;
   settings.scan.negative_information = !o.no_negative_info;
+  settings.scan.likelihood.shadowing_correlation = o.shadowing_correlation;
   const auto trajectory =
       fusion::FuseRecordedWalk(Streams(log), map, walls, start, nav_settings, settings);
   const position::WalkFusionEvaluation e = position::EvaluateFusedWalk(trajectory, log.truth);
@@ -113,6 +115,7 @@ void RunEvalPosition(const EvalPositionOptions& o) {
   }
   position::ScanSettings settings;
   settings.negative_information = !o.no_negative_info;
+  settings.likelihood.shadowing_correlation = o.shadowing_correlation;
   RequireInputFiles(o.logs);
   RequireInputFiles(o.aps);
   if (!o.floor_map.empty()) RequireInputFile(o.floor_map);
@@ -156,12 +159,13 @@ void RunEvalPosition(const EvalPositionOptions& o) {
   if (o.json) {
     nlohmann::json walks_json = nlohmann::json::array();
     for (const WalkScore& w : walks) {
-      nlohmann::json errors = nlohmann::json::array();
-      for (const auto& f : w.fixes) errors.push_back(f.error_m);
+      nlohmann::json errors = nlohmann::json::array(), radii = nlohmann::json::array();
+      for (const auto& f : w.fixes) errors.push_back(f.error_m), radii.push_back(f.fix.r95_m);
       nlohmann::json j = SummaryJson(w.summary);
       j.erase("mean_m");
       j["file"] = w.file;
       j["errors_m"] = errors;
+      j["r95_m"] = radii;
       if (o.wifi_only) {
         j["no_fix"] = w.no_fix;
         j["outside_truth"] = w.outside_truth;
@@ -221,6 +225,10 @@ void RegisterPositionCommands(CLI::App& app) {
   o->nav.Add(*cmd);
   cmd->add_flag("--no-negative-info", o->no_negative_info,
                 "do not use the map's unheard APs (negative information)");
+  cmd->add_option("--shadowing-correlation", o->shadowing_correlation,
+                  "fraction of the shadowing common to all readings of a scan (marginalised; 0: "
+                  "readings independent)")
+      ->check(InRange(0.0, 0.95));
   cmd->add_flag("--json", o->json, "print one JSON document");
   cmd->add_option("--plot", o->plot_dir, "write DIR/position_cdf.png (needs gnuplot)");
   cmd->callback([o]() { RunEvalPosition(*o); });

@@ -37,6 +37,7 @@ struct PositionOptions {
   std::uint64_t seed = 1;
   bool json = false;
   bool no_negative_info = false;
+  double shadowing_correlation = position::LikelihoodSettings{}.shadowing_correlation;
   NavOptions nav;
 };
 
@@ -97,6 +98,7 @@ void RunPosition(const PositionOptions& o) {
   settings.particles = o.particles;
   settings.seed = o.seed;
   settings.scan.negative_information = !o.no_negative_info;
+  settings.scan.likelihood.shadowing_correlation = o.shadowing_correlation;
   const std::vector<position::FusedPoint> points = fusion::FuseRecordedWalk(
       Streams(log), map, walls ? &*walls : nullptr, start, nav_settings, settings);
   std::filesystem::create_directories(dir);
@@ -158,6 +160,10 @@ void RegisterPositionWalkCommand(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Random seed (the same seed gives the same output)");
   cmd->add_flag("--no-negative-info", o->no_negative_info,
                 "do not use the map's unheard APs (negative information)");
+  cmd->add_option("--shadowing-correlation", o->shadowing_correlation,
+                  "fraction of the shadowing common to all readings of a scan (marginalised; 0: "
+                  "readings independent)")
+      ->check(InRange(0.0, 0.95));
   cmd->add_flag("--json", o->json, "Print one JSON document instead of the summary");
   o->nav.Add(*cmd);
   cmd->callback([o] { RunPosition(*o); });

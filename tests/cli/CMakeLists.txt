@@ -339,6 +339,10 @@ apmap_add_cli_test(position_bad_floor_map EXIT 1 STDERR "bad_floor\\.geojson: no
           ${FIX}/position/bad_floor.geojson -o pf_bad)
 apmap_add_cli_test(range_position_particles EXIT 2 STDERR "^--particles: 0 is not in \\[1, 1e\\+06\\]$"
   COMMAND position ${WALK} --aps ${FIX}/position/small_aps.csv --particles 0)
+apmap_add_cli_test(range_eval_position_shadowing_correlation EXIT 2
+  STDERR "^--shadowing-correlation: 1 is not in \\[0, 0.95\\]$"
+  COMMAND eval-position ${WALK} --aps ${FIX}/position/small_aps.csv --wifi-only
+  --shadowing-correlation 1)
 apmap_add_cli_test(position_no_aps EXIT 2 STDERR "--aps is required"
   COMMAND position ${WALK} -o pf_bad)
 apmap_locate_cli_chain(position_refuses_to_overwrite_its_map EXIT 2 STDERR "refusing to overwrite"

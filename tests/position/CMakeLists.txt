@@ -2,6 +2,7 @@ apmap_add_test(apmap_position_tests
   SOURCES
     ap_map_test.cc
     scan_locator_test.cc
+    scan_likelihood_test.cc
     scan_grouping_test.cc
     scan_evaluation_test.cc
     particle_filter_test.cc

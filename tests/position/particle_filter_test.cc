@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -39,7 +40,8 @@ struct Walk {
 
 // The walker goes north along x = 10 from y = 2, 0.7 m per step, 1 step/s; the PDR reports
 // lengths 10 % long and a heading 0.12 rad (7°) off, with 5 % / 0.03 rad per-step noise; a
-// scan every 3 s (the true position, 6 dB shadowing).
+// scan every 3 s (the true position, 6 dB shadowing of which half the variance is common to
+// the scan: the world the likelihood assumes).
 Walk CorridorWalk(const std::vector<TrueAp>& aps, int steps, unsigned seed, bool with_scans) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> n01(0.0, 1.0);
@@ -52,7 +54,7 @@ Walk CorridorWalk(const std::vector<TrueAp>& aps, int steps, unsigned seed, bool
     w.truth.push_back({t, 10.0, y, 0, false});
     w.steps.push_back({t, 0.7 * 1.1 * (1.0 + 0.05 * n01(rng)), 0.12 + 0.03 * n01(rng)});
     if (with_scans && k % 3 == 0) {
-      Scan s = Simulate(aps, 10.0, y, 0, 6.0, rng);
+      Scan s = testing::SimulateCorrelated(aps, 10.0, y, 0, rng);
       s.t_s = t + 0.1;
       w.scans.push_back(s);
     }
@@ -118,6 +120,58 @@ TEST(ParticleFilter, UnknownStartConvergesAfterAFewScans) {
   EXPECT_LT(late[late.size() / 2], 3.0);
   EXPECT_LT(late[late.size() * 9 / 10], 5.0);
   EXPECT_LT(ErrorAt(traj, w.truth.back()), 4.0);
+}
+
+// An absolute heading (the navigator's frame is the map's; here 7° off): the unknown start's
+// heading offset starts as a known start's instead of uniform, so the first scans need only
+// place the cloud, not also turn it: the track converges sooner.
+TEST(ParticleFilter, UnknownStartWithAKnownFrameConvergesSooner) {
+  const auto aps = CorridorAps();
+  const ApMap map(MapOf(aps, 2.448, false));
+  const Walk w = CorridorWalk(aps, 160, 5, true);
+  ParticleFilterSettings s;
+  s.particles = 3000;
+  const auto early_errors = [&](bool heading_known) {
+    ParticleFilter f(map, s);
+    f.StartUnknown(heading_known);
+    const auto traj = FuseWalk(f, w.steps, w.scans, 0.0);
+    std::vector<double> e;  // scans 2–10 (steps 6–30)
+    for (std::size_t k = 6; k <= 30; ++k) e.push_back(ErrorAt(traj, w.truth[k]));
+    std::sort(e.begin(), e.end());
+    return e;
+  };
+  const auto uniform = early_errors(false), known = early_errors(true);
+  std::printf("steps 6-30: median %.2f m (uniform heading) vs %.2f m (known frame)\n",
+              uniform[uniform.size() / 2], known[known.size() / 2]);
+  EXPECT_LT(known[known.size() / 2], 0.8 * uniform[uniform.size() / 2]);
+  EXPECT_LT(known[known.size() / 2], 4.0);
+}
+
+// A map whose APs are all 8 m off to the east, each AP's r95 saying 2.448 · 8 m (a survey's
+// shared drift). Every scan's likelihood peaks 8 m from the walker; blurring it by the map's
+// common error (σ_m = √(σ_d² + σ̄_p²)) lets the dead reckoning hold the track, the sharp
+// likelihood drags it east.
+TEST(ParticleFilter, AScanFromAVagueMapPullsLess) {
+  const auto aps = CorridorAps();
+  std::vector<MapAp> rows = MapOf(aps, 2.448 * 8.0, false);
+  for (MapAp& a : rows) a.x_m += 8.0;
+  const ApMap map(rows);
+  const Walk w = CorridorWalk(aps, 160, 3, true);
+  const auto median_error = [&](bool blur) {
+    ParticleFilterSettings s;
+    s.particles = 1000;
+    s.map_blur = blur;
+    ParticleFilter f(map, s);
+    f.StartKnown({10.0, 2.0, 0, 0.0});
+    const auto traj = FuseWalk(f, w.steps, w.scans, 0.0);
+    std::vector<double> e;
+    for (const TruthPoint& t : w.truth) e.push_back(ErrorAt(traj, t));
+    std::sort(e.begin(), e.end());
+    return e[e.size() / 2];
+  };
+  const double sharp = median_error(false), blurred = median_error(true);
+  std::printf("map 8 m off: median %.2f m blurred vs %.2f m sharp\n", blurred, sharp);
+  EXPECT_LT(blurred, 0.85 * sharp);
 }
 
 TEST(ParticleFilter, ParticlesDoNotCrossWalls) {

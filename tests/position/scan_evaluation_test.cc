@@ -32,7 +32,7 @@ TEST(EvaluateScans, ScoresScansInsideTheTruthSpan) {
   std::vector<Scan> scans;
   for (int k = -2; k <= 62; k += 2) {
     const double x = 5.0 + 75.0 * k / 60.0;
-    Scan s = testing::Simulate(world, x, 20.0, 0, 6.0, rng);
+    Scan s = testing::SimulateCorrelated(world, x, 20.0, 0, rng);
     s.t_s = k;
     scans.push_back(s);
   }

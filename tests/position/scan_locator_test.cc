@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -28,16 +29,21 @@ struct Score {
   double median_m = 0.0, p90_m = 0.0, coverage = 0.0;
 };
 
-// Phones uniform in [x0, x1] × [y0, y1]; errors of LocateScan against the truth.
+// Phones uniform in [x0, x1] × [y0, y1]; errors of LocateScan against the truth. Each scan's
+// readings share an offset N(0, offset_sigma_db²) besides their own shadowing N(0, own_db²);
+// by default the world the likelihood assumes (testing::SimulateCorrelated).
 Score Simulated(const ApMap& map, const std::vector<TrueAp>& world, double x0, double x1, double y0,
-                double y1, int count, unsigned seed, const ScanSettings& settings = {}) {
+                double y1, int count, unsigned seed, const ScanSettings& settings = {},
+                double offset_sigma_db = testing::kHalfShadowingDb,
+                double own_db = testing::kHalfShadowingDb) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> ux(x0, x1), uy(y0, y1);
+  std::normal_distribution<double> offset(0.0, 1.0);
   std::vector<double> errors;
   int inside = 0;
   for (int k = 0; k < count; ++k) {
-    const double x = ux(rng), y = uy(rng);
-    const Fix fix = LocateScan(map, Simulate(world, x, y, 0, 6.0, rng), settings);
+    const double x = ux(rng), y = uy(rng), b = offset_sigma_db * offset(rng);
+    const Fix fix = LocateScan(map, Simulate(world, x, y, 0, own_db, rng, -90.0, b), settings);
     EXPECT_TRUE(fix.ok);
     const double e = std::hypot(fix.x_m - x, fix.y_m - y);
     errors.push_back(e);
@@ -49,7 +55,8 @@ Score Simulated(const ApMap& map, const std::vector<TrueAp>& world, double x0, d
 }
 
 // A 120 × 75 m floor with an AP every 15 m, map positions off by σ = 1 m per axis (r95 2.45 m),
-// 6 dB shadowing as the likelihood assumes: metre-level fixes and an honest radius.
+// 6 dB shadowing of which half the variance is common to the scan (4.24 dB each), as the
+// likelihood assumes: metre-level fixes and an honest radius.
 TEST(LocateScan, AccurateAndCalibratedOnAGridOfAps) {
   const std::vector<TrueAp> world = GridAps(8, 5, 15.0);
   std::vector<MapAp> rows = MapOf(world, 2.448, false);
@@ -58,9 +65,60 @@ TEST(LocateScan, AccurateAndCalibratedOnAGridOfAps) {
   for (MapAp& a : rows) a.x_m += off(rng), a.y_m += off(rng);
   const ApMap map(rows);
   const Score s = Simulated(map, world, 5.0, 115.0, 5.0, 70.0, 300, 11);
+  std::printf("grid, 4.2 dB scan offsets: median %.2f m, p90 %.2f m, %.0f %% inside r95\n",
+              s.median_m, s.p90_m, 100.0 * s.coverage);
   EXPECT_LT(s.median_m, 4.0);
   EXPECT_GT(s.coverage, 0.90);
   EXPECT_LE(s.coverage, 1.0);
+}
+
+// The same floor. Scans whose readings share half their shadowing (ρ = 0.5): the independent
+// model (ρ = 0) takes a common +4 dB for "closer to every AP" and its radius, narrowed by
+// readings that are not independent, misses the truth; marginalising the offset is better on
+// both counts. Scans with independent readings: the marginalised model gives up part of the
+// readings' common level (a bounded loss).
+TEST(LocateScan, AScanOffsetIsMarginalised) {
+  const std::vector<TrueAp> world = GridAps(8, 5, 15.0);
+  const ApMap map(MapOf(world, 2.448, false));
+  ScanSettings independent;
+  independent.likelihood.shadowing_correlation = 0.0;
+  const Score with = Simulated(map, world, 5.0, 115.0, 5.0, 70.0, 200, 13);
+  const Score without = Simulated(map, world, 5.0, 115.0, 5.0, 70.0, 200, 13, independent);
+  std::printf("rho 0.5: marginalised %.2f / %.2f m, %.0f %%; independent %.2f / %.2f m, %.0f %%\n",
+              with.median_m, with.p90_m, 100.0 * with.coverage, without.median_m, without.p90_m,
+              100.0 * without.coverage);
+  EXPECT_LT(with.median_m, 0.9 * without.median_m);
+  EXPECT_GT(with.coverage, without.coverage + 0.1);
+  const Score clean = Simulated(map, world, 5.0, 115.0, 5.0, 70.0, 200, 17, {}, 0.0, 6.0);
+  const Score clean_independent =
+      Simulated(map, world, 5.0, 115.0, 5.0, 70.0, 200, 17, independent, 0.0, 6.0);
+  std::printf("no offsets: marginalised %.2f m, %.0f %%; independent %.2f m, %.0f %%\n",
+              clean.median_m, 100.0 * clean.coverage, clean_independent.median_m,
+              100.0 * clean_independent.coverage);
+  // The model then takes 4.24 dB per reading where the world has 6: over-confident in each
+  // reading, not in the scan (the coverage holds).
+  EXPECT_LT(clean.median_m, 1.5 * clean_independent.median_m);
+  EXPECT_GT(clean.coverage, 0.90);
+}
+
+// A map whose APs are all off by the same 12 m (a survey's dead-reckoning drift is shared by
+// the APs placed from one stretch of the walk), each AP's r95 saying so (2.448 · 12 m). The
+// likelihood treats the APs' errors as independent and averages them down; the fix inherits
+// the common shift whole, which the radius's common map term (σ̄_p) carries.
+TEST(LocateScan, TheRadiusCarriesTheMapsCommonError) {
+  const std::vector<TrueAp> world = GridAps(8, 5, 15.0);
+  std::vector<MapAp> rows = MapOf(world, 2.448 * 12.0, false);
+  for (MapAp& a : rows) a.x_m += 12.0;
+  const ApMap map(rows);
+  ScanSettings independent_map;
+  independent_map.map_error_common = false;
+  const Score with = Simulated(map, world, 10.0, 110.0, 10.0, 65.0, 200, 23);
+  const Score without = Simulated(map, world, 10.0, 110.0, 10.0, 65.0, 200, 23, independent_map);
+  std::printf(
+      "common 12 m map error: median %.2f m, %.0f %% inside r95 (%.0f %% without the term)\n",
+      with.median_m, 100.0 * with.coverage, 100.0 * without.coverage);
+  EXPECT_GT(with.coverage, 0.90);
+  EXPECT_LT(without.coverage, with.coverage - 0.1);
 }
 
 // One AP's map position is 40 m from where it is (replaced, moved to another room), APs every
@@ -136,7 +194,7 @@ TEST(LocateScan, ChoosesTheFloorWithTheMostEvidence) {
   for (int k = 0; k < 100; ++k) {
     const int floor = 1 + k % 2;
     const double x = ux(rng), y = uy(rng);
-    const Fix fix = LocateScan(map, Simulate(world, x, y, floor, 6.0, rng));
+    const Fix fix = LocateScan(map, testing::SimulateCorrelated(world, x, y, floor, rng));
     ASSERT_TRUE(fix.ok);
     EXPECT_TRUE(fix.has_floor);
     right += fix.floor == floor ? 1 : 0;

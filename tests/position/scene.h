@@ -56,9 +56,12 @@ inline std::vector<MapAp> MapOf(const std::vector<TrueAp>& aps, double r95_m, bo
 }
 
 // A scan at (x, y) on floor: model RSSI (1 m AP height, 15 dB and 4 m per floor apart) plus
-// shadowing; readings below threshold_dbm are not heard.
+// shadowing per reading and offset_db common to every reading of the scan (the phone's
+// orientation and the walker's body: scan_likelihood.h); readings below threshold_dbm are not
+// heard.
 inline Scan Simulate(const std::vector<TrueAp>& aps, double x_m, double y_m, int floor,
-                     double shadowing_db, std::mt19937& rng, double threshold_dbm = -90.0) {
+                     double shadowing_db, std::mt19937& rng, double threshold_dbm = -90.0,
+                     double offset_db = 0.0) {
   std::normal_distribution<double> noise(0.0, shadowing_db);
   Scan scan;
   for (std::size_t k = 0; k < aps.size(); ++k) {
@@ -67,11 +70,24 @@ inline Scan Simulate(const std::vector<TrueAp>& aps, double x_m, double y_m, int
     const double dz = 4.0 * apart;
     const double d =
         std::sqrt((x_m - a.x_m) * (x_m - a.x_m) + (y_m - a.y_m) * (y_m - a.y_m) + 1.0 + dz * dz);
-    const double rssi = a.c_dbm - 10.0 * a.n * std::log10(d) - 15.0 * apart + noise(rng);
+    const double rssi =
+        a.c_dbm - 10.0 * a.n * std::log10(d) - 15.0 * apart + offset_db + noise(rng);
     if (rssi < threshold_dbm) continue;
     scan.observations.push_back({Bssid(static_cast<int>(k)), "", std::round(rssi), 2437.0, 0.0});
   }
   return scan;
+}
+
+// The world the default likelihood assumes (scan_likelihood.h): 6 dB shadowing, half of its
+// variance common to the readings of one scan (ρ = 0.5): 4.24 dB each.
+inline constexpr double kHalfShadowingDb = 4.2426406871192848;
+
+// A scan of that world: a common offset N(0, 4.24²) drawn for the scan, 4.24 dB per reading.
+inline Scan SimulateCorrelated(const std::vector<TrueAp>& aps, double x_m, double y_m, int floor,
+                               std::mt19937& rng) {
+  std::normal_distribution<double> offset(0.0, kHalfShadowingDb);
+  const double b = offset(rng);
+  return Simulate(aps, x_m, y_m, floor, kHalfShadowingDb, rng, -90.0, b);
 }
 
 }  // namespace apmap::position::testing

@@ -14,6 +14,10 @@ void FusedNavigator::StartFusion(const position::ApMap& map,
   if (known_start) {
     const Eigen::Vector2d& p = navigator_.position_m();
     filter->StartKnown({p.x(), p.y(), start_floor, 0.0});
+  } else {
+    // An absolute heading puts the steps in the map's frame: the start heading is known.
+    filter->StartUnknown(navigator_.settings().tracker.orientation.heading_reference !=
+                         nav::HeadingReference::kRelative);
   }
   filter_ = std::move(filter);
 }

@@ -7,7 +7,9 @@
 //
 // Known start: the filter starts at the navigator's position when the map is set, with heading
 // offset 0 (the navigator's own start heading is the frame its steps come in). Unknown start:
-// the first scan with a map AP initialises the cloud (particle_filter.h).
+// the first scan with a map AP initialises the cloud (particle_filter.h), with the heading
+// offset uniform, or, when the navigator's heading is absolute (HeadingReference kAbsolute or
+// kAbsoluteStart: magnetic north and the site's rotation), as at a known start.
 //
 // Per sample nothing is allocated beyond what Navigator and ParticleFilter allocate (both:
 // nothing per sensor sample; the filter's per-scan key lookups). Not copyable or movable: the

@@ -43,7 +43,12 @@ void ParticleFilterSettings::Validate() const {
 
 ParticleFilter::ParticleFilter(const ApMap& map, const ParticleFilterSettings& settings,
                                const WallMap* walls)
-    : map_(map), settings_(settings), walls_(walls), rng_(settings.seed) {
+    : map_(map),
+      settings_(settings),
+      walls_(walls),
+      rng_(settings.seed),
+      model_(settings.scan.likelihood),
+      locator_(map, settings.scan) {
   settings_.Validate();
   map_floors_ = map.floors();
   const std::size_t n = settings_.particles;
@@ -70,9 +75,7 @@ ParticleFilter::ParticleFilter(const ApMap& map, const ParticleFilterSettings& s
     unheard_terms_[f].reserve(settings_.scan.max_unheard_sites);
   }
   candidates_.reserve(map.site_count());
-  const LikelihoodSettings& ls = settings_.scan.likelihood;
-  log_inlier_ = std::log1p(-ls.outlier_fraction);
-  log_outlier_ = std::log(ls.outlier_fraction / ls.rssi_span_db);
+  scratch_.resize(3 * map.size());
   StartUnknown();
 }
 
@@ -103,8 +106,9 @@ void ParticleFilter::StartKnown(const KnownStart& start) {
   ComputeEstimate();
 }
 
-void ParticleFilter::StartUnknown() {
+void ParticleFilter::StartUnknown(bool heading_known) {
   initialised_ = false;
+  unknown_heading_known_ = heading_known;
   std::fill(last_sighting_s_.begin(), last_sighting_s_.end(),
             -std::numeric_limits<double>::infinity());
   estimate_ = FilterEstimate{};
@@ -257,16 +261,9 @@ void ParticleFilter::BuildTerms(double box_x0, double box_y0, double box_x1, dou
   }
 }
 
-double ParticleFilter::LogLikelihood(std::size_t floor_index, double x_m, double y_m) const {
-  const LikelihoodSettings& ls = settings_.scan.likelihood;
-  double ll = 0.0;
-  for (const RingTerm& t : heard_terms_[floor_index]) {
-    ll += HeardLogLikelihood(t, x_m, y_m, log_inlier_, log_outlier_);
-  }
-  for (const RingTerm& t : unheard_terms_[floor_index]) {
-    ll += MissLogLikelihood(t, x_m, y_m, ls.detection_threshold_dbm, ls.miss_probability);
-  }
-  return ll;
+double ParticleFilter::LogLikelihood(std::size_t floor_index, double x_m, double y_m) {
+  return ScanLogLikelihood(heard_terms_[floor_index], unheard_terms_[floor_index], x_m, y_m, model_,
+                           scratch_.data());
 }
 
 bool ParticleFilter::Update(const Scan& scan) {
@@ -282,8 +279,19 @@ bool ParticleFilter::Update(const Scan& scan) {
   }
   BuildTerms(x0, y0, x1, y1);
   const double beta = settings_.scan_exponent;
+  double blur_m = 0.0;
+  if (settings_.map_blur) {
+    const Fix fix = locator_.Locate(scan);
+    if (fix.ok) {
+      const double sigma_d = settings_.scan.discrepancy_sigma_m;
+      blur_m = std::hypot(sigma_d, fix.map_sigma_m);
+      estimate_.map_blur_m = blur_m;
+    }
+  }
   for (std::size_t j = 0; j < x_.size(); ++j) {
-    log_w_[j] += beta * LogLikelihood(floor_[j], x_[j], y_[j]);
+    const double dx = blur_m > 0.0 ? blur_m * normal_(rng_) : 0.0;
+    const double dy = blur_m > 0.0 ? blur_m * normal_(rng_) : 0.0;
+    log_w_[j] += beta * LogLikelihood(floor_[j], x_[j] + dx, y_[j] + dy);
   }
   ++estimate_.scans;
   NormaliseAndMaybeResample();
@@ -292,9 +300,9 @@ bool ParticleFilter::Update(const Scan& scan) {
 }
 
 bool ParticleFilter::InitialiseFromScan(const Scan& scan) {
-  const Fix fix = LocateScan(map_, scan, settings_.scan);
+  const Fix fix = locator_.Locate(scan);
   if (!fix.ok) return false;
-  // LocateScan selected its readings the same way; SelectReadings' buffers still hold them.
+  // The locator selected its readings the same way; SelectReadings' buffers still hold them.
   const ParticleFilterSettings& s = settings_;
   const double sigma_m =
       std::max(s.global_min_sigma_m, s.global_r95_factor * fix.r95_m / kR95PerSigma);
@@ -308,7 +316,8 @@ bool ParticleFilter::InitialiseFromScan(const Scan& scan) {
     const double ux = normal_(rng_), uy = normal_(rng_);
     x_[j] = fix.x_m + sigma_m * ux;
     y_[j] = fix.y_m + sigma_m * uy;
-    offset_[j] = kPi * (1.0 - 2.0 * uniform_(rng_));
+    offset_[j] = unknown_heading_known_ ? WrapAngle(s.start_heading_sigma_rad * normal_(rng_))
+                                        : kPi * (1.0 - 2.0 * uniform_(rng_));
     scale_[j] = std::clamp(1.0 + s.start_scale_sigma * normal_(rng_), s.scale_min, s.scale_max);
     floor_[j] = floor_index;
     // L^β / q: −log q = (ux² + uy²) / 2 + const.

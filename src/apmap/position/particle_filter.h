@@ -24,7 +24,7 @@
 // the plan, e.g. a door, survives; log weights, so nothing underflows). A floor change happens
 // with floor_change_probability per step (to an adjacent floor of the map).
 //
-// Update, on every WiFi scan: log w_j += β · log L(scan | p_j, floor_j), with L the scan
+// Update, on every WiFi scan: log w_j += β · log L(scan | p_j + σ_m ξ_j, floor_j), with L the scan
 // likelihood of position/scan_likelihood.h exactly as LocateScan uses it (same reading
 // selection: one reading per BSSID, the max_heard_sites strongest sites, a site's BSSIDs
 // averaged; negative information from the loudest unheard sites that could reach the cloud's
@@ -32,9 +32,17 @@
 // MS ILC rows are such repeats) whose sighting time t − age was already used is skipped: the
 // same measurement must not weight the cloud twice. Its AP still counts as heard. β ≤ 1 tempers the
 // product over scans: consecutive scans 2–4 s apart see the same map errors, so they are not
-// independent evidence (β = 1 treats them as if they were). Resampling: systematic (Kitagawa 1996;
-// Arulampalam et al. 2002), when the effective sample size 1 / Σ w_j² falls below resample_fraction
-// · N.
+// independent evidence (β = 1 treats them as if they were). How well the map is known where
+// the scan is: the APs a scan hears share a common position error of about σ̄_p (the single-
+// scan fix's map term, scan_locator.h), plus the model discrepancy σ_d, so the scan's
+// likelihood is the independent-AP one convolved with N(0, σ_m² I), σ_m² = σ_d² + σ̄_p²: a scan
+// from where the map is vague pulls the cloud less sharply, one from where it is well known as
+// before, and distinct places stay distinct (a convolution, not a flattening). Each particle
+// evaluates L at its position plus one draw of N(0, σ_m² I): an unbiased estimate of the
+// convolved likelihood (the random-weight / pseudo-marginal particle filter: Beaumont 2003,
+// Andrieu & Roberts 2009), at the cost of one likelihood as before. Resampling: systematic
+// (Kitagawa 1996; Arulampalam et al. 2002), when the effective sample size 1 / Σ w_j² falls below
+// resample_fraction · N.
 //
 // Start: known (position, heading offset 0 with σ_δ0, scale 1 with σ_s0, position with σ_p0), or
 // unknown (global localisation): at the first scan with a map AP, positions are drawn from
@@ -44,17 +52,18 @@
 // scan posterior, so the widened proposal costs particles, not correctness. The heading offset
 // is uniform on (−π, π]: one scan says nothing about the walking direction and the navigator's
 // frame is arbitrary without a start heading; the steps and scans that follow (and the walls)
-// select it. Steps before that first scan move nothing (there is no cloud yet).
+// select it. With an absolute heading (magnetic north and the site's rotation) the frame is the
+// map's, and δ starts as at a known start. Steps before that first scan move nothing (there is no
+// cloud yet).
 //
 // Output after every step and scan: the weighted mean position, r95 = the weighted 95 %
 // quantile of the particles' distances from that mean, the weighted-majority floor, the
 // circular mean heading offset and the mean scale.
 //
 // Deterministic: one std::mt19937_64 seeded from settings.seed; the same inputs and seed give
-// bit-identical output (on one build). After construction Predict allocates nothing and
-// Update's buffers are reserved for the map's size at construction (ApMap::Find builds no key),
-// so neither allocates; the one exception is the unknown start's first scan (a ScanLocator,
-// once).
+// bit-identical output (on one build). After construction neither Predict nor Update allocates:
+// Update's buffers, and those of the ScanLocator it keeps (for κ and the unknown start), are
+// sized for the map at construction, and ApMap::Find builds no key.
 #pragma once
 
 #include <cstddef>
@@ -96,7 +105,9 @@ struct ParticleFilterSettings {
   // near a place are shared by every scan made there, and they decorrelate over the ~10–20 m
   // an AP misplaced by a dead-reckoned survey is off (docs/position.md), i.e. 7–15 s of
   // walking at 1.4 m/s: 3–5 scans carry the evidence of one, so β ≈ 1/5.
-  double scan_exponent = 0.2;      // β in (0, 1]
+  double scan_exponent = 0.2;  // β in (0, 1]
+  // Each scan's likelihood blurred by the map's common error there, σ_m (see above); false: not.
+  bool map_blur = true;
   double resample_fraction = 0.5;  // in (0, 1]
 
   void Validate() const;  // throws std::invalid_argument naming the rule
@@ -125,6 +136,7 @@ struct FilterEstimate {
   double heading_offset_rad = 0.0;
   double step_scale = 1.0;
   double effective_fraction = 0.0;  // ESS / N
+  double map_blur_m = 0.0;          // σ_m of the latest scan, m (0 without map_blur)
   std::int64_t steps = 0, scans = 0, resamples = 0;
 };
 
@@ -138,7 +150,10 @@ class ParticleFilter {
   // Restart from a known start (position spread σ_p0, heading offset spread σ_δ0).
   void StartKnown(const KnownStart& start);
   // Restart with an unknown start: the next scan with a map AP initialises the cloud.
-  void StartUnknown();
+  // heading_known: the navigator's heading is in the map's frame (an absolute heading with the
+  // site's rotation, nav/orientation_tracker.h), so the heading offset starts as a known
+  // start's, N(0, σ_δ0), instead of uniform on (−π, π].
+  void StartUnknown(bool heading_known = false);
 
   void Predict(const PdrStep& step);  // never throws
   // Returns true when the scan was used (initialised or weighted the cloud). Never throws.
@@ -159,7 +174,7 @@ class ParticleFilter {
   };
   bool SelectReadings(const Scan& scan);
   void BuildTerms(double box_x0, double box_y0, double box_x1, double box_y1);
-  double LogLikelihood(std::size_t floor_index, double x_m, double y_m) const;
+  double LogLikelihood(std::size_t floor_index, double x_m, double y_m);
   bool InitialiseFromScan(const Scan& scan);
   void NormaliseAndMaybeResample();
   void Resample();
@@ -173,6 +188,7 @@ class ParticleFilter {
   std::normal_distribution<double> normal_{0.0, 1.0};
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   bool initialised_ = false;
+  bool unknown_heading_known_ = false;
   std::vector<int> map_floors_;  // the map's floors (empty: none)
 
   // Particles, structure of arrays.
@@ -194,7 +210,9 @@ class ParticleFilter {
   std::int64_t stamp_ = 0;
   std::vector<std::vector<RingTerm>> heard_terms_, unheard_terms_;  // per floor index
   std::vector<std::pair<double, RingTerm>> candidates_;
-  double log_inlier_ = 0.0, log_outlier_ = 0.0;
+  ScanLikelihoodModel model_;
+  ScanLocator locator_;
+  std::vector<double> scratch_;  // ScanLogLikelihood's: 3 per heard term
   FilterEstimate estimate_;
 };
 

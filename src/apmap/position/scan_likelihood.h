@@ -4,7 +4,7 @@
 //   d²  = |p − â_i|² + h² + (Δ·H)²                 h: AP above the phone, H: floor height
 //   μ_i = C_i − 5 n_i log10(d² + σ_p²) − Δ·FAF     thesis (9.1.1) + Seidel & Rappaport's
 //                                                  floor attenuation factor (IEEE TAP 1992)
-//   σ_i² = σ_R² + σ_C² [unfitted] + s_i² σ_p² / (d² + 2.4 σ_p²),   s_i = 10 n_i / ln 10
+//   σ_i² = (1 − ρ) σ_R² + σ_C² [unfitted] + s_i² σ_p² / (d² + 2.4 σ_p²),   s_i = 10 n_i / ln 10
 // These are the first two moments of the log distance to an AP whose true place is
 // a ~ N(â, σ_p² I) (σ_p: its map r95 / 2.448, plus the distance the phone walked since a cached
 // reading was taken, v·age), matched at both ends: far away (d ≫ σ_p) ln|p − a| ≈ ln d with
@@ -26,9 +26,31 @@
 //
 // Readings of several BSSIDs of one site share one propagation path (their shadowing is the
 // same), so each site's log-likelihood is the mean over its heard BSSIDs, not the sum.
+//
+// The scan's common offset. Shadowing is not independent between the links of one receiver:
+// what stands around the phone (the walker's body, which absorbs 5–10 dB at 2.4 GHz, Della Rosa
+// et al. 2012; shelves, the corridor's walls; the phone's orientation) is on every link, and
+// the propagation models used for network planning give the shadow fading of one mobile's
+// links to different transmitters a cross-correlation ρ = 0.5 (3GPP TR 25.996 §5.3.1; TR
+// 36.814 Table A.2.1.1-3). So the shadowing σ_R is split into a part common to every reading of
+// the scan, b ~ N(0, σ_b²) with σ_b² = ρ σ_R², and the readings' own parts, (1 − ρ) σ_R² in
+// σ_i² above. Readings are independent only given b, so b is marginalised:
+//   L(p) = ∫ Π_i L_i(R_i − b | p) N(b; 0, σ_b²) db
+//        ≈ Π_i L_i(R_i − b̂ | p) · exp(−b̂² / 2σ_b²) / √(σ_b² H)          (Laplace)
+// with b̂ the responsibility-weighted least-squares offset at p (one reweighting: γ_i the
+// inlier probability of reading i at the plain weighted mean) and H = Σ ω_i γ_i / σ_i² + 1/σ_b²
+// its precision (ω_i the site weight above). 40 readings then no longer pretend to be 40
+// independent measurements of a distance when they share part of their error (on the MS ILC
+// walks the per-scan mean residual at the true position varies by 6–8 dB from scan to scan,
+// against 1 dB for independent readings: docs/position.md). The unheard sites are judged
+// against the same offset (μ + b̂). ρ = 0 gives the independent model exactly.
+// (The readings' total spread stays σ_R; the site weight ω_i keeps the BSSIDs of one site from
+// counting as independent, as before.)
 #pragma once
 
 #include <cmath>
+#include <cstddef>
+#include <span>
 
 #include "apmap/position/ap_map.h"
 
@@ -50,6 +72,9 @@ struct LikelihoodSettings {
   double floor_attenuation_db = 15.0;  // FAF per floor, dB, ≥ 0 (Seidel & Rappaport: 13–16)
   double floor_height_m = 4.0;         // H, m, ≥ 0
   double walker_speed_mps = 1.4;       // v, m/s, ≥ 0: walking speed (Bohannon 1997)
+  // ρ in [0, 1): the fraction of the shadowing variance σ_R² common to every reading of one
+  // scan (above: 3GPP's 0.5 for the links of one mobile). 0: readings independent.
+  double shadowing_correlation = 0.5;
 };
 
 // One AP as seen from one candidate floor, everything but the position precomputed.
@@ -58,7 +83,7 @@ struct RingTerm {
   double c_dbm = 0.0;      // C − Δ·FAF
   double half_10n = 0.0;   // 5 n: μ = c − 5 n log10(d²)
   double slope2 = 0.0;     // s² = (10 n / ln 10)²
-  double var_fixed = 0.0;  // σ_R² (+ σ_C²)
+  double var_fixed = 0.0;  // (1 − ρ) σ_R² (+ σ_C²)
   double var_pos = 0.0;    // σ_p², m²
   double vertical2 = 0.0;  // h² + (Δ·H)², m²
   double rssi_dbm = 0.0;   // the reading (heard terms)
@@ -92,7 +117,8 @@ inline double HeardLogLikelihood(const RingTerm& t, double x_m, double y_m, doub
   return t.weight * (hi + std::log1p(std::exp(lo - hi)));
 }
 
-// log P(miss | p) of a site heard by none of its BSSIDs.
+// log P(miss | p) of a site heard by none of its BSSIDs (threshold_dbm: R_th − b for a scan
+// offset b).
 inline double MissLogLikelihood(const RingTerm& t, double x_m, double y_m, double threshold_dbm,
                                 double q) {
   double mu = 0.0, var = 0.0;
@@ -101,6 +127,24 @@ inline double MissLogLikelihood(const RingTerm& t, double x_m, double y_m, doubl
   if (u > 6.0) return std::log(q);  // erfc(6) = 2e-17: audible for sure
   return std::log(q + (1.0 - q) * 0.5 * std::erfc(u));
 }
+
+// The constants of the likelihood, from its settings once.
+struct ScanLikelihoodModel {
+  explicit ScanLikelihoodModel(const LikelihoodSettings& settings);
+  double log_inlier = 0.0;      // log(1 − ε)
+  double log_outlier = 0.0;     // log(ε / W)
+  double threshold_dbm = 0.0;   // R_th
+  double miss_q = 0.0;          // q
+  double offset_var_db2 = 0.0;  // σ_b² = ρ σ_R²
+};
+
+// log L(scan | p) at (x, y): the heard terms (rssi_dbm and weight set) and the unheard sites'
+// terms, with the scan's common offset marginalised (above; σ_b = 0: the plain sum of
+// HeardLogLikelihood and MissLogLikelihood). scratch: at least 3 · heard.size() doubles (the
+// terms' μ, σ² and normalising log at p). Shared by LocateScan's cells and the particle filter's
+// particles.
+double ScanLogLikelihood(std::span<const RingTerm> heard, std::span<const RingTerm> unheard,
+                         double x_m, double y_m, const ScanLikelihoodModel& model, double* scratch);
 
 // The term of map AP a seen from a candidate floor floors_apart (≥ 0) floors away, for a reading
 // age_s (≥ 0; NaN or negative: 0) seconds old: everything above but the position and the

@@ -62,17 +62,6 @@ struct FloorProblem {
   std::vector<RingTerm> heard, unheard;
 };
 
-double CellLogLikelihood(const FloorProblem& p, const ScanSettings& s, double log_inlier,
-                         double log_outlier, double x, double y) {
-  const LikelihoodSettings& ls = s.likelihood;
-  double ll = 0.0;
-  for (const RingTerm& t : p.heard) ll += HeardLogLikelihood(t, x, y, log_inlier, log_outlier);
-  for (const RingTerm& t : p.unheard) {
-    ll += MissLogLikelihood(t, x, y, ls.detection_threshold_dbm, ls.miss_probability);
-  }
-  return ll;
-}
-
 double LogEvidence(const std::vector<Cell>& leaves, double prior_area_m2) {
   double max_ll = -std::numeric_limits<double>::infinity();
   for (const Cell& c : leaves) max_ll = std::max(max_ll, c.ll);
@@ -96,7 +85,13 @@ struct ScanLocator::Workspace {
   std::vector<Cell> level, next, leaves, best_leaves;
   std::vector<double> mass, dist;
   std::vector<std::size_t> order;
-  double log_inlier = 0.0, log_outlier = 0.0;
+  std::vector<double> scratch;  // ScanLogLikelihood's: 3 per heard term
+  ScanLikelihoodModel model;
+
+  explicit Workspace(const LikelihoodSettings& s) : model(s) {}
+  double CellLogLikelihood(double x, double y) {
+    return ScanLogLikelihood(problem.heard, problem.unheard, x, y, model, scratch.data());
+  }
 
   const Box& ExtentOf(const Floor& f) const {
     for (const auto& [floor, box] : extents) {
@@ -153,7 +148,7 @@ void ScanLocator::Workspace::Search(const ScanSettings& s) {
   for (int j = 0; j < ny; ++j) {
     for (int i = 0; i < nx; ++i) {
       const double x = p.box.x0 + (i + 0.5) * size_m, y = p.box.y0 + (j + 0.5) * size_m;
-      level.push_back({x, y, size_m, CellLogLikelihood(p, s, log_inlier, log_outlier, x, y)});
+      level.push_back({x, y, size_m, CellLogLikelihood(x, y)});
     }
   }
   leaves.clear();
@@ -170,7 +165,7 @@ void ScanLocator::Workspace::Search(const ScanSettings& s) {
       for (int j = 0; j < 4; ++j) {
         for (int i = 0; i < 4; ++i) {
           const double x = c.x_m + (i - 1.5) * child_m, y = c.y_m + (j - 1.5) * child_m;
-          next.push_back({x, y, child_m, CellLogLikelihood(p, s, log_inlier, log_outlier, x, y)});
+          next.push_back({x, y, child_m, CellLogLikelihood(x, y)});
         }
       }
     }
@@ -239,13 +234,20 @@ void Validate(const ScanSettings& s) {
   }
 }
 
+namespace {
+
+const ScanSettings& Validated(const ScanSettings& settings) {
+  Validate(settings);
+  return settings;
+}
+
+}  // namespace
+
 ScanLocator::ScanLocator(const ApMap& map, const ScanSettings& settings)
-    : map_(map), settings_(settings), work_(std::make_unique<Workspace>()) {
-  Validate(settings_);
+    : map_(map),
+      settings_(Validated(settings)),
+      work_(std::make_unique<Workspace>(settings_.likelihood)) {
   Workspace& w = *work_;
-  const LikelihoodSettings& ls = settings_.likelihood;
-  w.log_inlier = std::log1p(-ls.outlier_fraction);
-  w.log_outlier = std::log(ls.outlier_fraction / ls.rssi_span_db);
   // Sized for the map and the settings' bounds: a coarse level, the split levels of the keep
   // cells (16 per kept cell; ≤ 8 levels from a 2 m cell to a 0.5 m one and a box grown 4⁶ ×).
   w.readings.reserve(map.size());
@@ -253,6 +255,7 @@ ScanLocator::ScanLocator(const ApMap& map, const ScanSettings& settings)
   w.heard_per_site.assign(map.site_count(), 0);
   w.floors.reserve(map.floors().size() + 1);
   w.problem.heard.reserve(map.size());
+  w.scratch.resize(3 * map.size());
   w.problem.unheard.reserve(settings_.max_unheard_sites);
   w.candidates.reserve(map.site_count());
   const std::size_t split = 16 * settings_.keep_cells;
@@ -383,7 +386,27 @@ Fix ScanLocator::Locate(const Scan& scan) {
   fix.has_floor = floors[best].known;
   fix.unheard = best_unheard;
   w.Summarise(fix);
-  const double r_discrepancy_m = kR95PerSigma * settings.discrepancy_sigma_m;
+  fix.posterior_r95_m = fix.r95_m;
+  // The map's common error: σ̄_p, the mean position σ of the used APs weighted by the position
+  // information each reading carries at the fix, (∂μ/∂d)² / σ_i² = ω s² d² / ((d² + σ_p²)² σ_i²).
+  double info = 0.0, info_sigma = 0.0;
+  for (const Reading& r : readings) {
+    const ResolvedAp& a = map.ap(r.ap);
+    const RingTerm t = MakeTerm(a, floors[best], settings.likelihood, 0.0);
+    const double dx = fix.x_m - t.x_m, dy = fix.y_m - t.y_m;
+    const double d2 = dx * dx + dy * dy + t.vertical2;
+    double mu = 0.0, var = 0.0;
+    RingMeanAndVariance(t, fix.x_m, fix.y_m, mu, var);
+    const double q = d2 + t.var_pos;
+    const double i = t.slope2 * d2 / (q * q * var) / heard_per_site[a.site];
+    info += i;
+    info_sigma += i * a.sigma_pos_m;
+  }
+  const double common_sigma_m = info > 0.0 ? info_sigma / info : 0.0;
+  fix.map_sigma_m = common_sigma_m;
+  const double r_discrepancy_m =
+      kR95PerSigma *
+      std::hypot(settings.discrepancy_sigma_m, settings.map_error_common ? common_sigma_m : 0.0);
   fix.r95_m = std::hypot(fix.r95_m, r_discrepancy_m);
   fix.ok = true;
   return fix;

@@ -14,12 +14,18 @@
 //
 // The 95 % radius: r_post is the 95 % quantile of the posterior distance from the fix (what a
 // coverage check "truth within r95 of the fix" asks; never smaller than √(HPD area / π), the
-// radius of the 95 % highest-posterior region); then a model-discrepancy term is added in
-// quadrature, r95² = r_post² + (2.448 σ_d)². The likelihood treats sites as independent, but a
-// scan's residuals are not (the body blocks a whole sector, the map's APs share their
-// estimation errors), so the posterior is too narrow by an amount the data cannot show;
-// σ_d = 3 m is the size of that structure: about the correlation length of indoor shadowing
-// (Gudmundson 1991: 1–5 m indoors) and the typical r95 of the map's well-sampled APs.
+// radius of the 95 % highest-posterior region); then two terms are added in quadrature,
+//   r95² = r_post² + 2.448² (σ_d² + σ̄_p²).
+// σ_d = 3 m, model discrepancy: the shadowing is a field correlated over metres (Gudmundson
+// 1991: 1–5 m indoors), which the likelihood does not model in space. σ̄_p, the map's common
+// error: the likelihood takes the APs' position errors as independent (each widens its own ring)
+// and so averages them down, but the APs a scan hears were placed from the same stretches of
+// the same survey walks, whose dead-reckoning drift and whose one-sided view (an AP heard only
+// from a corridor is pulled towards it) they share; a shift common to every AP moves the fix
+// by as much. So the fix keeps the used APs' σ_p, averaged with the weight of the position
+// information each reading carries at the fix, (∂μ/∂d)² / σ_i² (the APs that place the fix).
+// Taking the errors as fully shared is the conservative end; the shared part of a survey's
+// drift is most of it over the ~30 m a scan hears.
 //
 // Cost: (used readings + unheard sites) × cells log/erfc evaluations, bounded by
 // max_heard_sites, max_unheard_sites and max_coarse_cells: 5–7 ms of CPU per scan on a
@@ -60,6 +66,7 @@ struct ScanSettings {
   std::size_t max_coarse_cells = 400;  // ≥ 1 (a 40 × 40 m box at 2 m; larger boxes coarser)
   std::size_t keep_cells = 16;         // cells split per level, ≥ 1
   double discrepancy_sigma_m = 3.0;    // σ_d, m, ≥ 0 (see above)
+  bool map_error_common = true;        // add σ̄_p to r95 (see above; false: σ_d alone)
   double ambiguous_floor_probability = 0.9;  // below: flag kFloorAmbiguous
 };
 
@@ -81,6 +88,8 @@ struct Fix {
   std::size_t used = 0;            // readings matched to map APs (on any floor) and used
   std::size_t sites = 0;           // distinct map sites heard (all, also beyond the cap)
   std::size_t unheard = 0;         // unheard sites used as negative information
+  double map_sigma_m = 0.0;        // σ̄_p: the used APs' position σ, information-weighted, m
+  double posterior_r95_m = 0.0;    // r_post: the posterior's own 95 % radius, m (≤ r95_m)
   std::uint32_t flags = 0;         // FixFlags
 };
 
