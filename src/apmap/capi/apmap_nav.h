@@ -124,9 +124,10 @@ apmap_status apmap_nav_push_rotation_vector(apmap_nav* nav, double t_s, double x
                                             double z);
 
 /* One completed WiFi scan of `count` access points: bssids[i] (required, ≤ 31 chars; ASCII
- * lower-cased, the form of the AP map and of the queued measurements), ssids (may be NULL, or entries NULL: empty), rssi_dbm[i] (required), freq_mhz (may be
- * NULL: 0 = unknown). Each AP becomes one measurement, queued for apmap_nav_read_measurements.
- * count = 0 is allowed (the arrays may then be NULL). */
+ * lower-cased, the form of the AP map and of the queued measurements), ssids (may be NULL, or
+ * entries NULL: empty), rssi_dbm[i] (required), freq_mhz (may be NULL: 0 = unknown). Each AP
+ * becomes one measurement, queued for apmap_nav_read_measurements. count = 0 is allowed (the arrays
+ * may then be NULL). */
 apmap_status apmap_nav_push_wifi_scan(apmap_nav* nav, double t_s, size_t count,
                                       const char* const* bssids, const char* const* ssids,
                                       const double* rssi_dbm, const double* freq_mhz);

@@ -40,14 +40,15 @@
 // before, and distinct places stay distinct (a convolution, not a flattening). Each particle
 // evaluates L at its position plus one draw of N(0, σ_m² I): an unbiased estimate of the
 // convolved likelihood (the random-weight / pseudo-marginal particle filter: Beaumont 2003,
-// Andrieu & Roberts 2009), at the cost of one likelihood as before. Resampling: systematic
+// Andrieu & Roberts 2009), one likelihood per particle as before (plus one single-scan fix per
+// scan, for σ̄_p). Resampling: systematic
 // (Kitagawa 1996; Arulampalam et al. 2002), when the effective sample size 1 / Σ w_j² falls below
 // resample_fraction · N.
 //
 // Start: known (position, heading offset 0 with σ_δ0, scale 1 with σ_s0, position with σ_p0), or
 // unknown (global localisation): at the first scan with a map AP, positions are drawn from
 // q(p) = N(fix, σ_g² I) around LocateScan's fix, σ_g = max(σ_g,min, k · r95 / 2.448) with
-// k = 2 (the single-scan r95 held the truth only 41 % of the time on the MS ILC walks,
+// k = 2 (the single-scan r95 holds the truth 79 % of the time on the MS ILC walks,
 // docs/position.md), and weighted by L(scan | p) / q(p) — importance sampling of the single-
 // scan posterior, so the widened proposal costs particles, not correctness. The heading offset
 // is uniform on (−π, π]: one scan says nothing about the walking direction and the navigator's

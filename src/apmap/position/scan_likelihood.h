@@ -31,10 +31,11 @@
 // what stands around the phone (the walker's body, which absorbs 5–10 dB at 2.4 GHz, Della Rosa
 // et al. 2012; shelves, the corridor's walls; the phone's orientation) is on every link, and
 // the propagation models used for network planning give the shadow fading of one mobile's
-// links to different transmitters a cross-correlation ρ = 0.5 (3GPP TR 25.996 §5.3.1; TR
-// 36.814 Table A.2.1.1-3). So the shadowing σ_R is split into a part common to every reading of
-// the scan, b ~ N(0, σ_b²) with σ_b² = ρ σ_R², and the readings' own parts, (1 − ρ) σ_R² in
-// σ_i² above. Readings are independent only given b, so b is marginalised:
+// links to different transmitters a cross-correlation ρ = 0.5 (the 3GPP spatial channel model,
+// TR 25.996, and the system-simulation assumptions of TR 36.814). So the shadowing σ_R is
+// split into a part common to every reading of the scan, b ~ N(0, σ_b²) with σ_b² = ρ σ_R², and
+// the readings' own parts, (1 − ρ) σ_R² in σ_i² above. Readings are independent only given b, so b
+// is marginalised:
 //   L(p) = ∫ Π_i L_i(R_i − b | p) N(b; 0, σ_b²) db
 //        ≈ Π_i L_i(R_i − b̂ | p) · exp(−b̂² / 2σ_b²) / √(σ_b² H)          (Laplace)
 // with b̂ the responsibility-weighted least-squares offset at p (one reweighting: γ_i the
