@@ -1,8 +1,8 @@
 // apmap eval-position: position people with the AP map (issue 10). `--wifi-only` positions
 // every WiFi scan of each log alone (position::LocateScan) and scores it against the log's
 // ground truth interpolated in time (position/scan_evaluation.h); without it, each log runs
-// through the PDR + WiFi particle filter (position_fusion.h) and every ground-truth point but
-// the first is scored (position/fused_walk.h); docs/position.md.
+// through the PDR + WiFi particle filter (fusion/recorded_walk_fusion.h) and every ground-truth
+// point but the first is scored (position/fused_walk.h); docs/position.md.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -16,12 +16,12 @@
 #include "apmap/formats/logs/log_reader.h"
 #include "apmap/formats/plots/plot.h"
 #include "apmap/formats/site/floor_plan_file.h"
+#include "apmap/fusion/recorded_walk_fusion.h"
 #include "apmap/position/scan_evaluation.h"
 #include "cli_common.h"
 #include "cli_limits.h"
 #include "commands.h"
 #include "nav_options.h"
-#include "position_fusion.h"
 
 namespace apmap::cli {
 namespace {
@@ -40,6 +40,7 @@ struct EvalPositionOptions {
   NavOptions nav;
   bool json = false;
   bool no_negative_info = false;
+  double shadowing_correlation = position::LikelihoodSettings{}.shadowing_correlation;
   std::string plot_dir;
 };
 
@@ -55,9 +56,11 @@ WalkScore FuseAndScore(const EvalPositionOptions& o, const std::string& path,
                        const position::ApMap& map, const position::WallMap* walls) {
   const formats::SensorLog log = LoadLog(path);
   if (log.truth.size() < 2) throw CommandError(path + ": the log has fewer than two truth points");
-  std::optional<FusionStart> start;
+  const nav::NavigatorSettings nav_settings = o.nav.Settings();
+  RequireHeadingInput(log, nav_settings);
+  std::optional<fusion::FusionStart> start;
   if (o.known_start) {
-    start = StartFromTruth(log);
+    start = fusion::StartFromTruth(log.truth);
     if (!start) throw CommandError(path + ": no two distinct truth points for a known start");
   }
   position::ParticleFilterSettings settings;
@@ -65,7 +68,9 @@ WalkScore FuseAndScore(const EvalPositionOptions& o, const std::string& path,
   settings.seed = o.seed;
   settings.scan_exponent = o.scan_exponent;
   settings.scan.negative_information = !o.no_negative_info;
-  const auto trajectory = FuseLog(log, map, walls, start, o.nav.Settings(), settings);
+  settings.scan.likelihood.shadowing_correlation = o.shadowing_correlation;
+  const auto trajectory =
+      fusion::FuseRecordedWalk(Streams(log), map, walls, start, nav_settings, settings);
   const position::WalkFusionEvaluation e = position::EvaluateFusedWalk(trajectory, log.truth);
   return {path, e.points, 0, e.before_first_point, position::Summarise(e.points)};
 }
@@ -110,6 +115,7 @@ void RunEvalPosition(const EvalPositionOptions& o) {
   }
   position::ScanSettings settings;
   settings.negative_information = !o.no_negative_info;
+  settings.likelihood.shadowing_correlation = o.shadowing_correlation;
   RequireInputFiles(o.logs);
   RequireInputFiles(o.aps);
   if (!o.floor_map.empty()) RequireInputFile(o.floor_map);
@@ -153,12 +159,13 @@ void RunEvalPosition(const EvalPositionOptions& o) {
   if (o.json) {
     nlohmann::json walks_json = nlohmann::json::array();
     for (const WalkScore& w : walks) {
-      nlohmann::json errors = nlohmann::json::array();
-      for (const auto& f : w.fixes) errors.push_back(f.error_m);
+      nlohmann::json errors = nlohmann::json::array(), radii = nlohmann::json::array();
+      for (const auto& f : w.fixes) errors.push_back(f.error_m), radii.push_back(f.fix.r95_m);
       nlohmann::json j = SummaryJson(w.summary);
       j.erase("mean_m");
       j["file"] = w.file;
       j["errors_m"] = errors;
+      j["r95_m"] = radii;
       if (o.wifi_only) {
         j["no_fix"] = w.no_fix;
         j["outside_truth"] = w.outside_truth;
@@ -218,6 +225,10 @@ void RegisterPositionCommands(CLI::App& app) {
   o->nav.Add(*cmd);
   cmd->add_flag("--no-negative-info", o->no_negative_info,
                 "do not use the map's unheard APs (negative information)");
+  cmd->add_option("--shadowing-correlation", o->shadowing_correlation,
+                  "fraction of the shadowing common to all readings of a scan (marginalised; 0: "
+                  "readings independent)")
+      ->check(InRange(0.0, 0.95));
   cmd->add_flag("--json", o->json, "print one JSON document");
   cmd->add_option("--plot", o->plot_dir, "write DIR/position_cdf.png (needs gnuplot)");
   cmd->callback([o]() { RunEvalPosition(*o); });

@@ -2,7 +2,13 @@ apmap_add_test(apmap_position_tests
   SOURCES
     ap_map_test.cc
     scan_locator_test.cc
+    scan_likelihood_test.cc
     scan_grouping_test.cc
     scan_evaluation_test.cc
     particle_filter_test.cc
+  DEPS apmap::position)
+# Own binary: it replaces the global operator new to count allocations.
+apmap_add_test(apmap_position_alloc_tests
+  SOURCES
+    scan_locator_alloc_test.cc
   DEPS apmap::position)
