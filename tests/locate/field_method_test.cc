@@ -238,6 +238,17 @@ TEST(FieldMethod, TooFewPlacesFallsBackToTheTopTenCentroidAndSaysSo) {
   const PointEstimate c = TopWeightedCentroid(m, 10);
   EXPECT_DOUBLE_EQ(r.x_m, c.x_m);
   EXPECT_GE(r.r95_m, kHeightBlur95M);
+  // At least the range of the strongest reading (−50 dBm): 10^((−35 + 50)/25) = 3.98 m (here
+  // the readings' spread gives 4.10 m); one weak sighting at −80 dBm can be 63 m away.
+  EXPECT_GE(r.r95_m, std::pow(10.0, 15.0 / 25.0));
+  const std::vector<Measurement> weak{[] {
+    Measurement a;
+    a.bssid = "02:00:00:00:00:02";
+    a.rssi_dbm = -80.0;
+    return a;
+  }()};
+  EXPECT_NEAR(LocateFieldMethod(weak, FieldSettings{}, JointSettings{}).r95_m,
+              std::pow(10.0, 45.0 / 25.0), 1e-9);
   EXPECT_NE(r.note.find("too few distinct positions"), std::string::npos);
   // Through the locator: the row says centroid10 and carries the fallback flag.
   LocateSettings s;

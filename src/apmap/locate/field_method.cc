@@ -22,7 +22,18 @@ double ReadingError(std::span<const Measurement> measurements) {
   return e[e.size() / 2];
 }
 
-FieldMethodResult CentroidFallback(std::span<const Measurement> measurements, std::string why) {
+// How far the strongest reading says the AP can be: the distance at which the log-distance law
+// with C (the site prior, else kNominalC1mDbm) and n = 2.5 gives that RSSI. Without a fit the
+// readings' spread says nothing about the AP's distance from them (one place: spread 0).
+double RangeOfStrongest(std::span<const Measurement> measurements, double c_dbm) {
+  double strongest = -std::numeric_limits<double>::infinity();
+  for (const Measurement& m : measurements) strongest = std::max(strongest, m.rssi_dbm);
+  const double c = std::isfinite(c_dbm) ? c_dbm : kNominalC1mDbm;
+  return std::pow(10.0, (c - strongest) / (10.0 * kNominalN));
+}
+
+FieldMethodResult CentroidFallback(std::span<const Measurement> measurements, double c_dbm,
+                                   std::string why) {
   FieldMethodResult r;
   const PointEstimate c = TopWeightedCentroid(measurements, 10);
   if (!c.ok) return r;
@@ -36,6 +47,7 @@ FieldMethodResult CentroidFallback(std::span<const Measurement> measurements, st
   const double r_e = kReadingError95 * ReadingError(measurements);
   r.r95_m = std::sqrt(kVoteSpreadTo95 * kVoteSpreadTo95 * spread * spread +
                       kHeightBlur95M * kHeightBlur95M + r_e * r_e);
+  r.r95_m = std::max(r.r95_m, RangeOfStrongest(measurements, c_dbm));
   r.area95_m2 = M_PI * r.r95_m * r.r95_m;
   r.c_dbm = r.n = std::numeric_limits<double>::quiet_NaN();
   r.note = std::move(why) + ": centroid of the 10 strongest readings";
@@ -50,7 +62,9 @@ FieldMethodResult LocateFieldMethod(std::span<const Measurement> measurements,
   if (measurements.empty()) return {};
   const FieldEstimate f =
       EstimateField(measurements, field, joint.c_prior_dbm, joint.c_prior_std_db);
-  if (!f.ok) return CentroidFallback(measurements, "too few distinct positions");
+  if (!f.ok) {
+    return CentroidFallback(measurements, joint.c_prior_dbm, "too few distinct positions");
+  }
   std::vector<Point2> votes{{f.x_m, f.y_m}};
   std::string note = "votes: field";
   const JointGroup group{measurements, misses, joint.c_prior_dbm, joint.c_prior_std_db};

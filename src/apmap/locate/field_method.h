@@ -29,7 +29,9 @@
 //          0 for surveyed places). e(t, d) is a mean distance error (thesis §8.4); for a 2-D
 //          Gaussian the mean radial error is 1.25σ and the 95 % radius 2.45σ, so 1.95·ē.
 // Fewer than min_points bins: the centroid of the 10 strongest (flag fallback), with
-// r95² = (k·spread of those readings about it)² + r_h².
+// r95² = (k·spread of those readings about it)² + r_h² + r_e², but at least the range of the
+// strongest reading, 10^((C − R_max)/(10·2.5)) with C the site prior (else −35 dBm): without a
+// fit nothing says how far from its few reading places the AP is (one place: spread 0).
 #pragma once
 
 #include <span>
@@ -54,6 +56,10 @@ struct FieldMethodResult {
 inline constexpr double kVoteSpreadTo95 = 1.42;  // k above
 inline constexpr double kHeightBlur95M = 2.0;    // r_h above
 inline constexpr double kReadingError95 = 1.95;  // r_e above, per metre of e
+// A fallback's range: RSSI at 1 m of a WiFi AP of ~17 dBm EIRP after 40 dB free-space loss at
+// 2.4 GHz and ~10 dB of body and antenna loss; n the prior mean of field_estimator.
+inline constexpr double kNominalC1mDbm = -35.0;
+inline constexpr double kNominalN = 2.5;
 
 // joint: settings of vote 2 (its c_prior_dbm/std also set vote 1's prior on C).
 FieldMethodResult LocateFieldMethod(std::span<const Measurement> measurements,
