@@ -223,8 +223,11 @@ ConsensusResult CheckContributorConsensus(std::span<const Measurement> measureme
       ap.floor = key.floor;
     }
     for (const auto& [id, rows] : g.by_contributor) {  // site-wide ones that did not vote here
-      const bool already = std::any_of(ap.outvoted.begin(), ap.outvoted.end(),
-                                       [&](const auto& c) { return c.contributor_id == id; });
+      const std::int64_t contributor =
+          id;  // a lambda cannot capture a structured binding (clang 14)
+      const bool already = std::any_of(ap.outvoted.begin(), ap.outvoted.end(), [&](const auto& c) {
+        return c.contributor_id == contributor;
+      });
       if (already || !site_wide(id)) continue;
       ap.outvoted.push_back({id, rows.size(), std::numeric_limits<double>::quiet_NaN(),
                              std::numeric_limits<double>::quiet_NaN(), true});
