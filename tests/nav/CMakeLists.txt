@@ -3,10 +3,11 @@ apmap_add_test(apmap_nav_step_tests
   SOURCES
     step_detector_test.cc
   DEPS apmap::nav)
-# Own binary: it replaces the global operator new to count allocations.
+# Own binary: alloc_counter.cc replaces the global operator new to count allocations.
 apmap_add_test(apmap_nav_step_alloc_tests
   SOURCES
     step_detector_alloc_test.cc
+    ${PROJECT_SOURCE_DIR}/tests/alloc_counter.cc
   DEPS apmap::nav)
 # Real Oxford walks (skips without ../shared/data): validation walks through the formats layer;
 # oxford_walks.h reads only the optimisation walks' undocumented two-CSV folder layout.

@@ -1,32 +1,15 @@
-// The per-sample code allocates nothing: global operator new is replaced in this test binary
-// and counts calls while a window is open (StepDetector::Update, UniformResampler::Push,
-// ButterworthLowPass::Update over a walk with gaps, duplicates and the walking gate opening).
+// The per-sample code allocates nothing (tests/alloc_counter.h counts global operator new calls
+// while a window is open): StepDetector::Update, UniformResampler::Push and
+// ButterworthLowPass::Update over a walk with gaps, duplicates and the walking gate opening.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <vector>
 
+#include "alloc_counter.h"
 #include "apmap/core/butterworth.h"
 #include "apmap/core/resampler.h"
 #include "apmap/nav/step_detector.h"
 #include "step_signal.h"
-
-namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
-}  // namespace
-
-// noinline: inlined into gtest's `new`/`delete` pairs, GCC 12 would see malloc/free meet a
-// builtin operator new and warn (-Wmismatched-new-delete, a false positive at -O2).
-[[gnu::noinline]] void* operator new(std::size_t size) {
-  if (counting.load()) ++allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace apmap::nav {
 namespace {
@@ -45,15 +28,13 @@ TEST(StepDetectorAllocation, UpdateAllocatesNothing) {
   ButterworthLowPass filter;
   std::int64_t steps = 0;
   double sink = 0.0;
-  allocations = 0;
-  counting = true;
+  apmap::testing::StartCountingAllocations();
   for (const Vec3Sample& s : walk) {
     steps += detector.Update(s.t_s, s.value);
     const int n = resampler.Push(s.t_s, s.value.z());
     for (int k = 0; k < n; ++k) sink += filter.Update(resampler.Output(k).value);
   }
-  counting = false;
-  EXPECT_EQ(allocations.load(), 0);
+  EXPECT_EQ(apmap::testing::StopCountingAllocations(), 0);
   EXPECT_GT(steps, 150);
   EXPECT_EQ(detector.gap_count(), 1);
   EXPECT_EQ(detector.dropped_sample_count(), 2);

@@ -7,8 +7,9 @@ apmap_add_test(apmap_position_tests
     scan_evaluation_test.cc
     particle_filter_test.cc
   DEPS apmap::position)
-# Own binary: it replaces the global operator new to count allocations.
+# Own binary: alloc_counter.cc replaces the global operator new to count allocations.
 apmap_add_test(apmap_position_alloc_tests
   SOURCES
     scan_locator_alloc_test.cc
+    ${PROJECT_SOURCE_DIR}/tests/alloc_counter.cc
   DEPS apmap::position)

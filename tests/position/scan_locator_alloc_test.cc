@@ -1,33 +1,17 @@
 // ScanLocator::Locate and ParticleFilter::Update allocate nothing once constructed: global
-// operator new is replaced in this test binary and counts calls while a window is open. Scans
+// operator new counts calls while a window is open (tests/alloc_counter.h). Scans
 // of a simulated two-floor grid of APs (two floors searched per scan, negative information on,
 // readings of BSSIDs longer than the short-string buffer, a scan without map APs) — and the
 // fixes must be the ones LocateScan gives, bit for bit.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <random>
 #include <vector>
 
+#include "alloc_counter.h"
 #include "apmap/position/particle_filter.h"
 #include "apmap/position/scan_locator.h"
 #include "position/scene.h"
-
-namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
-}  // namespace
-
-// noinline: see tests/nav/step_detector_alloc_test.cc (GCC 12 -Wmismatched-new-delete).
-[[gnu::noinline]] void* operator new(std::size_t size) {
-  if (counting.load()) ++allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace apmap::position {
 namespace {
@@ -67,11 +51,9 @@ TEST(ScanLocatorAllocation, LocateAllocatesNothingAfterConstruction) {
 
   ScanLocator locator(map);
   std::vector<Fix> got(scans.size());
-  allocations = 0;
-  counting = true;
+  apmap::testing::StartCountingAllocations();
   for (std::size_t k = 0; k < scans.size(); ++k) got[k] = locator.Locate(scans[k]);
-  counting = false;
-  EXPECT_EQ(allocations.load(), 0);
+  EXPECT_EQ(apmap::testing::StopCountingAllocations(), 0);
   for (std::size_t k = 0; k < scans.size(); ++k) {
     EXPECT_EQ(got[k].ok, expected[k].ok) << k;
     EXPECT_EQ(got[k].x_m, expected[k].x_m) << k;
@@ -92,15 +74,13 @@ TEST(ScanLocatorAllocation, ParticleFilterUpdateAllocatesNothing) {
   s.particles = 200;
   ParticleFilter filter(map, s);
   filter.StartKnown({45.0, 30.0, 0, 0.0});
-  allocations = 0;
-  counting = true;
+  apmap::testing::StartCountingAllocations();
   int used = 0;
   for (const Scan& scan : scans) {
     filter.Predict({scan.t_s, 0.7, 0.3});
     used += filter.Update(scan) ? 1 : 0;
   }
-  counting = false;
-  EXPECT_EQ(allocations.load(), 0);
+  EXPECT_EQ(apmap::testing::StopCountingAllocations(), 0);
   EXPECT_EQ(used, 20);
 }
 
