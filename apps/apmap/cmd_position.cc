@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -17,6 +18,7 @@
 #include "apmap/formats/plots/plot.h"
 #include "apmap/formats/site/floor_plan_file.h"
 #include "apmap/fusion/recorded_walk_fusion.h"
+#include "apmap/position/fingerprint_knn.h"
 #include "apmap/position/scan_evaluation.h"
 #include "cli_common.h"
 #include "cli_limits.h"
@@ -32,6 +34,7 @@ struct EvalPositionOptions {
   std::vector<std::string> logs;
   std::vector<std::string> aps;  // one map for all logs, or one per log (leave-one-walk-out)
   bool wifi_only = false;
+  std::size_t knn = 0;  // > 0: the kNN fingerprinting baseline instead of the map
   bool known_start = false;
   std::string floor_map;
   std::size_t particles = position::ParticleFilterSettings{}.particles;
@@ -83,6 +86,12 @@ nlohmann::json SummaryJson(const position::ErrorSummary& s) {
           {"coverage_95", s.coverage}};
 }
 
+// "83.5 % inside r95"; a method without a 95 % radius (kNN) says so.
+std::string CoverageText(double coverage, int decimals) {
+  if (std::isnan(coverage)) return "no r95";
+  return fmt::format("{:.{}f} % inside r95", 100.0 * coverage, decimals);
+}
+
 void PlotCdf(const std::vector<position::ScoredFix>& fixes, const std::string& dir,
              const std::string& what) {
   std::vector<double> errors;
@@ -103,16 +112,56 @@ void PlotCdf(const std::vector<position::ScoredFix>& fixes, const std::string& d
   if (!result.written) std::cerr << "apmap: warning: no plot: " << result.message << '\n';
 }
 
-void RunEvalPosition(const EvalPositionOptions& o) {
+// The logs' scans and truth, read once (the kNN baseline's database is the other logs).
+struct ScansAndTruth {
+  std::vector<position::Scan> scans;
+  std::vector<TruthPoint> truth;
+};
+
+ScansAndTruth ReadScansAndTruth(const std::string& path) {
+  formats::SensorLog log = formats::ReadSensorLog(std::filesystem::path(path));
+  if (log.truth.empty()) throw CommandError(path + ": the log has no ground truth");
+  return {std::move(log.wifi), std::move(log.truth)};
+}
+
+// Leave-one-walk-out kNN: log k's scans against the scans of every other log, each at its
+// truth interpolated in time (the survey a fingerprinting system needs; scans outside a log's
+// truth span are not in the database).
+position::WalkScanEvaluation EvaluateKnn(const std::vector<ScansAndTruth>& logs, std::size_t k,
+                                         std::size_t neighbours) {
+  position::FingerprintKnn knn({.k = neighbours});
+  for (std::size_t j = 0; j < logs.size(); ++j) {
+    if (j == k) continue;
+    for (const position::Scan& scan : logs[j].scans) {
+      const auto at = position::InterpolateTruth(logs[j].truth, scan.t_s);
+      if (at) knn.Add(scan, at->x_m, at->y_m);
+    }
+  }
+  return position::EvaluateScans([&knn](const position::Scan& scan) { return knn.Locate(scan); },
+                                 logs[k].scans, logs[k].truth);
+}
+
+void CheckEvalPositionOptions(const EvalPositionOptions& o) {
   if (o.wifi_only && (o.known_start || !o.floor_map.empty())) {
     throw CommandError("--known-start and --floor-map are for the particle filter, not --wifi-only",
                        2);
   }
+  if (o.knn > 0) {
+    if (!o.wifi_only) throw CommandError("--knn is a single-scan baseline: give --wifi-only", 2);
+    if (!o.aps.empty()) throw CommandError("--knn uses the other logs, not an AP map (--aps)", 2);
+    if (o.logs.size() < 2) throw CommandError("--knn needs at least two logs", 2);
+    return;
+  }
+  if (o.aps.empty()) throw CommandError("--aps is required (or --wifi-only --knn K)", 2);
   if (o.aps.size() != 1 && o.aps.size() != o.logs.size()) {
     throw CommandError(fmt::format("--aps: give one map or one per log ({} logs, {} maps)",
                                    o.logs.size(), o.aps.size()),
                        2);
   }
+}
+
+void RunEvalPosition(const EvalPositionOptions& o) {
+  CheckEvalPositionOptions(o);
   position::ScanSettings settings;
   settings.negative_information = !o.no_negative_info;
   settings.likelihood.shadowing_correlation = o.shadowing_correlation;
@@ -130,21 +179,26 @@ void RunEvalPosition(const EvalPositionOptions& o) {
   for (const std::string& path : o.aps) maps.push_back(formats::ReadApMap(path));
   std::optional<position::WallMap> walls;
   if (!o.floor_map.empty()) walls.emplace(formats::ReadFloorPlanWalls(o.floor_map));
+  std::vector<ScansAndTruth> knn_logs;
+  if (o.knn > 0) {
+    for (const std::string& path : o.logs) knn_logs.push_back(ReadScansAndTruth(path));
+  }
   std::vector<WalkScore> walks;
   std::vector<position::ScoredFix> all;
   ProgressBar progress("eval-position", static_cast<double>(o.logs.size()));
   for (std::size_t k = 0; k < o.logs.size(); ++k) {
     progress.Update(static_cast<double>(k));
-    const position::ApMap& map = maps[maps.size() == 1 ? 0 : k];
     WalkScore w;
-    if (o.wifi_only) {
-      const formats::SensorLog log = formats::ReadSensorLog(std::filesystem::path(o.logs[k]));
-      if (log.truth.empty()) throw CommandError(o.logs[k] + ": the log has no ground truth");
+    if (o.knn > 0) {
+      const position::WalkScanEvaluation e = EvaluateKnn(knn_logs, k, o.knn);
+      w = {o.logs[k], e.fixes, e.no_fix, e.outside_truth, position::Summarise(e.fixes)};
+    } else if (o.wifi_only) {
+      const ScansAndTruth log = ReadScansAndTruth(o.logs[k]);
       const position::WalkScanEvaluation e =
-          position::EvaluateScans(map, log.wifi, log.truth, settings);
+          position::EvaluateScans(maps[maps.size() == 1 ? 0 : k], log.scans, log.truth, settings);
       w = {o.logs[k], e.fixes, e.no_fix, e.outside_truth, position::Summarise(e.fixes)};
     } else {
-      w = FuseAndScore(o, o.logs[k], map, walls ? &*walls : nullptr);
+      w = FuseAndScore(o, o.logs[k], maps[maps.size() == 1 ? 0 : k], walls ? &*walls : nullptr);
     }
     all.insert(all.end(), w.fixes.begin(), w.fixes.end());
     walks.push_back(std::move(w));
@@ -152,7 +206,9 @@ void RunEvalPosition(const EvalPositionOptions& o) {
   progress.Finish();
   const position::ErrorSummary pooled = position::Summarise(all);
   const std::string mode =
-      o.wifi_only ? "wifi-only" : (o.known_start ? "filter-known-start" : "filter-unknown-start");
+      o.knn > 0 ? "wifi-only-knn"
+                : (o.wifi_only ? "wifi-only"
+                               : (o.known_start ? "filter-known-start" : "filter-unknown-start"));
   if (!o.plot_dir.empty()) {
     PlotCdf(all, o.plot_dir, o.wifi_only ? "single-scan WiFi fixes" : "PDR + WiFi particle filter");
   }
@@ -179,19 +235,19 @@ void RunEvalPosition(const EvalPositionOptions& o) {
   }
   const char* unit = o.wifi_only ? "scans" : "truth points";
   for (const WalkScore& w : walks) {
-    std::cout << fmt::format("{}: {} {} scored, median {:.2f} m, p90 {:.2f} m, {:.0f} % inside r95",
-                             w.file, w.summary.points, unit, w.summary.median_m, w.summary.p90_m,
-                             100.0 * w.summary.coverage);
+    std::cout << fmt::format("{}: {} {} scored, median {:.2f} m, p90 {:.2f} m, {}", w.file,
+                             w.summary.points, unit, w.summary.median_m, w.summary.p90_m,
+                             CoverageText(w.summary.coverage, 0));
     std::cout << (o.wifi_only
-                      ? fmt::format(" ({} without a map AP, {} outside the truth's time "
-                                    "span)\n",
-                                    w.no_fix, w.outside_truth)
+                      ? fmt::format(" ({} without {}, {} outside the truth's time span)\n",
+                                    w.no_fix, o.knn > 0 ? "a BSSID of the database" : "a map AP",
+                                    w.outside_truth)
                       : fmt::format(" ({} before the first fused point)\n", w.outside_truth));
   }
-  std::cout << fmt::format(
-      "{}: {} {}, median {:.2f} m, p90 {:.2f} m, mean {:.2f} m, {:.1f} % inside r95\n",
-      o.wifi_only ? std::string("all") : "all (" + mode + ")", pooled.points, unit, pooled.median_m,
-      pooled.p90_m, pooled.mean_m, 100.0 * pooled.coverage);
+  std::cout << fmt::format("{}: {} {}, median {:.2f} m, p90 {:.2f} m, mean {:.2f} m, {}\n",
+                           o.wifi_only ? std::string("all") : "all (" + mode + ")", pooled.points,
+                           unit, pooled.median_m, pooled.p90_m, pooled.mean_m,
+                           CoverageText(pooled.coverage, 1));
 }
 
 }  // namespace
@@ -207,9 +263,12 @@ void RegisterPositionCommands(CLI::App& app) {
       ->check(CLI::ExistingPath);
   cmd->add_option("--aps", o->aps,
                   "AP map (aps.csv of apmap locate); one for all logs, or one per log in order")
-      ->required()
       ->check(CLI::ExistingPath);
   cmd->add_flag("--wifi-only", o->wifi_only, "position every scan alone (single-scan fixes)");
+  cmd->add_option("--knn", o->knn,
+                  "--wifi-only baseline instead of an AP map: cosine kNN fingerprinting with K "
+                  "neighbours over the other logs' scans at their ground truth")
+      ->check(InRange(1, 1000));
   cmd->add_flag("--known-start", o->known_start,
                 "particle filter: start at the first truth point, heading to the second "
                 "(default: unknown start)");

@@ -320,6 +320,17 @@ apmap_locate_cli_chain(eval_position_json EXIT 0
   SCRIPT "$APMAP track ${WALK} -o pos_track_json >/dev/null && $APMAP locate pos_track_json/measurements.csv -o pos_aps_json.csv >/dev/null && $APMAP eval-position ${WALK} --aps pos_aps_json.csv --wifi-only --json | tr -d '\\n'")
 apmap_add_cli_test(eval_position_wifi_only_is_not_the_filter EXIT 2 STDERR "for the particle filter"
   COMMAND eval-position ${WALK} --aps ${FIX}/position/small_aps.csv --wifi-only --known-start)
+# The kNN fingerprinting baseline: each log against the other logs' scans at their truth. The
+# fixture walk against itself: with k = 1 every scan finds itself, error 0.
+apmap_add_cli_test(eval_position_knn_finds_itself EXIT 0
+  STDOUT "^all: [1-9][0-9]* scans, median 0.00 m, p90 0.00 m, mean 0.00 m, no r95$"
+  COMMAND eval-position ${WALK} ${WALK} --wifi-only --knn 1)
+apmap_add_cli_test(eval_position_knn_needs_wifi_only EXIT 2 STDERR "give --wifi-only"
+  COMMAND eval-position ${WALK} ${WALK} --knn 7)
+apmap_add_cli_test(eval_position_knn_takes_no_map EXIT 2 STDERR "not an AP map"
+  COMMAND eval-position ${WALK} ${WALK} --wifi-only --knn 7 --aps ${FIX}/position/small_aps.csv)
+apmap_add_cli_test(eval_position_needs_a_map EXIT 2 STDERR "--aps is required"
+  COMMAND eval-position ${WALK} --wifi-only)
 # The PDR + WiFi particle filter (apmap position, eval-position without --wifi-only).
 apmap_locate_cli_chain(eval_position_known_start EXIT 0
   STDOUT "^all \\(filter-known-start\\): [1-9][0-9]* truth points, median [0-9.]+ m, p90 [0-9.]+ m, mean [0-9.]+ m, [0-9.]+ % inside r95$"

@@ -5,6 +5,7 @@ apmap_add_test(apmap_position_tests
     scan_likelihood_test.cc
     scan_grouping_test.cc
     scan_evaluation_test.cc
+    fingerprint_knn_test.cc
     particle_filter_test.cc
   DEPS apmap::position)
 # Own binary: alloc_counter.cc replaces the global operator new to count allocations.

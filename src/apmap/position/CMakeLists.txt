@@ -5,6 +5,7 @@ apmap_add_library(position
     scan_locator.cc
     scan_grouping.cc
     scan_evaluation.cc
+    fingerprint_knn.cc
     wall_map.cc
     particle_filter.cc
     fused_walk.cc

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "apmap/core/statistics.h"
 
@@ -26,8 +27,14 @@ std::optional<TruthPoint> InterpolateTruth(const std::vector<TruthPoint>& truth,
 WalkScanEvaluation EvaluateScans(const ApMap& map, const std::vector<Scan>& scans,
                                  const std::vector<TruthPoint>& truth,
                                  const ScanSettings& settings) {
-  WalkScanEvaluation out;
   ScanLocator locator(map, settings);
+  return EvaluateScans([&locator](const Scan& scan) { return locator.Locate(scan); }, scans, truth);
+}
+
+WalkScanEvaluation EvaluateScans(const std::function<Fix(const Scan&)>& locate,
+                                 const std::vector<Scan>& scans,
+                                 const std::vector<TruthPoint>& truth) {
+  WalkScanEvaluation out;
   for (const Scan& scan : scans) {
     const std::optional<TruthPoint> at = InterpolateTruth(truth, scan.t_s);
     if (!at) {
@@ -36,7 +43,7 @@ WalkScanEvaluation EvaluateScans(const ApMap& map, const std::vector<Scan>& scan
     }
     ScoredFix s;
     s.t_s = scan.t_s;
-    s.fix = locator.Locate(scan);
+    s.fix = locate(scan);
     if (!s.fix.ok) {
       ++out.no_fix;
       continue;
@@ -57,15 +64,18 @@ ErrorSummary Summarise(const std::vector<ScoredFix>& fixes) {
   std::vector<double> errors;
   std::size_t inside = 0;
   double sum = 0.0;
+  bool every_radius = true;
   for (const ScoredFix& f : fixes) {
     errors.push_back(f.error_m);
     sum += f.error_m;
     inside += f.inside ? 1 : 0;
+    every_radius = every_radius && std::isfinite(f.fix.r95_m);
   }
   s.median_m = Quantile(errors, 0.5);
   s.p90_m = Quantile(errors, 0.9);
   s.mean_m = sum / static_cast<double>(fixes.size());
-  s.coverage = static_cast<double>(inside) / static_cast<double>(fixes.size());
+  s.coverage = every_radius ? static_cast<double>(inside) / static_cast<double>(fixes.size())
+                            : std::numeric_limits<double>::quiet_NaN();
   return s;
 }
 

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -36,11 +37,15 @@ struct WalkScanEvaluation {
 WalkScanEvaluation EvaluateScans(const ApMap& map, const std::vector<Scan>& scans,
                                  const std::vector<TruthPoint>& truth,
                                  const ScanSettings& settings = {});
+// The same with any single-scan method (the kNN baseline: fingerprint_knn.h).
+WalkScanEvaluation EvaluateScans(const std::function<Fix(const Scan&)>& locate,
+                                 const std::vector<Scan>& scans,
+                                 const std::vector<TruthPoint>& truth);
 
 struct ErrorSummary {
   std::size_t points = 0;
   double median_m = 0.0, p90_m = 0.0, mean_m = 0.0;
-  double coverage = 0.0;  // fraction with error ≤ r95
+  double coverage = 0.0;  // fraction with error ≤ r95; NaN when a fix has no r95 (kNN)
 };
 
 // Pooled over the fixes given (0 points: all zero).
