@@ -122,6 +122,69 @@ TEST(ParticleFilter, UnknownStartConvergesAfterAFewScans) {
   EXPECT_LT(ErrorAt(traj, w.truth.back()), 4.0);
 }
 
+// A misleading first fix (the first three scans come from 90 m up the corridor: a stale
+// cached scan list, or a map region whose APs are misplaced): the cloud starts in the wrong
+// place. Without relocalisation it never leaves it (the scans can only reweight particles that
+// are all wrong); with it, the scans' evidence against the cloud moves it to the walker.
+std::vector<double> LateErrorsAfterAMisleadingStart(double relocalisation_probability,
+                                                    std::int64_t* relocalisations) {
+  const auto aps = CorridorAps();
+  const ApMap map(MapOf(aps, 2.448, false));
+  Walk w = CorridorWalk(aps, 160, 7, true);
+  std::mt19937 rng(8);
+  for (int k = 0; k < 3; ++k) {
+    const double t = w.scans[static_cast<std::size_t>(k)].t_s;
+    w.scans[static_cast<std::size_t>(k)] = testing::SimulateCorrelated(aps, 10.0, 100.0, 0, rng);
+    w.scans[static_cast<std::size_t>(k)].t_s = t;
+  }
+  ParticleFilterSettings s;
+  s.particles = 2000;
+  s.relocalisation_probability = relocalisation_probability;
+  ParticleFilter f(map, s);
+  f.StartUnknown();
+  const auto traj = FuseWalk(f, w.steps, w.scans, 0.0);
+  *relocalisations = f.estimate().relocalisations;
+  std::vector<double> late;
+  for (std::size_t k = 61; k < w.truth.size(); ++k) late.push_back(ErrorAt(traj, w.truth[k]));
+  std::sort(late.begin(), late.end());
+  return late;
+}
+
+TEST(ParticleFilter, RelocalisationRecoversFromAMisleadingStart) {
+  std::int64_t relocalisations = 0;
+  const auto off = LateErrorsAfterAMisleadingStart(0.0, &relocalisations);
+  EXPECT_EQ(relocalisations, 0);
+  const auto on = LateErrorsAfterAMisleadingStart(
+      ParticleFilterSettings{}.relocalisation_probability, &relocalisations);
+  std::printf(
+      "misleading start, steps 61-160: median %.2f m without relocalisation, %.2f m with "
+      "(%lld relocalisations)\n",
+      off[off.size() / 2], on[on.size() / 2], static_cast<long long>(relocalisations));
+  EXPECT_GT(off[off.size() / 2], 15.0);
+  EXPECT_LT(on[on.size() / 2], 3.0);
+  EXPECT_LT(on[on.size() * 9 / 10], 5.0);
+  EXPECT_GE(relocalisations, 1);
+}
+
+// After a known start the cloud is never relocalised (the setting changes nothing).
+TEST(ParticleFilter, AKnownStartIsNeverRelocalised) {
+  const auto aps = CorridorAps();
+  const ApMap map(MapOf(aps, 2.448, false));
+  const Walk w = CorridorWalk(aps, 60, 9, true);
+  std::vector<FusedPoint> traj[2];
+  for (int k = 0; k < 2; ++k) {
+    ParticleFilterSettings s;
+    s.particles = 500;
+    s.relocalisation_probability = k == 0 ? 0.0 : 0.5;
+    ParticleFilter f(map, s);
+    f.StartKnown({10.0, 2.0, 0, 0.0});
+    traj[k] = FuseWalk(f, w.steps, w.scans, 0.0);
+    EXPECT_EQ(f.estimate().relocalisations, 0);
+  }
+  ASSERT_EQ(traj[0].size(), traj[1].size());
+  for (std::size_t k = 0; k < traj[0].size(); ++k) EXPECT_EQ(traj[0][k].x_m, traj[1][k].x_m);
+}
+
 // An absolute heading (the navigator's frame is the map's; here 7° off): the unknown start's
 // heading offset starts as a known start's instead of uniform, so the first scans need only
 // place the cloud, not also turn it: the track converges sooner.

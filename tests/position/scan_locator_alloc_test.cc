@@ -84,5 +84,24 @@ TEST(ScanLocatorAllocation, ParticleFilterUpdateAllocatesNothing) {
   EXPECT_EQ(used, 20);
 }
 
+// The unknown start: initialisation and relocalisation (its candidates) reuse their buffers too.
+TEST(ScanLocatorAllocation, UnknownStartAndRelocalisationAllocateNothing) {
+  const auto world = TwoFloors();
+  const ApMap map(MapOf(world, 3.0, true));
+  std::vector<Scan> scans = Scans(world, 20);
+  ParticleFilterSettings s;
+  s.particles = 200;
+  s.relocalisation_probability = 0.5;  // relocalise on (nearly) every scan
+  ParticleFilter filter(map, s);
+  filter.StartUnknown();
+  apmap::testing::StartCountingAllocations();
+  for (const Scan& scan : scans) {
+    filter.Predict({scan.t_s, 0.7, 0.3});
+    filter.Update(scan);
+  }
+  EXPECT_EQ(apmap::testing::StopCountingAllocations(), 0);
+  EXPECT_GT(filter.estimate().relocalisations, 0);
+}
+
 }  // namespace
 }  // namespace apmap::position

@@ -8,6 +8,13 @@
 namespace apmap::position {
 namespace {
 
+double LogMeanExp(const std::vector<double>& v) {
+  const double top = *std::max_element(v.begin(), v.end());
+  double sum = 0.0;
+  for (double x : v) sum += std::exp(x - top);
+  return top + std::log(sum / static_cast<double>(v.size()));
+}
+
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kR95PerSigma = 2.4477468306808161;  // 2-D Gaussian: √(−2 ln 0.05)
 
@@ -30,13 +37,16 @@ void ParticleFilterSettings::Validate() const {
                   global_r95_factor >= 1.0 && std::isfinite(global_r95_factor) &&
                   global_min_sigma_m > 0.0 && std::isfinite(global_min_sigma_m) &&
                   scan_exponent > 0.0 && scan_exponent <= 1.0 && resample_fraction > 0.0 &&
-                  resample_fraction <= 1.0;
+                  resample_fraction <= 1.0 && relocalisation_probability >= 0.0 &&
+                  relocalisation_probability < 1.0 && relocalisation_fraction > 0.0 &&
+                  relocalisation_fraction <= 1.0;
   if (!ok) {
     throw std::invalid_argument(
         "ParticleFilterSettings: need 1 <= particles <= 10^6, finite noise sigmas >= 0, "
         "0 < scale_min <= 1 <= scale_max, floor_change_probability in [0, 1], "
         "wall_crossing_weight in (0, 1], global_r95_factor >= 1, global_min_sigma_m > 0, "
-        "scan_exponent in (0, 1], resample_fraction in (0, 1]");
+        "scan_exponent in (0, 1], resample_fraction in (0, 1], relocalisation_probability in "
+        "[0, 1), relocalisation_fraction in (0, 1]");
   }
   position::Validate(scan);
 }
@@ -59,6 +69,17 @@ ParticleFilter::ParticleFilter(const ApMap& map, const ParticleFilterSettings& s
   }
   floor_.assign(n, 0);
   tmp_floor_.assign(n, 0);
+  scan_log_l_.assign(n, 0.0);
+  const auto m = static_cast<std::size_t>(
+      std::ceil(settings_.relocalisation_fraction * static_cast<double>(n)));
+  for (auto* v : {&cand_x_, &cand_y_, &cand_log_v_}) v->assign(m, 0.0);
+  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+  for (std::size_t k = 0; k < map.size(); ++k) {
+    x0 = std::min(x0, map.ap(k).x_m), x1 = std::max(x1, map.ap(k).x_m);
+    y0 = std::min(y0, map.ap(k).y_m), y1 = std::max(y1, map.ap(k).y_m);
+  }
+  const double margin_m = settings_.scan.margin_m;
+  if (map.size() > 0) prior_area_m2_ = (x1 - x0 + 2.0 * margin_m) * (y1 - y0 + 2.0 * margin_m);
   distance_weight_.reserve(n);
   floor_votes_.assign(floors, 0.0);
   readings_.reserve(map.size());
@@ -100,6 +121,7 @@ void ParticleFilter::StartKnown(const KnownStart& start) {
     log_w_[j] = 0.0;
   }
   initialised_ = true;
+  start_known_ = true;
   std::fill(last_sighting_s_.begin(), last_sighting_s_.end(),
             -std::numeric_limits<double>::infinity());
   estimate_ = FilterEstimate{};
@@ -108,6 +130,7 @@ void ParticleFilter::StartKnown(const KnownStart& start) {
 
 void ParticleFilter::StartUnknown(bool heading_known) {
   initialised_ = false;
+  start_known_ = false;
   unknown_heading_known_ = heading_known;
   std::fill(last_sighting_s_.begin(), last_sighting_s_.end(),
             -std::numeric_limits<double>::infinity());
@@ -270,6 +293,10 @@ bool ParticleFilter::Update(const Scan& scan) {
   estimate_.t_s = std::max(estimate_.t_s, scan.t_s);
   if (!SelectReadings(scan)) return false;
   if (!initialised_) return InitialiseFromScan(scan);
+  const ParticleFilterSettings& s = settings_;
+  const bool relocalise = !start_known_ && s.relocalisation_probability > 0.0;
+  Fix fix;
+  if (s.map_blur || relocalise) fix = locator_.Locate(scan);
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
   for (std::size_t j = 0; j < x_.size(); ++j) {
     x0 = std::min(x0, x_[j]);
@@ -277,26 +304,127 @@ bool ParticleFilter::Update(const Scan& scan) {
     y0 = std::min(y0, y_[j]);
     y1 = std::max(y1, y_[j]);
   }
+  const double sigma_g = GlobalSigma(fix);
+  if (relocalise && fix.ok) {  // the candidates' box too: one set of terms for both hypotheses
+    x0 = std::min(x0, fix.x_m - 3.0 * sigma_g), x1 = std::max(x1, fix.x_m + 3.0 * sigma_g);
+    y0 = std::min(y0, fix.y_m - 3.0 * sigma_g), y1 = std::max(y1, fix.y_m + 3.0 * sigma_g);
+  }
   BuildTerms(x0, y0, x1, y1);
-  const double beta = settings_.scan_exponent;
+  const double beta = s.scan_exponent;
   double blur_m = 0.0;
-  if (settings_.map_blur) {
-    const Fix fix = locator_.Locate(scan);
-    if (fix.ok) {
-      const double sigma_d = settings_.scan.discrepancy_sigma_m;
-      blur_m = std::hypot(sigma_d, fix.map_sigma_m);
-      estimate_.map_blur_m = blur_m;
-    }
+  if (s.map_blur && fix.ok) {
+    blur_m = std::hypot(s.scan.discrepancy_sigma_m, fix.map_sigma_m);
+    estimate_.map_blur_m = blur_m;
   }
   for (std::size_t j = 0; j < x_.size(); ++j) {
     const double dx = blur_m > 0.0 ? blur_m * normal_(rng_) : 0.0;
     const double dy = blur_m > 0.0 ? blur_m * normal_(rng_) : 0.0;
-    log_w_[j] += beta * LogLikelihood(floor_[j], x_[j] + dx, y_[j] + dy);
+    scan_log_l_[j] = beta * LogLikelihood(floor_[j], x_[j] + dx, y_[j] + dy);
   }
   ++estimate_.scans;
-  NormaliseAndMaybeResample();
+  estimate_.lost_probability = 0.0;
+  if (!(relocalise && fix.ok && Relocalise(fix, blur_m))) {
+    for (std::size_t j = 0; j < x_.size(); ++j) log_w_[j] += scan_log_l_[j];
+    NormaliseAndMaybeResample();
+  }
   ComputeEstimate();
   return true;
+}
+
+double ParticleFilter::GlobalSigma(const Fix& fix) const {
+  return std::max(settings_.global_min_sigma_m,
+                  settings_.global_r95_factor * fix.r95_m / kR95PerSigma);
+}
+
+bool ParticleFilter::Relocalise(const Fix& fix, double blur_m) {
+  const ParticleFilterSettings& s = settings_;
+  const double sigma_g = GlobalSigma(fix);
+  const std::size_t floor_index = FloorIndexOf(fix);
+  // log p_u: importance sampling of (1/A) ∫ L^β; 1/q = 2π σ_g² exp(|u|²/2).
+  const double log_q_norm = std::log(2.0 * kPi * sigma_g * sigma_g);
+  for (std::size_t i = 0; i < cand_x_.size(); ++i) {
+    const double ux = normal_(rng_), uy = normal_(rng_);
+    cand_x_[i] = fix.x_m + sigma_g * ux;
+    cand_y_[i] = fix.y_m + sigma_g * uy;
+    const double dx = blur_m > 0.0 ? blur_m * normal_(rng_) : 0.0;
+    const double dy = blur_m > 0.0 ? blur_m * normal_(rng_) : 0.0;
+    cand_log_v_[i] =
+        s.scan_exponent * LogLikelihood(floor_index, cand_x_[i] + dx, cand_y_[i] + dy) +
+        0.5 * (ux * ux + uy * uy) + log_q_norm;
+  }
+  const double log_pu = LogMeanExp(cand_log_v_) - std::log(prior_area_m2_);
+  // log p_c = log Σ_j w_j L_j^β with w_j the normalised weights.
+  double max_c = -std::numeric_limits<double>::infinity(), max_w = max_c;
+  for (std::size_t j = 0; j < x_.size(); ++j) {
+    max_c = std::max(max_c, log_w_[j] + scan_log_l_[j]);
+    max_w = std::max(max_w, log_w_[j]);
+  }
+  double sum_c = 0.0, sum_w = 0.0;
+  for (std::size_t j = 0; j < x_.size(); ++j) {
+    sum_c += std::exp(log_w_[j] + scan_log_l_[j] - max_c);
+    sum_w += std::exp(log_w_[j] - max_w);
+  }
+  const double log_pc = max_c + std::log(sum_c) - max_w - std::log(sum_w);
+  const double eps = s.relocalisation_probability;
+  // P = 1 / (1 + (1 − ε) p_c / (ε p_u)).
+  const double lost = 1.0 / (1.0 + std::exp(std::log1p(-eps) + log_pc - std::log(eps) - log_pu));
+  estimate_.lost_probability = lost;
+  const auto n = static_cast<double>(x_.size());
+  if (!(lost * n >= 1.0)) return false;
+  ++estimate_.relocalisations;
+  // Weights of the N + M: the cloud's w_j L_j^β / p_c · (1 − P), the candidates' v_i / Σv · P.
+  const double max_v = *std::max_element(cand_log_v_.begin(), cand_log_v_.end());
+  double sum_v = 0.0;
+  for (double lv : cand_log_v_) sum_v += std::exp(lv - max_v);
+  for (std::size_t j = 0; j < x_.size(); ++j) {
+    weight_[j] = (1.0 - lost) * std::exp(log_w_[j] + scan_log_l_[j] - max_c) / sum_c;
+  }
+  for (double& lv : cand_log_v_) lv = lost * std::exp(lv - max_v) / sum_v;  // now weights
+  ResampleWithCandidates(fix);
+  return true;
+}
+
+void ParticleFilter::ResampleWithCandidates(const Fix& fix) {
+  const ParticleFilterSettings& s = settings_;
+  const std::size_t n = x_.size(), m = cand_x_.size();
+  const auto floor_index = static_cast<std::uint16_t>(FloorIndexOf(fix));
+  const double step = 1.0 / static_cast<double>(n);
+  double u = step * uniform_(rng_), cumulative = weight_[0];
+  std::size_t j = 0;
+  const auto weight_of = [&](std::size_t k) { return k < n ? weight_[k] : cand_log_v_[k - n]; };
+  for (std::size_t k = 0; k < n; ++k) {
+    while (u > cumulative && j + 1 < n + m) cumulative += weight_of(++j);
+    if (j < n) {
+      tmp_x_[k] = x_[j], tmp_y_[k] = y_[j], tmp_offset_[k] = offset_[j];
+      tmp_scale_[k] = scale_[j], tmp_floor_[k] = floor_[j];
+    } else {  // a candidate: heading and scale as at an unknown start
+      tmp_x_[k] = cand_x_[j - n], tmp_y_[k] = cand_y_[j - n];
+      // The frame: the cloud's offset after a known start, 0 with an absolute heading, else
+      // unknown.
+      const double mean = start_known_ ? estimate_.heading_offset_rad : 0.0;
+      tmp_offset_[k] = start_known_ || unknown_heading_known_
+                           ? WrapAngle(mean + s.start_heading_sigma_rad * normal_(rng_))
+                           : kPi * (1.0 - 2.0 * uniform_(rng_));
+      tmp_scale_[k] =
+          std::clamp(1.0 + s.start_scale_sigma * normal_(rng_), s.scale_min, s.scale_max);
+      tmp_floor_[k] = floor_index;
+    }
+    u += step;
+  }
+  x_.swap(tmp_x_);
+  y_.swap(tmp_y_);
+  offset_.swap(tmp_offset_);
+  scale_.swap(tmp_scale_);
+  floor_.swap(tmp_floor_);
+  std::fill(log_w_.begin(), log_w_.end(), 0.0);
+  ++estimate_.resamples;
+}
+
+std::size_t ParticleFilter::FloorIndexOf(const Fix& fix) const {
+  for (std::size_t f = 0; f < map_floors_.size(); ++f) {
+    if (fix.has_floor && map_floors_[f] == fix.floor) return f;
+  }
+  return 0;
 }
 
 bool ParticleFilter::InitialiseFromScan(const Scan& scan) {
@@ -304,12 +432,8 @@ bool ParticleFilter::InitialiseFromScan(const Scan& scan) {
   if (!fix.ok) return false;
   // The locator selected its readings the same way; SelectReadings' buffers still hold them.
   const ParticleFilterSettings& s = settings_;
-  const double sigma_m =
-      std::max(s.global_min_sigma_m, s.global_r95_factor * fix.r95_m / kR95PerSigma);
-  std::uint16_t floor_index = 0;
-  for (std::size_t f = 0; f < map_floors_.size(); ++f) {
-    if (fix.has_floor && map_floors_[f] == fix.floor) floor_index = static_cast<std::uint16_t>(f);
-  }
+  const double sigma_m = GlobalSigma(fix);
+  const auto floor_index = static_cast<std::uint16_t>(FloorIndexOf(fix));
   BuildTerms(fix.x_m - 3.0 * sigma_m, fix.y_m - 3.0 * sigma_m, fix.x_m + 3.0 * sigma_m,
              fix.y_m + 3.0 * sigma_m);
   for (std::size_t j = 0; j < x_.size(); ++j) {

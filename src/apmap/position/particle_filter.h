@@ -45,6 +45,27 @@
 // (Kitagawa 1996; Arulampalam et al. 2002), when the effective sample size 1 / Σ w_j² falls below
 // resample_fraction · N.
 //
+// Relocalisation (the mixture form of sensor resetting: Lenser & Veloso 2000; Thrun et al.
+// 2001, Probabilistic Robotics §8.3.5): the cloud can be wrong — a wrong mode chosen at an
+// unknown start, a stretch of dead reckoning the model does not cover, a map region whose APs
+// are misplaced. So the state is a mixture: with prior probability ε per scan the walker is
+// anywhere on the floor (area A, the map APs' extent plus the search margin), else where the
+// cloud says. The scan's evidence for each, with the same tempered likelihood L^β,
+//   p_c = Σ_j w_j L^β(p_j)                     (the cloud's predictive likelihood)
+//   p_u = (1/A) ∫ L^β(p) dp ≈ (1/A) mean_i L^β(q_i) / q(q_i)   (importance sampling from
+//         M candidates q_i ~ N(fix, σ_g² I), the unknown start's proposal around LocateScan's fix)
+// gives the posterior probability that the cloud is lost, P = ε p_u / ((1 − ε) p_c + ε p_u),
+// and the exact posterior of the mixture: the cloud with weight 1 − P, the candidates (headings
+// and scales as at an unknown start) with weight P; N particles are resampled from the N + M.
+// When P < 1/N (the cloud explains the scan) nothing changes but the cost of the M
+// likelihoods. ε = 0.01: about one scan in a hundred finds the cloud wrong; it enters only as
+// log ε against the scans' log-evidence, so a factor of a few matters little (MS ILC: ε =
+// 0.001 / 0.01 / 0.1 give unknown-start medians within 1 m of each other, docs/position.md).
+// Only after an unknown start: there the cloud's mode was chosen by the first scan alone, and a
+// wrong choice is the likely failure. After a known start the mode is the surveyed start's,
+// and a scan that disagrees with the cloud is far more often a misplaced part of the map than a
+// lost walker (MS ILC, ε = 0.01 after a known start: median 2.45 → 3.42 m, p90 5.2 → 14.6 m).
+//
 // Start: known (position, heading offset 0 with σ_δ0, scale 1 with σ_s0, position with σ_p0), or
 // unknown (global localisation): at the first scan with a map AP, positions are drawn from
 // q(p) = N(fix, σ_g² I) around LocateScan's fix, σ_g = max(σ_g,min, k · r95 / 2.448) with
@@ -110,6 +131,11 @@ struct ParticleFilterSettings {
   // Each scan's likelihood blurred by the map's common error there, σ_m (see above); false: not.
   bool map_blur = true;
   double resample_fraction = 0.5;  // in (0, 1]
+  // Relocalisation after an unknown start (see above): ε, the prior probability per scan that
+  // the cloud is wrong, in [0, 1) (0: off); M = relocalisation_fraction · N candidates per
+  // scan, fraction in (0, 1].
+  double relocalisation_probability = 0.01;
+  double relocalisation_fraction = 0.1;
 
   void Validate() const;  // throws std::invalid_argument naming the rule
 };
@@ -139,6 +165,8 @@ struct FilterEstimate {
   double effective_fraction = 0.0;  // ESS / N
   double map_blur_m = 0.0;          // σ_m of the latest scan, m (0 without map_blur)
   std::int64_t steps = 0, scans = 0, resamples = 0;
+  double lost_probability = 0.0;     // P of the latest scan (relocalisation), 0 when off
+  std::int64_t relocalisations = 0;  // scans with P ≥ 1/N
 };
 
 class ParticleFilter {
@@ -177,6 +205,11 @@ class ParticleFilter {
   void BuildTerms(double box_x0, double box_y0, double box_x1, double box_y1);
   double LogLikelihood(std::size_t floor_index, double x_m, double y_m);
   bool InitialiseFromScan(const Scan& scan);
+  // The relocalisation step; returns false when P < 1/N (the caller then weights the cloud).
+  bool Relocalise(const Fix& fix, double blur_m);
+  void ResampleWithCandidates(const Fix& fix);
+  double GlobalSigma(const Fix& fix) const;  // σ_g of the unknown start's proposal
+  std::size_t FloorIndexOf(const Fix& fix) const;
   void NormaliseAndMaybeResample();
   void Resample();
   void ComputeEstimate();
@@ -190,6 +223,7 @@ class ParticleFilter {
   std::uniform_real_distribution<double> uniform_{0.0, 1.0};
   bool initialised_ = false;
   bool unknown_heading_known_ = false;
+  bool start_known_ = false;
   std::vector<int> map_floors_;  // the map's floors (empty: none)
 
   // Particles, structure of arrays.
@@ -198,6 +232,10 @@ class ParticleFilter {
   // Resampling and estimate buffers.
   std::vector<double> tmp_x_, tmp_y_, tmp_offset_, tmp_scale_, weight_;
   std::vector<std::uint16_t> tmp_floor_;
+  std::vector<double> scan_log_l_;  // β log L of each particle for the current scan
+  // Relocalisation candidates (M of them) and the floor's prior area A.
+  std::vector<double> cand_x_, cand_y_, cand_log_v_;
+  double prior_area_m2_ = 1.0;
   std::vector<std::pair<double, double>> distance_weight_;
   std::vector<double> floor_votes_;
   // Per-scan buffers: the readings used and the terms per candidate floor.
