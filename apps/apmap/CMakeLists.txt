@@ -2,6 +2,7 @@ add_executable(apmap
   main.cc
   cli_common.cc
   nav_options.cc
+  filter_options.cc
   cmd_track.cc
   cmd_eval_track.cc
   cli_limits.cc

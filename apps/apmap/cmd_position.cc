@@ -23,6 +23,7 @@
 #include "cli_common.h"
 #include "cli_limits.h"
 #include "commands.h"
+#include "filter_options.h"
 #include "nav_options.h"
 
 namespace apmap::cli {
@@ -37,13 +38,9 @@ struct EvalPositionOptions {
   std::size_t knn = 0;  // > 0: the kNN fingerprinting baseline instead of the map
   bool known_start = false;
   std::string floor_map;
-  std::size_t particles = position::ParticleFilterSettings{}.particles;
-  std::uint64_t seed = 1;
-  double scan_exponent = position::ParticleFilterSettings{}.scan_exponent;
+  FilterOptions filter;
   NavOptions nav;
   bool json = false;
-  bool no_negative_info = false;
-  double shadowing_correlation = position::LikelihoodSettings{}.shadowing_correlation;
   std::string plot_dir;
 };
 
@@ -66,14 +63,8 @@ WalkScore FuseAndScore(const EvalPositionOptions& o, const std::string& path,
     start = fusion::StartFromTruth(log.truth);
     if (!start) throw CommandError(path + ": no two distinct truth points for a known start");
   }
-  position::ParticleFilterSettings settings;
-  settings.particles = o.particles;
-  settings.seed = o.seed;
-  settings.scan_exponent = o.scan_exponent;
-  settings.scan.negative_information = !o.no_negative_info;
-  settings.scan.likelihood.shadowing_correlation = o.shadowing_correlation;
   const auto trajectory =
-      fusion::FuseRecordedWalk(Streams(log), map, walls, start, nav_settings, settings);
+      fusion::FuseRecordedWalk(Streams(log), map, walls, start, nav_settings, o.filter.Filter());
   const position::WalkFusionEvaluation e = position::EvaluateFusedWalk(trajectory, log.truth);
   return {path, e.points, 0, e.before_first_point, position::Summarise(e.points)};
 }
@@ -162,9 +153,7 @@ void CheckEvalPositionOptions(const EvalPositionOptions& o) {
 
 void RunEvalPosition(const EvalPositionOptions& o) {
   CheckEvalPositionOptions(o);
-  position::ScanSettings settings;
-  settings.negative_information = !o.no_negative_info;
-  settings.likelihood.shadowing_correlation = o.shadowing_correlation;
+  const position::ScanSettings settings = o.filter.Scan();
   RequireInputFiles(o.logs);
   RequireInputFiles(o.aps);
   if (!o.floor_map.empty()) RequireInputFile(o.floor_map);
@@ -275,19 +264,8 @@ void RegisterPositionCommands(CLI::App& app) {
   cmd->add_option("--floor-map", o->floor_map,
                   "particle filter: floor plan GeoJSON whose walls the walker does not cross")
       ->check(CLI::ExistingPath);
-  cmd->add_option("--particles", o->particles, "particle filter: number of particles")
-      ->check(InRange(1, 1e6));
-  cmd->add_option("--seed", o->seed, "particle filter: random seed");
-  cmd->add_option("--scan-exponent", o->scan_exponent,
-                  "particle filter: each scan's likelihood to this power, (0, 1]")
-      ->check(InRange(1e-3, 1.0));
+  o->filter.Add(*cmd);
   o->nav.Add(*cmd);
-  cmd->add_flag("--no-negative-info", o->no_negative_info,
-                "do not use the map's unheard APs (negative information)");
-  cmd->add_option("--shadowing-correlation", o->shadowing_correlation,
-                  "fraction of the shadowing common to all readings of a scan (marginalised; 0: "
-                  "readings independent)")
-      ->check(InRange(0.0, 0.95));
   cmd->add_flag("--json", o->json, "print one JSON document");
   cmd->add_option("--plot", o->plot_dir, "write DIR/position_cdf.png (needs gnuplot)");
   cmd->callback([o]() { RunEvalPosition(*o); });

@@ -20,6 +20,7 @@
 #include "cli_common.h"
 #include "cli_limits.h"
 #include "commands.h"
+#include "filter_options.h"
 #include "nav_options.h"
 
 namespace apmap::cli {
@@ -33,11 +34,8 @@ struct PositionOptions {
   std::optional<int> floor;
   std::string floor_map;
   std::string out_dir;
-  std::size_t particles = position::ParticleFilterSettings{}.particles;
-  std::uint64_t seed = 1;
   bool json = false;
-  bool no_negative_info = false;
-  double shadowing_correlation = position::LikelihoodSettings{}.shadowing_correlation;
+  FilterOptions filter;
   NavOptions nav;
 };
 
@@ -94,13 +92,8 @@ void RunPosition(const PositionOptions& o) {
     start = fusion::FusionStart{o.start[0], o.start[1], DegToRad(o.heading_deg.value_or(0.0)),
                                 o.floor.value_or(0)};
   }
-  position::ParticleFilterSettings settings;
-  settings.particles = o.particles;
-  settings.seed = o.seed;
-  settings.scan.negative_information = !o.no_negative_info;
-  settings.scan.likelihood.shadowing_correlation = o.shadowing_correlation;
   const std::vector<position::FusedPoint> points = fusion::FuseRecordedWalk(
-      Streams(log), map, walls ? &*walls : nullptr, start, nav_settings, settings);
+      Streams(log), map, walls ? &*walls : nullptr, start, nav_settings, o.filter.Filter());
   std::filesystem::create_directories(dir);
   formats::WriteFusedTrajectory(csv, points);
   if (walls) PlotOverFloor(wall_segments, points, log.truth, image);
@@ -156,14 +149,7 @@ void RegisterPositionWalkCommand(CLI::App& app) {
                   "with floor_info.json beside it)")
       ->check(CLI::ExistingPath);
   cmd->add_option("-o,--output-dir", o->out_dir, "Output folder (default: <log>.position)");
-  cmd->add_option("--particles", o->particles, "Number of particles")->check(InRange(1, 1e6));
-  cmd->add_option("--seed", o->seed, "Random seed (the same seed gives the same output)");
-  cmd->add_flag("--no-negative-info", o->no_negative_info,
-                "do not use the map's unheard APs (negative information)");
-  cmd->add_option("--shadowing-correlation", o->shadowing_correlation,
-                  "fraction of the shadowing common to all readings of a scan (marginalised; 0: "
-                  "readings independent)")
-      ->check(InRange(0.0, 0.95));
+  o->filter.Add(*cmd);
   cmd->add_flag("--json", o->json, "Print one JSON document instead of the summary");
   o->nav.Add(*cmd);
   cmd->callback([o] { RunPosition(*o); });

@@ -354,6 +354,9 @@ apmap_add_cli_test(range_eval_position_shadowing_correlation EXIT 2
   STDERR "^--shadowing-correlation: 1 is not in \\[0, 0.95\\]$"
   COMMAND eval-position ${WALK} --aps ${FIX}/position/small_aps.csv --wifi-only
   --shadowing-correlation 1)
+apmap_add_cli_test(range_position_relocalisation EXIT 2
+  STDERR "^--relocalisation: 0.6 is not in \\[0, 0.5\\]$"
+  COMMAND position ${WALK} --aps ${FIX}/position/small_aps.csv --relocalisation 0.6)
 apmap_add_cli_test(position_no_aps EXIT 2 STDERR "--aps is required"
   COMMAND position ${WALK} -o pf_bad)
 apmap_locate_cli_chain(position_refuses_to_overwrite_its_map EXIT 2 STDERR "refusing to overwrite"
