@@ -11,10 +11,12 @@
 #include <vector>
 
 #include "apmap/core/units.h"
+#include "apmap/formats/site/floor_plan_file.h"
 #include "apmap/formats/track/geojson.h"
 #include "apmap/formats/track/measurement_file.h"
 #include "apmap/formats/track/step_events_csv.h"
 #include "apmap/formats/track/trajectory_csv.h"
+#include "apmap/fusion/floor_plan_matching.h"
 #include "apmap/nav/replay.h"
 #include "apmap/nav/waypoint_pinning.h"
 #include "cli_common.h"
@@ -82,6 +84,7 @@ struct TrackOptions {
   std::optional<int> floor;
   bool json = false;
   bool pin_waypoints = false;
+  std::string floor_map;
   NavOptions nav;
 };
 
@@ -93,6 +96,17 @@ void RunTrack(const TrackOptions& o) {
   const StartChoice start = ChooseStart(log, o.start, o.heading_deg);
   nav::ReplayResult run = Replay(log, settings, start);
   Eigen::Vector2d start_xy = start.position_m;
+  if (o.pin_waypoints && !o.floor_map.empty()) {
+    throw CommandError("--pin-waypoints and --floor-map are two survey modes: choose one", 2);
+  }
+  if (!o.floor_map.empty()) {  // survey mode: the path kept inside the floor plan's walls
+    RequireInputFile(o.floor_map);
+    const position::WallMap walls(formats::ReadFloorPlanWalls(o.floor_map));
+    const fusion::FusionStart from{start_xy.x(), start_xy.y(), start.heading_rad,
+                                   o.floor.value_or(0)};
+    fusion::MoveToTrajectory(fusion::MatchToFloorPlan(Streams(log), walls, from, settings),
+                             run.steps, run.measurements);
+  }
   if (o.pin_waypoints) {  // survey mode: the path through the ground-truth points
     if (log.truth.size() < 2) {
       throw CommandError(o.log + ": --pin-waypoints needs at least two ground-truth points");
@@ -136,7 +150,7 @@ void RunTrack(const TrackOptions& o) {
   const auto steps_csv = dir / "steps.csv";
   const auto geojson = dir / "trajectory.geojson";
   const auto measurements_csv = dir / "measurements.csv";
-  RefuseToOverwriteInputs({.inputs = {o.log},
+  RefuseToOverwriteInputs({.inputs = {o.log, o.floor_map},
                            .outputs = {trajectory_csv.string(), steps_csv.string(),
                                        geojson.string(), measurements_csv.string()}});
   formats::WriteTrajectoryCsv(trajectory_csv, rows);
@@ -175,6 +189,7 @@ void RunTrack(const TrackOptions& o) {
                  {"e_m", last.e_m}}},
                {"gyro_bias_found", run.status.gyro_bias_found},
                {"pinned_to_waypoints", o.pin_waypoints},
+               {"matched_to_floor_plan", !o.floor_map.empty()},
                {"measurements", run.measurements.size()},
                {"wifi_repeats_skipped", run.status.repeated_observations},
                {"wifi_stale_dropped", run.status.stale_observations},
@@ -286,6 +301,10 @@ void RegisterTrackCommands(CLI::App& app) {
     cmd->add_flag("--pin-waypoints", o->pin_waypoints,
                   "Survey mode: correct the path to pass through the log's ground-truth points "
                   "(e then grows with the distance from the nearest one)");
+    cmd->add_option("--floor-map", o->floor_map,
+                    "Survey mode without waypoints: keep the path inside this floor plan's walls "
+                    "(PDR + walls particle filter; e from its 95 % radius; docs/position.md)")
+        ->check(CLI::ExistingPath);
     o->nav.Add(*cmd);
     cmd->callback([o] { RunTrack(*o); });
   }

@@ -13,6 +13,13 @@ apmap_add_cli_test(track_msilc_json EXIT 0
 apmap_add_cli_test(track_given_start EXIT 0
   STDOUT "start \\(1\\.00, 2\\.00\\) m from given; heading 90\\.0° from given"
   COMMAND track ${WALK} -o track_given --start 1,2 --heading 90)
+# Survey mode with a floor plan (fusion/floor_plan_matching.h): the path kept inside the walls.
+apmap_add_cli_test(track_floor_map EXIT 0 STDOUT "\"matched_to_floor_plan\": true"
+  COMMAND track ${WALK} --floor-map ${FIX}/position/box_floor.geojson -o track_floor_map --json)
+apmap_add_cli_test(track_floor_map_or_pin EXIT 2 STDERR "two survey modes"
+  COMMAND track ${WALK} --floor-map ${FIX}/position/box_floor.geojson --pin-waypoints -o track_fm2)
+apmap_add_cli_test(track_bad_floor_map EXIT 1 STDERR "bad_floor\\.geojson: not valid JSON"
+  COMMAND track ${WALK} --floor-map ${FIX}/position/bad_floor.geojson -o track_fm3)
 apmap_add_cli_test(track_ipin EXIT 0 STDOUT "\\(ipin\\)" COMMAND track ${FIX}/ipin/ipin_walk.txt -o track_ipin)
 apmap_add_cli_test(track_bad_number EXIT 1
   STDERR "^apmap: .*ipin_bad_number\\.txt:[0-9]+: "

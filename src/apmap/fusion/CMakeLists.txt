@@ -5,4 +5,5 @@ apmap_add_library(fusion
   SOURCES
     fused_navigator.cc
     recorded_walk_fusion.cc
+    floor_plan_matching.cc
   DEPS apmap::nav apmap::position)
