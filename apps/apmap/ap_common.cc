@@ -4,8 +4,10 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iterator>
 
+#include "apmap/formats/text/file_io.h"
 #include "apmap/formats/track/measurement_file.h"
 #include "cli_common.h"
 
@@ -28,6 +30,23 @@ std::vector<Measurement> ReadMeasurementFiles(const std::vector<std::string>& pa
     }
   }
   return all;
+}
+
+locate::BssidReadings GroupMeasurementFiles(const std::vector<std::string>& paths,
+                                            std::size_t& unusable_rows, MemoryNote& note) {
+  RequireInputFiles(paths);
+  locate::BssidReadings input;
+  unusable_rows = 0;
+  for (const std::string& p : paths) {
+    formats::ParseReport report;
+    std::ifstream in = formats::OpenForReading(std::filesystem::path(p));
+    formats::ForEachMeasurement(in, p, &report, [&](Measurement&& m) {
+      input.Add(m);
+      note.SetRows(input.rows());
+    });
+    unusable_rows += report.SkippedTotal();
+  }
+  return input;
 }
 
 std::string Fixed(double v, int digits) {

@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <iostream>
+#include <string>
 #include <utility>
 
 #include "apmap/formats/text/file_io.h"
@@ -101,5 +103,43 @@ void ProgressBar::Finish() {
   finished_ = true;
   if (last_draw_s_ >= 0.0) std::fprintf(stderr, "\r\033[K");
 }
+
+namespace {
+
+std::optional<MemoryUse>& MemoryUseNote() {
+  static std::optional<MemoryUse> note;
+  return note;
+}
+
+}  // namespace
+
+std::string OutOfMemoryMessage(const std::optional<MemoryUse>& use) {
+  constexpr const char* kAdvice =
+      "split the input (e.g. by floor or by site) or use a machine with more memory";
+  if (!use)
+    return std::string("out of memory: the input needs more memory than this machine has; ") +
+           kAdvice;
+  std::string where = use->doing + " " + use->what;
+  if (use->rows > 0) where += " at " + std::to_string(use->rows) + " rows";
+  return "out of memory " + where + "; " + kAdvice;
+}
+
+MemoryNote::MemoryNote(std::string doing, std::string what)
+    : uncaught_(std::uncaught_exceptions()) {
+  MemoryUseNote() = MemoryUse{std::move(doing), std::move(what), 0};
+}
+
+MemoryNote::~MemoryNote() {
+  if (std::uncaught_exceptions() == uncaught_) MemoryUseNote().reset();  // not unwinding
+}
+
+void MemoryNote::Set(std::string doing, std::size_t rows) {
+  MemoryUseNote()->doing = std::move(doing);
+  MemoryUseNote()->rows = rows;
+}
+
+void MemoryNote::SetRows(std::size_t rows) { MemoryUseNote()->rows = rows; }
+
+const std::optional<MemoryUse>& CurrentMemoryUse() { return MemoryUseNote(); }
 
 }  // namespace apmap::cli

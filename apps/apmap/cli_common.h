@@ -50,6 +50,39 @@ void RefuseToOverwriteInputs(const CommandFiles& files);
 std::optional<std::string> UnknownCommandMessage(const CLI::App& app, int argc,
                                                  const char* const* argv);
 
+// What a command was doing when memory ran out, for main's message (main is the only place
+// that catches, and a bad_alloc alone does not say what was too big): "reading" /tmp/big.csv,
+// with the rows read so far.
+struct MemoryUse {
+  std::string doing;     // "reading", "locating the APs of"
+  std::string what;      // the files, or what the rows are
+  std::size_t rows = 0;  // rows read or held so far (0: not counted)
+};
+
+// main's message for a std::bad_alloc: "out of memory reading /tmp/big.csv at 12345678 rows;
+// split the input …", naming what was too big, or a general one when no command said what it was
+// doing.
+std::string OutOfMemoryMessage(const std::optional<MemoryUse>& use);
+
+// Names what the command does while it is in scope (MemoryUse above; one at a time). The
+// note stays when an exception unwinds through it, so that main can still read it.
+class MemoryNote {
+ public:
+  MemoryNote(std::string doing, std::string what);
+  ~MemoryNote();
+  MemoryNote(const MemoryNote&) = delete;
+  MemoryNote& operator=(const MemoryNote&) = delete;
+
+  void Set(std::string doing, std::size_t rows);  // the next step, on rows held
+  void SetRows(std::size_t rows);                 // cheap: called once a row
+
+ private:
+  int uncaught_ = 0;
+};
+
+// The note of the innermost MemoryNote alive or unwound by an exception (none when none).
+const std::optional<MemoryUse>& CurrentMemoryUse();
+
 // Prints one JSON document on stdout (for --json).
 void PrintJson(const nlohmann::json& document);
 

@@ -98,9 +98,10 @@ void RunLocate(const LocateOptions& o) {
   inputs.push_back(o.truth);
   RefuseToOverwriteInputs({.inputs = inputs, .outputs = {o.output, o.geojson}});
   std::size_t skipped_rows = 0;
-  std::vector<Measurement> meas = ReadMeasurementFiles(o.inputs, skipped_rows);
-  if (meas.empty())
-    throw CommandError("no measurements in " + fmt::format("{}", fmt::join(o.inputs, ", ")));
+  const std::string files = fmt::format("{}", fmt::join(o.inputs, ", "));
+  MemoryNote memory("reading", files);
+  locate::BssidReadings input = GroupMeasurementFiles(o.inputs, skipped_rows, memory);
+  if (input.rows() == 0) throw CommandError("no measurements in " + files);
   locate::LocateSettings s;
   s.method = *locate::MethodFromName(o.method);
   if (o.c_dbm) s.grid.rings.model.c_dbm = *o.c_dbm;
@@ -136,8 +137,9 @@ void RunLocate(const LocateOptions& o) {
     }
   }
   ProgressBar bar("locate", 1.0);
+  memory.Set(fmt::format("locating the {} BSSIDs of", input.groups().size()), input.rows());
   const locate::LocateSummary summary =
-      locate::LocateAccessPoints(std::move(meas), s, [&bar](std::size_t done, std::size_t total) {
+      locate::LocateAccessPoints(std::move(input), s, [&bar](std::size_t done, std::size_t total) {
         bar.Update(static_cast<double>(done) / static_cast<double>(total));
       });
   bar.Finish();

@@ -67,8 +67,9 @@ int main(int argc, char** argv) {
   try {
     return Run(argc, argv);
   } catch (const std::bad_alloc&) {
-    std::cerr << "apmap: out of memory: the input needs more memory than this machine has "
-                 "(split it, e.g. by floor or by site, or use a larger machine)\n";
+    // What was too big, as far as the command said (cli_common.h: MemoryNote).
+    std::cerr << "apmap: " << apmap::cli::OutOfMemoryMessage(apmap::cli::CurrentMemoryUse())
+              << '\n';
   } catch (const std::exception& e) {
     std::cerr << "apmap: " << e.what() << '\n';
   } catch (...) {

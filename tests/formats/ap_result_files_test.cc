@@ -64,7 +64,7 @@ TEST(ApHeatmapSpec, NormalisedGridAndMarkers) {
   locate::ApResult r = Result(true);
   r.grid.spec = {10.0, 20.0, 0.5, 2, 1};
   r.grid.values = {1.0, 3.0};
-  Measurement m;
+  locate::Reading m;
   m.x_m = 7.0;
   m.y_m = 8.0;
   r.used = {m};

@@ -60,10 +60,12 @@ TEST(ApLocator, BadInputIsFlaggedNeverFatal) {
     EXPECT_NE(sum.aps[2].flags & kFlagNoEstimate, 0u);
   }
   EXPECT_TRUE(LocateAccessPoints(std::span<const Measurement>{}, LocateSettings{}).aps.empty());
-  // The consuming overload (the CLI's path) gives the same rows and counts.
+  // The input grouped while read (the CLI's path) gives the same rows and counts.
   const LocateSummary viewed = LocateAccessPoints(all, LocateSettings{});
-  std::vector<Measurement> moved = all;
-  const LocateSummary consumed = LocateAccessPoints(std::move(moved), LocateSettings{});
+  BssidReadings grouped;
+  for (const Measurement& m : all) grouped.Add(m);
+  EXPECT_EQ(grouped.rows(), all.size());
+  const LocateSummary consumed = LocateAccessPoints(std::move(grouped), LocateSettings{});
   ASSERT_EQ(consumed.aps.size(), viewed.aps.size());
   EXPECT_EQ(consumed.measurements_unusable, viewed.measurements_unusable);
   for (std::size_t k = 0; k < viewed.aps.size(); ++k) {

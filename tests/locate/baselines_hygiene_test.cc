@@ -48,7 +48,7 @@ TEST(Baselines, StrongestAveragesTies) {
   ASSERT_TRUE(p.ok);
   EXPECT_DOUBLE_EQ(p.x_m, 3.0);
   EXPECT_DOUBLE_EQ(p.y_m, 1.0);
-  EXPECT_FALSE(StrongestSample({}).ok);
+  EXPECT_FALSE(StrongestSample(std::span<const Measurement>{}).ok);
 }
 
 TEST(Baselines, IchnaeaWeightKnownValues) {

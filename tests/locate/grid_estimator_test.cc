@@ -141,7 +141,7 @@ TEST(GridEstimator, InvariantUnderTranslation) {
 }
 
 TEST(GridEstimator, DegenerateInputs) {
-  EXPECT_FALSE(EstimateOnGrid({}, Settings(GridSearch::kCoarseToFine)).ok);
+  EXPECT_FALSE(EstimateOnGrid(std::span<const Reading>{}, Settings(GridSearch::kCoarseToFine)).ok);
   const Scene scene{0.0, 0.0};
   const auto one = BoxMeasurements(scene, 1, 2, 1, 2, 1, 3);
   const GridEstimate est = EstimateOnGrid(one, Settings(GridSearch::kCoarseToFine));

@@ -172,7 +172,7 @@ TEST(GridThreads, TinySceneWithEightThreads) {
   s.threads = 1;
   ExpectIdentical(EstimateOnGrid(single, s), one_ring);
   s.threads = 8;
-  EXPECT_FALSE(EstimateOnGrid({}, s).ok);
+  EXPECT_FALSE(EstimateOnGrid(std::span<const Reading>{}, s).ok);
 }
 
 // A 100 000-ring-scale job passes the default threshold on its own; a 2 000-measurement

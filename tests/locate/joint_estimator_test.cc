@@ -121,7 +121,8 @@ TEST(JointEstimator, GroupsShareThePositionNotThePathLoss) {
   JointSettings s;
   s.height_offset_m = 0.0;
   s.near_window_db = 0.0;
-  const JointGroup groups[] = {{a}, {b}};
+  const std::vector<Reading> ra = ToReadings(a), rb = ToReadings(b);
+  const JointGroup groups[] = {{ra}, {rb}};
   const JointEstimate both = EstimateJoint(groups, s);
   const JointEstimate only_a = EstimateJoint(a, s), only_b = EstimateJoint(b, s);
   ASSERT_TRUE(both.ok && only_a.ok && only_b.ok);
@@ -137,7 +138,8 @@ TEST(JointEstimator, GroupsShareThePositionNotThePathLoss) {
   EXPECT_LT(both.position_std_m, std::min(only_a.position_std_m, only_b.position_std_m));
   // A second group with too few positions is left out, not fitted on nothing.
   const auto tiny = BoxMeasurements(band5, 0, 30, 0, 20, 2, 63);
-  const JointGroup with_tiny[] = {{a}, {tiny}};
+  const std::vector<Reading> rtiny = ToReadings(tiny);
+  const JointGroup with_tiny[] = {{ra}, {rtiny}};
   const JointEstimate left_out = EstimateJoint(with_tiny, s);
   ASSERT_TRUE(left_out.ok);
   EXPECT_TRUE(std::isnan(left_out.group_c_dbm[1]));
@@ -169,11 +171,12 @@ TEST(JointEstimator, InvalidSettingsThrow) {
 TEST(JointEstimator, GroupPriorStdIsItsOwn) {
   auto meas = BoxMeasurements(Scene{14.0, 9.0, {-42.0, 2.7}, 3.0}, 0, 30, 0, 20, 400, 31);
   JointSettings s;
-  const JointGroup tight{meas, {}, -20.0, 0.01};
+  const std::vector<Reading> readings = ToReadings(meas);
+  const JointGroup tight{readings, {}, -20.0, 0.01};
   const JointEstimate pinned = EstimateJoint(std::span<const JointGroup>(&tight, 1), s);
   ASSERT_TRUE(pinned.ok) << pinned.reason;
   EXPECT_NEAR(pinned.c_dbm, -20.0, 0.1);
-  const JointGroup loose{meas, {}, -20.0};  // the settings' 5 dB: the data win
+  const JointGroup loose{readings, {}, -20.0};  // the settings' 5 dB: the data win
   const JointEstimate free = EstimateJoint(std::span<const JointGroup>(&loose, 1), s);
   ASSERT_TRUE(free.ok) << free.reason;
   EXPECT_LT(free.c_dbm, -35.0);

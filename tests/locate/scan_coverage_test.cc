@@ -47,7 +47,7 @@ TEST(ScanCoverage, ReceiverFloorIsTheFirstPercentile) {
   std::vector<Measurement> m;
   for (int k = 0; k <= 100; ++k) m.push_back(At(0.0, 0.0, -100.0 + 0.5 * k));
   EXPECT_DOUBLE_EQ(ReceiverFloorDbm(m), -99.5);
-  EXPECT_TRUE(std::isnan(ReceiverFloorDbm({})));
+  EXPECT_TRUE(std::isnan(ReceiverFloorDbm(std::vector<double>{})));
 }
 
 }  // namespace

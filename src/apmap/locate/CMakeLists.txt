@@ -1,5 +1,7 @@
 apmap_add_library(locate
   SOURCES
+    reading.cc
+    reading_buffer.cc
     grid.cc
     rings.cc
     ring_kernel.cc
@@ -14,6 +16,7 @@ apmap_add_library(locate
     field_method.cc
     scan_coverage.cc
     method.cc
+    bssid_readings.cc
     locate_jobs.cc
     shared_position_test.cc
     site_prior.cc

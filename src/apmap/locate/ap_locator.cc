@@ -7,11 +7,11 @@
 #include <stdexcept>
 #include <string_view>
 #include <thread>
-#include <type_traits>
 #include <utility>
 
 #include "apmap/core/parallel_for.h"
 #include "apmap/locate/baselines.h"
+#include "apmap/locate/bssid_readings.h"
 #include "apmap/locate/dual_band.h"
 #include "apmap/locate/field_method.h"
 #include "apmap/locate/locate_jobs.h"
@@ -31,7 +31,7 @@ void SetPoint(ApResult& r, const PointEstimate& p, Method method) {
   r.method = method;
 }
 
-void Fallback(ApResult& r, std::span<const Measurement> m, std::string note) {
+void Fallback(ApResult& r, std::span<const Reading> m, std::string note) {
   SetPoint(r, StrongestSample(m), Method::kStrongest);
   r.flags |= kFlagFallback;
   r.note = std::move(note);
@@ -39,7 +39,7 @@ void Fallback(ApResult& r, std::span<const Measurement> m, std::string note) {
 }
 
 // The joint estimate into r (shared by single BSSIDs and merged groups).
-void SetJoint(ApResult& r, JointEstimate est, std::span<const Measurement> m, bool keep_grid) {
+void SetJoint(ApResult& r, JointEstimate est, std::span<const Reading> m, bool keep_grid) {
   if (keep_grid) r.grid = std::move(est.grid);
   if (!est.ok || (est.ill_conditioned && est.grid_at_bound)) {
     // Nothing trustworthy: the profile grid itself ended on a bound of n or C.
@@ -79,6 +79,11 @@ void LocateSettings::Validate() const {
 }
 
 ApResult LocateOne(std::span<const Measurement> measurements, const LocateSettings& settings,
+                   std::span<const MissPoint> misses) {
+  return LocateOne(ToReadings(measurements), settings, misses);
+}
+
+ApResult LocateOne(std::span<const Reading> measurements, const LocateSettings& settings,
                    std::span<const MissPoint> misses) {
   ApResult r;
   r.n_meas = measurements.size();
@@ -261,7 +266,7 @@ class Passes {
       const Job& job = jobs_[unit[g]];
       ApResult r;
       r.n_meas = job.own.size();
-      if (s.keep_grids) r.used = job.own;
+      if (s.keep_grids) r.used.assign(job.own.begin(), job.own.end());
       SetJoint(r, est, job.own, s.keep_grids);
       r.c_dbm = est.group_c_dbm[g];
       r.n = est.group_n[g];
@@ -285,43 +290,20 @@ class Passes {
   std::mutex progress_mutex_;
 };
 
-// Step 1: usable measurements by BSSID (unusable and `_nomap` ones counted), one job each.
-// Rows: a span of const rows (copied into the jobs) or a vector the caller gave up (moved).
-template <class Rows>
-std::vector<Job> MakeJobs(Rows& measurements, const LocateSettings& settings,
+// Step 1: one job per BSSID of the grouped input (`_nomap` ones counted and dropped); the
+// input's readings move into the jobs.
+std::vector<Job> MakeJobs(BssidReadings& input, const LocateSettings& settings,
                           LocateSummary& summary) {
-  struct Group {
-    std::string ssid;
-    std::vector<Measurement> usable;
-    bool bad_rssi = false;
-  };
-  std::map<std::string, Group> groups;
-  // Exact sizes first: growing millions of rows by doubling would hold two buffers at once.
-  std::map<std::string_view, std::size_t> counts;
-  for (const Measurement& m : measurements) ++counts[m.bssid];
-  for (const auto& [bssid, count] : counts) groups[std::string(bssid)].usable.reserve(count);
-  counts.clear();
-  for (auto& m : measurements) {
-    Group& g = groups[m.bssid];
-    if (g.ssid.empty()) g.ssid = m.ssid;
-    if (!IsUsableMeasurement(m)) {
-      ++summary.measurements_unusable;
-      g.bad_rssi = true;
-      continue;
-    }
-    if constexpr (std::is_const_v<std::remove_reference_t<decltype(m)>>) {
-      g.usable.push_back(m);
-    } else {
-      g.usable.push_back(std::move(m));
-    }
-  }
+  summary.measurements_in = input.rows();
+  summary.measurements_unusable = input.unusable();
   std::vector<Job> jobs;
-  for (auto& [bssid, g] : groups) {
+  for (auto& [bssid, g] : input.groups()) {
     if (settings.hygiene.skip_nomap && IsNomapSsid(g.ssid)) {
       ++summary.aps_nomap;
+      g.usable = ReadingBuffer();
       continue;
     }
-    jobs.push_back(MakeJob(bssid, g.ssid, std::move(g.usable), g.bad_rssi));
+    jobs.push_back(MakeJob(bssid, g.ssid, std::move(g.usable), g.bad_rssi, input.tables()));
   }
   return jobs;
 }
@@ -329,14 +311,22 @@ std::vector<Job> MakeJobs(Rows& measurements, const LocateSettings& settings,
 // Step 2 (negative information): every job's misses, and the receiver floor if not set.
 void AddMisses(std::vector<Job>& jobs, const LocateSettings& settings, LocateSettings& base) {
   ScanCoverage coverage(settings.miss_cell_m);
-  std::vector<Measurement> all;
+  std::size_t total = 0;
   for (const Job& job : jobs) {
-    coverage.Add(job.own);
-    all.insert(all.end(), job.own.begin(), job.own.end());
+    coverage.Add(job.own, job.floor);
+    total += job.own.size();
   }
-  if (!std::isfinite(base.joint.miss_floor_dbm)) base.joint.miss_floor_dbm = ReceiverFloorDbm(all);
+  if (!std::isfinite(base.joint.miss_floor_dbm)) {
+    std::vector<double> rssi_dbm;  // 8 bytes a reading, not a copy of the readings
+    rssi_dbm.reserve(total);
+    for (const Job& job : jobs) {
+      for (const Reading& r : job.own) rssi_dbm.push_back(r.rssi_dbm);
+    }
+    base.joint.miss_floor_dbm = ReceiverFloorDbm(std::move(rssi_dbm));
+  }
   for (Job& job : jobs) {
-    job.misses = coverage.MissesOf(job.own, settings.joint.margin_m, settings.max_misses);
+    job.misses =
+        coverage.MissesOf(job.own, job.floor, settings.joint.margin_m, settings.max_misses);
   }
 }
 
@@ -381,33 +371,23 @@ LocateSummary LocateJobs(std::vector<Job> jobs, LocateSummary summary,
   return summary;
 }
 
-// Step 1 from the rows (copied from a span, moved from a vector), then the rest; a moved-from
-// vector is released before the estimation starts.
-template <class Rows>
-LocateSummary LocateRows(Rows& measurements, const LocateSettings& settings,
-                         const std::function<void(std::size_t, std::size_t)>& progress) {
+}  // namespace
+
+LocateSummary LocateAccessPoints(BssidReadings&& input, const LocateSettings& settings,
+                                 const std::function<void(std::size_t, std::size_t)>& progress) {
   settings.Validate();
   LocateSummary summary;
-  summary.measurements_in = measurements.size();
-  std::vector<Job> jobs = MakeJobs(measurements, settings, summary);
-  if constexpr (!std::is_const_v<std::remove_reference_t<decltype(*measurements.begin())>>) {
-    Rows().swap(measurements);
-  }
+  std::vector<Job> jobs = MakeJobs(input, settings, summary);
+  input = BssidReadings();  // its groups are empty now; the tables go too
   return LocateJobs(std::move(jobs), std::move(summary), settings, progress);
 }
-
-}  // namespace
 
 LocateSummary LocateAccessPoints(std::span<const Measurement> measurements,
                                  const LocateSettings& settings,
                                  const std::function<void(std::size_t, std::size_t)>& progress) {
-  return LocateRows(measurements, settings, progress);
-}
-
-LocateSummary LocateAccessPoints(std::vector<Measurement>&& measurements,
-                                 const LocateSettings& settings,
-                                 const std::function<void(std::size_t, std::size_t)>& progress) {
-  return LocateRows(measurements, settings, progress);
+  BssidReadings input;
+  for (const Measurement& m : measurements) input.Add(m);
+  return LocateAccessPoints(std::move(input), settings, progress);
 }
 
 }  // namespace apmap::locate

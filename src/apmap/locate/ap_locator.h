@@ -27,6 +27,7 @@
 
 #include "apmap/core/measurement.h"
 #include "apmap/locate/ap_result.h"
+#include "apmap/locate/bssid_readings.h"
 #include "apmap/locate/dual_band.h"
 #include "apmap/locate/field_estimator.h"
 #include "apmap/locate/grid_estimator.h"
@@ -65,19 +66,22 @@ struct LocateSettings {
   void Validate() const;  // throws std::invalid_argument
 };
 
-// progress(done, total) is called from worker threads (serialised) as APs finish.
+// The input grouped while it was read (bssid_readings.h; the CLI's path for large files): its
+// readings move into the per-AP jobs, so the peak memory is about one copy of them, 48 bytes
+// a reading. progress(done, total) is called from worker threads (serialised) as APs finish.
+LocateSummary LocateAccessPoints(
+    BssidReadings&& input, const LocateSettings& settings,
+    const std::function<void(std::size_t, std::size_t)>& progress = {});
+// The same from measurements held by the caller (grouped first; the same results).
 LocateSummary LocateAccessPoints(
     std::span<const Measurement> measurements, const LocateSettings& settings,
     const std::function<void(std::size_t, std::size_t)>& progress = {});
-// The same, consuming the rows: they are moved into the per-BSSID jobs instead of copied, so
-// the peak memory is about one copy of the input (the CLI's path for large files).
-LocateSummary LocateAccessPoints(
-    std::vector<Measurement>&& measurements, const LocateSettings& settings,
-    const std::function<void(std::size_t, std::size_t)>& progress = {});
 
-// One AP's measurements (already filtered to one BSSID and floor) with the given method.
+// One AP's readings (already filtered to one BSSID and floor) with the given method.
 // misses: scanned places where it was never heard (joint only; see JointSettings).
-ApResult LocateOne(std::span<const Measurement> measurements, const LocateSettings& settings,
+ApResult LocateOne(std::span<const Reading> readings, const LocateSettings& settings,
                    std::span<const MissPoint> misses = {});
+ApResult LocateOne(std::span<const Measurement> measurements, const LocateSettings& settings,
+                   std::span<const MissPoint> misses = {});  // converted (reading.h)
 
 }  // namespace apmap::locate

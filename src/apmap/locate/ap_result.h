@@ -12,6 +12,7 @@
 #include "apmap/core/no_value.h"
 #include "apmap/locate/grid.h"
 #include "apmap/locate/method.h"
+#include "apmap/locate/reading.h"
 
 namespace apmap::locate {
 
@@ -26,9 +27,9 @@ struct ApResult {
   double c_dbm = kNoValue, n = kNoValue;  // fitted (joint) path-loss parameters
   std::size_t n_meas = 0;                 // measurements used
   std::uint32_t flags = 0;
-  std::string note;               // e.g. why the joint fit fell back
-  Grid grid;                      // when keep_grids (thesis/loglik: G or L; joint: profile L)
-  std::vector<Measurement> used;  // when keep_grids: the measurements used
+  std::string note;           // e.g. why the joint fit fell back
+  Grid grid;                  // when keep_grids (thesis/loglik: G or L; joint: profile L)
+  std::vector<Reading> used;  // when keep_grids: the readings used
 };
 
 struct LocateSummary {

@@ -8,14 +8,47 @@
 
 namespace apmap::locate {
 
-PointEstimate StrongestSample(std::span<const Measurement> measurements) {
+namespace {
+
+// The indices of the count strongest rows, strongest first (Reading or Measurement rows).
+// A bounded selection, O(N·count) time and O(count) memory: an AP can have millions of
+// readings. `top` stays sorted by RSSI, descending; a later reading of equal RSSI never
+// displaces an earlier one (ties by input order, as a stable sort would keep them).
+template <class Row>
+std::vector<std::size_t> StrongestIndices(std::span<const Row> rows, std::size_t count) {
+  std::vector<std::size_t> top;
+  if (count == 0) return top;
+  top.reserve(count + 1);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const double rssi = rows[i].rssi_dbm;
+    if (top.size() == count && !(rssi > rows[top.back()].rssi_dbm)) continue;
+    auto at = std::upper_bound(top.begin(), top.end(), rssi,
+                               [&](double r, std::size_t k) { return r > rows[k].rssi_dbm; });
+    top.insert(at, i);
+    if (top.size() > count) top.pop_back();
+  }
+  return top;
+}
+
+template <class Row>
+std::vector<Row> Strongest(std::span<const Row> rows, std::size_t count) {
+  if (count == 0) return {};
+  if (rows.size() <= count) return {rows.begin(), rows.end()};
+  std::vector<Row> out;
+  for (std::size_t k : StrongestIndices(rows, count)) out.push_back(rows[k]);
+  return out;
+}
+
+}  // namespace
+
+PointEstimate StrongestSample(std::span<const Reading> readings) {
   PointEstimate est;
-  if (measurements.empty()) return est;
-  double best = measurements.front().rssi_dbm;
-  for (const Measurement& m : measurements) best = std::max(best, m.rssi_dbm);
+  if (readings.empty()) return est;
+  double best = readings.front().rssi_dbm;
+  for (const Reading& m : readings) best = std::max(best, m.rssi_dbm);
   double sx = 0.0, sy = 0.0;
   int count = 0;
-  for (const Measurement& m : measurements) {
+  for (const Reading& m : readings) {
     if (m.rssi_dbm == best) {
       sx += m.x_m;
       sy += m.y_m;
@@ -34,10 +67,10 @@ double IchnaeaSignalWeight(double rssi_dbm) {
   return inner * inner;
 }
 
-PointEstimate WeightedCentroid(std::span<const Measurement> measurements) {
+PointEstimate WeightedCentroid(std::span<const Reading> readings) {
   PointEstimate est;
   double sw = 0.0, sx = 0.0, sy = 0.0;
-  for (const Measurement& m : measurements) {
+  for (const Reading& m : readings) {
     const double w = IchnaeaSignalWeight(m.rssi_dbm);
     sw += w;
     sx += w * m.x_m;
@@ -50,42 +83,43 @@ PointEstimate WeightedCentroid(std::span<const Measurement> measurements) {
   return est;
 }
 
+std::vector<Reading> StrongestReadings(std::span<const Reading> readings, std::size_t count) {
+  return Strongest(readings, count);
+}
+
 std::vector<Measurement> StrongestReadings(std::span<const Measurement> measurements,
                                            std::size_t count) {
-  // A bounded selection, O(N·count) time and O(count) memory: an AP can have millions of
-  // readings. `top` stays sorted by RSSI, descending; a later reading of equal RSSI never
-  // displaces an earlier one (ties by input order, as a stable sort would keep them).
-  if (count == 0) return {};
-  if (measurements.size() <= count) return {measurements.begin(), measurements.end()};
-  std::vector<std::size_t> top;
-  top.reserve(count + 1);
-  for (std::size_t i = 0; i < measurements.size(); ++i) {
-    const double rssi = measurements[i].rssi_dbm;
-    if (top.size() == count && !(rssi > measurements[top.back()].rssi_dbm)) continue;
-    auto at = std::upper_bound(top.begin(), top.end(), rssi, [&](double r, std::size_t k) {
-      return r > measurements[k].rssi_dbm;
-    });
-    top.insert(at, i);
-    if (top.size() > count) top.pop_back();
-  }
-  std::vector<Measurement> out;
-  out.reserve(top.size());
-  for (std::size_t k : top) out.push_back(measurements[k]);
-  return out;
+  return Strongest(measurements, count);
 }
 
-PointEstimate TopWeightedCentroid(std::span<const Measurement> measurements, std::size_t count) {
-  return WeightedCentroid(StrongestReadings(measurements, count));
+PointEstimate TopWeightedCentroid(std::span<const Reading> readings, std::size_t count) {
+  return WeightedCentroid(StrongestReadings(readings, count));
 }
 
-PointEstimate BoundingBoxCentre(std::span<const Measurement> measurements) {
+PointEstimate BoundingBoxCentre(std::span<const Reading> readings) {
   PointEstimate est;
-  if (measurements.empty()) return est;
-  const Box box = BoundingBox(measurements);
+  if (readings.empty()) return est;
+  const Box box = BoundingBox(readings);
   est.ok = true;
   est.x_m = 0.5 * (box.min_x_m + box.max_x_m);
   est.y_m = 0.5 * (box.min_y_m + box.max_y_m);
   return est;
+}
+
+PointEstimate StrongestSample(std::span<const Measurement> measurements) {
+  return StrongestSample(ToReadings(measurements));
+}
+
+PointEstimate WeightedCentroid(std::span<const Measurement> measurements) {
+  return WeightedCentroid(ToReadings(measurements));
+}
+
+PointEstimate TopWeightedCentroid(std::span<const Measurement> measurements, std::size_t count) {
+  return TopWeightedCentroid(ToReadings(measurements), count);
+}
+
+PointEstimate BoundingBoxCentre(std::span<const Measurement> measurements) {
+  return BoundingBoxCentre(ToReadings(measurements));
 }
 
 }  // namespace apmap::locate

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "apmap/core/measurement.h"
+#include "apmap/locate/reading.h"
 
 namespace apmap::locate {
 
@@ -20,13 +21,20 @@ struct PointEstimate {
   double x_m = 0.0, y_m = 0.0;
 };
 
-PointEstimate StrongestSample(std::span<const Measurement> measurements);
+PointEstimate StrongestSample(std::span<const Reading> readings);
 double IchnaeaSignalWeight(double rssi_dbm);
-PointEstimate WeightedCentroid(std::span<const Measurement> measurements);
-PointEstimate TopWeightedCentroid(std::span<const Measurement> measurements, std::size_t count);
+PointEstimate WeightedCentroid(std::span<const Reading> readings);
+PointEstimate TopWeightedCentroid(std::span<const Reading> readings, std::size_t count);
 // The count strongest readings (ties by input order), the input of TopWeightedCentroid.
+std::vector<Reading> StrongestReadings(std::span<const Reading> readings, std::size_t count);
 std::vector<Measurement> StrongestReadings(std::span<const Measurement> measurements,
                                            std::size_t count);
+PointEstimate BoundingBoxCentre(std::span<const Reading> readings);
+
+// The same for Measurements (reading.h: converted, then the above).
+PointEstimate StrongestSample(std::span<const Measurement> measurements);
+PointEstimate WeightedCentroid(std::span<const Measurement> measurements);
+PointEstimate TopWeightedCentroid(std::span<const Measurement> measurements, std::size_t count);
 PointEstimate BoundingBoxCentre(std::span<const Measurement> measurements);
 
 }  // namespace apmap::locate

@@ -392,6 +392,11 @@ void FieldSettings::Validate() const {
 FieldEstimate EstimateField(std::span<const Measurement> measurements,
                             const FieldSettings& settings, double c_prior_dbm,
                             double c_prior_std_db) {
+  return EstimateField(ToReadings(measurements), settings, c_prior_dbm, c_prior_std_db);
+}
+
+FieldEstimate EstimateField(std::span<const Reading> measurements, const FieldSettings& settings,
+                            double c_prior_dbm, double c_prior_std_db) {
   settings.Validate();
   FieldEstimate est;
   // Coarser bins rather than the strongest ones: choosing bins by their own RSSI biases the

@@ -47,6 +47,7 @@
 #include <vector>
 
 #include "apmap/core/measurement.h"
+#include "apmap/locate/reading.h"
 
 namespace apmap::locate {
 
@@ -97,6 +98,10 @@ double PosteriorRadius(const FieldEstimate& f, double x_m, double y_m, double ma
 
 // c_prior_dbm: an optional prior C ~ N(c_prior_dbm, c_prior_std_db²) (the site prior of
 // ap_locator.h; NaN: none).
+FieldEstimate EstimateField(std::span<const Reading> readings, const FieldSettings& settings = {},
+                            double c_prior_dbm = std::numeric_limits<double>::quiet_NaN(),
+                            double c_prior_std_db = 5.0);
+// The same for Measurements (converted: reading.h).
 FieldEstimate EstimateField(std::span<const Measurement> measurements,
                             const FieldSettings& settings = {},
                             double c_prior_dbm = std::numeric_limits<double>::quiet_NaN(),

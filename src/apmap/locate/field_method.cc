@@ -14,9 +14,9 @@ namespace {
 // The position error of the readings that place the AP: the median e of the 10 strongest.
 // A walk's dead-reckoning error is mostly a coherent drift (heading, scale), so the AP placed
 // from its readings moves with them rather than averaging it away.
-double ReadingError(std::span<const Measurement> measurements) {
+double ReadingError(std::span<const Reading> measurements) {
   std::vector<double> e;
-  for (const Measurement& m : StrongestReadings(measurements, 10)) e.push_back(m.e_m);
+  for (const Reading& m : StrongestReadings(measurements, 10)) e.push_back(m.e_m);
   if (e.empty()) return 0.0;
   std::nth_element(e.begin(), e.begin() + static_cast<std::ptrdiff_t>(e.size() / 2), e.end());
   return e[e.size() / 2];
@@ -25,20 +25,20 @@ double ReadingError(std::span<const Measurement> measurements) {
 // How far the strongest reading says the AP can be: the distance at which the log-distance law
 // with C (the site prior, else kNominalC1mDbm) and n = 2.5 gives that RSSI. Without a fit the
 // readings' spread says nothing about the AP's distance from them (one place: spread 0).
-double RangeOfStrongest(std::span<const Measurement> measurements, double c_dbm) {
+double RangeOfStrongest(std::span<const Reading> measurements, double c_dbm) {
   double strongest = -std::numeric_limits<double>::infinity();
-  for (const Measurement& m : measurements) strongest = std::max(strongest, m.rssi_dbm);
+  for (const Reading& m : measurements) strongest = std::max(strongest, m.rssi_dbm);
   const double c = std::isfinite(c_dbm) ? c_dbm : kNominalC1mDbm;
   return std::pow(10.0, (c - strongest) / (10.0 * kNominalN));
 }
 
-FieldMethodResult CentroidFallback(std::span<const Measurement> measurements, double c_dbm,
+FieldMethodResult CentroidFallback(std::span<const Reading> measurements, double c_dbm,
                                    std::string why) {
   FieldMethodResult r;
   const PointEstimate c = TopWeightedCentroid(measurements, 10);
   if (!c.ok) return r;
   std::vector<Point2> places;
-  for (const Measurement& m : StrongestReadings(measurements, 10)) places.push_back({m.x_m, m.y_m});
+  for (const Reading& m : StrongestReadings(measurements, 10)) places.push_back({m.x_m, m.y_m});
   const double spread = MaxDistance(places, {c.x_m, c.y_m});
   r.ok = true;
   r.fallback = true;
@@ -57,6 +57,12 @@ FieldMethodResult CentroidFallback(std::span<const Measurement> measurements, do
 }  // namespace
 
 FieldMethodResult LocateFieldMethod(std::span<const Measurement> measurements,
+                                    const FieldSettings& field, const JointSettings& joint,
+                                    std::span<const MissPoint> misses) {
+  return LocateFieldMethod(ToReadings(measurements), field, joint, misses);
+}
+
+FieldMethodResult LocateFieldMethod(std::span<const Reading> measurements,
                                     const FieldSettings& field, const JointSettings& joint,
                                     std::span<const MissPoint> misses) {
   if (measurements.empty()) return {};

@@ -62,6 +62,10 @@ inline constexpr double kNominalC1mDbm = -35.0;
 inline constexpr double kNominalN = 2.5;
 
 // joint: settings of vote 2 (its c_prior_dbm/std also set vote 1's prior on C).
+FieldMethodResult LocateFieldMethod(std::span<const Reading> readings, const FieldSettings& field,
+                                    const JointSettings& joint,
+                                    std::span<const MissPoint> misses = {});
+// The same for Measurements (converted: reading.h).
 FieldMethodResult LocateFieldMethod(std::span<const Measurement> measurements,
                                     const FieldSettings& field, const JointSettings& joint,
                                     std::span<const MissPoint> misses = {});

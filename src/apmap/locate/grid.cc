@@ -13,12 +13,12 @@ long long CellKey(double v_m, double cell_m) {
   return static_cast<long long>(k);
 }
 
-Box BoundingBox(std::span<const Measurement> measurements) {
+Box BoundingBox(std::span<const Reading> readings) {
   Box box;
-  if (measurements.empty()) return box;
-  box.min_x_m = box.max_x_m = measurements.front().x_m;
-  box.min_y_m = box.max_y_m = measurements.front().y_m;
-  for (const Measurement& m : measurements) {
+  if (readings.empty()) return box;
+  box.min_x_m = box.max_x_m = readings.front().x_m;
+  box.min_y_m = box.max_y_m = readings.front().y_m;
+  for (const Reading& m : readings) {
     box.min_x_m = std::min(box.min_x_m, m.x_m);
     box.max_x_m = std::max(box.max_x_m, m.x_m);
     box.min_y_m = std::min(box.min_y_m, m.y_m);

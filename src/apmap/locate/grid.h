@@ -10,7 +10,7 @@
 #include <span>
 #include <vector>
 
-#include "apmap/core/measurement.h"
+#include "apmap/locate/reading.h"
 
 namespace apmap::locate {
 
@@ -34,7 +34,7 @@ struct Box {
 };
 
 // Bounding box of the measurements' positions (all must be finite; empty span gives a zero box).
-Box BoundingBox(std::span<const Measurement> measurements);
+Box BoundingBox(std::span<const Reading> readings);
 
 // Grid covering box grown by margin_m on every side, res_m > 0, origin snapped to the res_m
 // lattice. Returns an empty spec if the grid would exceed max_cells (caller reports it).

@@ -372,6 +372,11 @@ GridEstimate SummariseGrid(Grid grid, Fusion fusion, double a_fraction, double c
 
 GridEstimate EstimateOnGrid(std::span<const Measurement> measurements,
                             const GridEstimatorSettings& settings) {
+  return EstimateOnGrid(ToReadings(measurements), settings);
+}
+
+GridEstimate EstimateOnGrid(std::span<const Reading> measurements,
+                            const GridEstimatorSettings& settings) {
   GridEstimate est;
   if (measurements.empty()) {
     est.reason = "no measurements";

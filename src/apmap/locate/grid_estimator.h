@@ -97,8 +97,10 @@ struct GridEstimate {
 };
 
 // Never throws for bad data (returns ok = false); settings must be valid.
-GridEstimate EstimateOnGrid(std::span<const Measurement> measurements,
+GridEstimate EstimateOnGrid(std::span<const Reading> readings,
                             const GridEstimatorSettings& settings);
+GridEstimate EstimateOnGrid(std::span<const Measurement> measurements,
+                            const GridEstimatorSettings& settings);  // converted (reading.h)
 
 // Summary (cell, A, credible region) of a full grid, as EstimateOnGrid computes it.
 GridEstimate SummariseGrid(Grid grid, Fusion fusion, double a_fraction, double credible_mass);

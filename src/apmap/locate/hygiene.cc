@@ -41,20 +41,28 @@ bool IsUsableMeasurement(const Measurement& m) {
          within(m.e_m);
 }
 
-std::uint32_t HygieneFlags(std::span<const Measurement> measurements, std::string_view bssid,
+std::uint32_t HygieneFlags(std::span<const Reading> readings, std::string_view bssid,
                            const HygieneSettings& settings) {
   std::uint32_t flags = 0;
-  std::set<std::pair<double, std::string>> scans;
-  for (const Measurement& m : measurements) scans.emplace(m.t_s, m.device);
+  std::set<std::pair<double, std::uint32_t>> scans;
+  for (const Reading& r : readings) {
+    scans.emplace(r.t_s, r.device);
+    if (static_cast<int>(scans.size()) >= settings.min_scans) break;  // enough to know
+  }
   if (static_cast<int>(scans.size()) < settings.min_scans) flags |= kFlagFewScans;
-  if (!measurements.empty()) {
-    const Box box = BoundingBox(measurements);
+  if (!readings.empty()) {
+    const Box box = BoundingBox(readings);
     if (std::hypot(box.max_x_m - box.min_x_m, box.max_y_m - box.min_y_m) > settings.max_spread_m) {
       flags |= kFlagSpread;
     }
   }
   if (IsLocallyAdministered(bssid)) flags |= kFlagLocalMac;
   return flags;
+}
+
+std::uint32_t HygieneFlags(std::span<const Measurement> measurements, std::string_view bssid,
+                           const HygieneSettings& settings) {
+  return HygieneFlags(ToReadings(measurements), bssid, settings);
 }
 
 std::string FlagsToString(std::uint32_t flags) {

@@ -27,6 +27,7 @@
 
 #include "apmap/core/local_frame.h"
 #include "apmap/core/measurement.h"
+#include "apmap/locate/reading.h"
 
 namespace apmap::locate {
 
@@ -54,9 +55,11 @@ bool IsNomapSsid(std::string_view ssid);
 bool IsLocallyAdministered(std::string_view bssid);
 // A measurement the estimators can use: finite values within the site extent, RSSI < 0 dBm.
 bool IsUsableMeasurement(const Measurement& m);
-// Flags of one AP from its (usable) measurements.
-std::uint32_t HygieneFlags(std::span<const Measurement> measurements, std::string_view bssid,
+// Flags of one AP from its (usable) readings; scans are the distinct (t_s, device) pairs.
+std::uint32_t HygieneFlags(std::span<const Reading> readings, std::string_view bssid,
                            const HygieneSettings& settings);
+std::uint32_t HygieneFlags(std::span<const Measurement> measurements, std::string_view bssid,
+                           const HygieneSettings& settings);  // converted (reading.h)
 // "few_scans|spread"; empty for no flags.
 std::string FlagsToString(std::uint32_t flags);
 // Inverse of FlagsToString (unknown names are ignored).

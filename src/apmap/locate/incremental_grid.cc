@@ -12,8 +12,9 @@ IncrementalGrid::IncrementalGrid(const GridEstimatorSettings& settings) : settin
   settings_.Validate();
 }
 
-bool IncrementalGrid::Add(std::span<const Measurement> measurements) {
-  if (measurements.empty()) return true;
+bool IncrementalGrid::Add(std::span<const Measurement> added) {
+  if (added.empty()) return true;
+  const std::vector<Reading> measurements = ToReadings(added);
   Box box = BoundingBox(measurements);
   if (!kept_.empty()) {
     box.min_x_m = std::min(box.min_x_m, box_.min_x_m);

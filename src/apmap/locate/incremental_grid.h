@@ -13,6 +13,7 @@
 #include "apmap/core/measurement.h"
 #include "apmap/locate/grid.h"
 #include "apmap/locate/grid_estimator.h"
+#include "apmap/locate/reading.h"
 
 namespace apmap::locate {
 
@@ -35,7 +36,7 @@ class IncrementalGrid {
   GridEstimatorSettings settings_;
   Grid grid_;
   Box box_;
-  std::vector<Measurement> kept_;
+  std::vector<Reading> kept_;
 };
 
 }  // namespace apmap::locate

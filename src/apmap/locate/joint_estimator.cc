@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -49,6 +50,24 @@ double Area95(const Eigen::Matrix2d& cov) {
   return kPi * kChi2TwoDof95 * std::sqrt(std::max(cov.determinant(), 0.0));
 }
 
+// The bounding box of every group's readings (a zero box for none).
+Box UnionBox(std::span<const JointGroup> input) {
+  std::optional<Box> all;
+  for (const JointGroup& g : input) {
+    if (g.readings.empty()) continue;
+    const Box b = BoundingBox(g.readings);
+    if (!all) {
+      all = b;
+      continue;
+    }
+    all->min_x_m = std::min(all->min_x_m, b.min_x_m);
+    all->max_x_m = std::max(all->max_x_m, b.max_x_m);
+    all->min_y_m = std::min(all->min_y_m, b.min_y_m);
+    all->max_y_m = std::max(all->max_y_m, b.max_y_m);
+  }
+  return all.value_or(Box{});
+}
+
 // Step 1: each group's bins (binned as it would be alone, so that the SSR of a shared fit
 // compares with the groups' separate fits), within the near window, with its priors and
 // misses. groups[k] is input[group_index[k]].
@@ -56,10 +75,10 @@ void BinGroups(std::span<const JointGroup> input, const JointSettings& s,
                std::vector<BinGroup>& groups, std::vector<std::size_t>& group_index) {
   for (std::size_t g = 0; g < input.size(); ++g) {
     double bin_m = s.bin_m;
-    std::vector<Bin> bins = joint::BinMeasurements(input[g].measurements, bin_m);
+    std::vector<Bin> bins = joint::BinMeasurements(input[g].readings, bin_m);
     while (bins.size() > s.max_bins) {
       bin_m *= 2.0;
-      bins = joint::BinMeasurements(input[g].measurements, bin_m);
+      bins = joint::BinMeasurements(input[g].readings, bin_m);
     }
     if (s.near_window_db > 0.0 && !bins.empty()) {
       // Within the window of the strongest bin, but never fewer than the min_points strongest
@@ -347,10 +366,15 @@ void JointSettings::Validate() const {
   }
 }
 
+JointEstimate EstimateJoint(std::span<const Reading> readings, const JointSettings& s,
+                            bool keep_grid) {
+  const JointGroup group{readings, {}, s.c_prior_dbm};
+  return EstimateJoint(std::span<const JointGroup>(&group, 1), s, keep_grid);
+}
+
 JointEstimate EstimateJoint(std::span<const Measurement> measurements, const JointSettings& s,
                             bool keep_grid) {
-  const JointGroup group{measurements, {}, s.c_prior_dbm};
-  return EstimateJoint(std::span<const JointGroup>(&group, 1), s, keep_grid);
+  return EstimateJoint(ToReadings(measurements), s, keep_grid);
 }
 
 JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettings& s,
@@ -358,10 +382,10 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
   JointEstimate est;
   est.group_c_dbm.assign(input.size(), kNoValue);
   est.group_n.assign(input.size(), kNoValue);
-  std::vector<Measurement> all;
-  for (const JointGroup& g : input)
-    all.insert(all.end(), g.measurements.begin(), g.measurements.end());
-  if (all.empty()) {
+  // The groups' readings are not copied into one: an AP can have millions of them.
+  bool any_readings = false;
+  for (const JointGroup& g : input) any_readings = any_readings || !g.readings.empty();
+  if (!any_readings) {
     est.reason = "no measurements";
     return est;
   }
@@ -386,7 +410,9 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
   double floor_dbm = s.miss_floor_dbm;
   if (!std::isfinite(floor_dbm)) {  // no receiver floor given: this AP's weakest reading
     floor_dbm = 0.0;
-    for (const Measurement& m : all) floor_dbm = std::min(floor_dbm, m.rssi_dbm);
+    for (const JointGroup& g : input) {
+      for (const Reading& m : g.readings) floor_dbm = std::min(floor_dbm, m.rssi_dbm);
+    }
   }
   const joint::MissModel miss_model(floor_dbm, s.prior_noise_db,
                                     any_misses ? s.miss_probability : 0.5);
@@ -394,7 +420,7 @@ JointEstimate EstimateJoint(std::span<const JointGroup> input, const JointSettin
   const double h2 = std::max(s.height_offset_m * s.height_offset_m, 1e-6);
 
   // --- 2. profile grid ---------------------------------------------------------------------
-  const Box box = BoundingBox(all);
+  const Box box = UnionBox(input);
   const double wx = box.max_x_m - box.min_x_m + 2.0 * s.margin_m;
   const double wy = box.max_y_m - box.min_y_m + 2.0 * s.margin_m;
   const double res =

@@ -105,14 +105,17 @@ struct JointEstimate {
   Grid grid;                         // profile log-likelihood (when keep_grid)
 };
 
+JointEstimate EstimateJoint(std::span<const Reading> readings, const JointSettings& settings,
+                            bool keep_grid = false);
 JointEstimate EstimateJoint(std::span<const Measurement> measurements,
-                            const JointSettings& settings, bool keep_grid = false);
+                            const JointSettings& settings,
+                            bool keep_grid = false);  // converted (reading.h)
 
 // Several BSSIDs of one physical AP (dual-band radios, virtual BSSIDs): one shared position,
 // one (C, n) per group (bands differ in transmit power and loss). A group after the first
 // with fewer than 3 bins is left out (its group_c_dbm/group_n stay NaN).
 struct JointGroup {
-  std::span<const Measurement> measurements;
+  std::span<const Reading> readings;
   std::span<const MissPoint> misses = {};  // negative information (step 2b), when enabled
   double c_prior_dbm = std::numeric_limits<double>::quiet_NaN();     // NaN: settings.c_prior_dbm
   double c_prior_std_db = std::numeric_limits<double>::quiet_NaN();  // NaN: settings' std

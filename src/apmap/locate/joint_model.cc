@@ -85,9 +85,9 @@ double MissLogLikelihood(std::span<const MissPoint> misses, double px, double py
   return sum;
 }
 
-std::vector<Bin> BinMeasurements(std::span<const Measurement> measurements, double bin_m) {
+std::vector<Bin> BinMeasurements(std::span<const Reading> readings, double bin_m) {
   std::map<std::pair<long long, long long>, Bin> bins;
-  for (const Measurement& m : measurements) {
+  for (const Reading& m : readings) {
     const auto key = std::make_pair(CellKey(m.x_m, bin_m), CellKey(m.y_m, bin_m));
     Bin& b = bins[key];
     b.x += m.x_m;

@@ -10,8 +10,8 @@
 #include <span>
 #include <vector>
 
-#include "apmap/core/measurement.h"
 #include "apmap/locate/grid.h"
+#include "apmap/locate/reading.h"
 
 namespace apmap::locate {
 
@@ -29,7 +29,7 @@ struct Bin {
   double x = 0.0, y = 0.0, rssi = 0.0;
   int count = 0;
 };
-std::vector<Bin> BinMeasurements(std::span<const Measurement> measurements, double bin_m);
+std::vector<Bin> BinMeasurements(std::span<const Reading> readings, double bin_m);
 
 // Gaussian priors on n and C as penalties in dB²: w_n·(n − n0)² + w_c·(C − c0)² (w = 0: none).
 struct Priors {

@@ -6,44 +6,57 @@
 
 namespace apmap::locate {
 
-Job MakeJob(std::string bssid, std::string ssid, std::vector<Measurement> usable, bool bad_rssi) {
+Job MakeJob(std::string bssid, std::string ssid, ReadingBuffer usable, bool bad_rssi,
+            const ReadingTables& tables) {
   Job job{std::move(bssid), std::move(ssid), {}, 0, false, false, bad_rssi, 0.0, {}};
+  const auto floor_of = [&](const Reading& r) {
+    const FloorBand& fb = tables.floor_band(r.floor_band);
+    return fb.has_floor ? fb.floor : 0;
+  };
   // Floor where heard strongest (ties: more measurements); only that floor is used.
   std::map<int, std::pair<double, std::size_t>> floors;  // floor → (max RSSI, count)
-  for (const Measurement& m : usable) {
-    auto [it, inserted] = floors.try_emplace(m.has_floor ? m.floor : 0, m.rssi_dbm, 0);
-    it->second.first = std::max(it->second.first, m.rssi_dbm);
+  for (const Reading& r : usable) {
+    auto [it, inserted] = floors.try_emplace(floor_of(r), r.rssi_dbm, 0);
+    it->second.first = std::max(it->second.first, r.rssi_dbm);
     ++it->second.second;
   }
-  if (floors.size() > 1) {
-    auto best = floors.begin();
-    for (auto it = floors.begin(); it != floors.end(); ++it) {
-      if (it->second > best->second) best = it;
-    }
-    for (Measurement& m : usable) {
-      if ((m.has_floor ? m.floor : 0) == best->first) job.own.push_back(std::move(m));
-    }
-    job.multi_floor = true;
-  } else {
-    job.own = std::move(usable);
+  if (floors.empty()) return job;
+  auto best = floors.begin();
+  for (auto it = floors.begin(); it != floors.end(); ++it) {
+    if (it->second > best->second) best = it;
   }
-  for (const Measurement& m : job.own) {
-    if (m.has_floor) {
+  job.multi_floor = floors.size() > 1;
+  if (job.multi_floor) {
+    usable.KeepIf([&](const Reading& r) { return floor_of(r) == best->first; });
+  }
+  job.own = std::move(usable);
+  for (const Reading& r : job.own) {
+    const FloorBand& fb = tables.floor_band(r.floor_band);
+    if (fb.has_floor) {
       job.has_floor = true;
-      job.floor = m.floor;
+      job.floor = fb.floor;
       break;
     }
   }
-  std::vector<double> freqs;
-  for (const Measurement& m : job.own) {
-    if (m.freq_mhz > 0.0) freqs.push_back(m.freq_mhz);
+  // The frequencies heard, counted by value: the same median as sorting one per reading.
+  std::map<double, std::size_t> freq_counts;
+  std::size_t freq_total = 0;
+  for (const Reading& r : job.own) {
+    const double f = tables.floor_band(r.floor_band).freq_mhz;
+    if (f > 0.0) {
+      ++freq_counts[f];
+      ++freq_total;
+    }
   }
-  if (!freqs.empty()) {
-    // The upper middle element, not core's interpolated Quantile: the job's frequency must be
-    // one of the channel frequencies heard (the mean of 2412 and 5180 MHz is no channel).
-    std::nth_element(freqs.begin(), freqs.begin() + static_cast<std::ptrdiff_t>(freqs.size() / 2),
-                     freqs.end());
-    job.freq_mhz = freqs[freqs.size() / 2];
+  // The upper middle element, not core's interpolated Quantile: the job's frequency must be
+  // one of the channel frequencies heard (the mean of 2412 and 5180 MHz is no channel).
+  std::size_t below = 0;
+  for (const auto& [f, count] : freq_counts) {
+    below += count;
+    if (below > freq_total / 2) {
+      job.freq_mhz = f;
+      break;
+    }
   }
   return job;
 }
@@ -57,9 +70,9 @@ BssidSummary SummaryOf(const Job& job) {
   b.floor = job.floor;
   b.has_floor = job.has_floor;
   if (!job.own.empty()) {
-    const Measurement& strongest = *std::max_element(
+    const Reading& strongest = *std::max_element(
         job.own.begin(), job.own.end(),
-        [](const Measurement& a, const Measurement& c) { return a.rssi_dbm < c.rssi_dbm; });
+        [](const Reading& a, const Reading& c) { return a.rssi_dbm < c.rssi_dbm; });
     b.x_m = strongest.x_m;
     b.y_m = strongest.y_m;
     b.max_rssi_dbm = strongest.rssi_dbm;

@@ -9,15 +9,16 @@
 #include <string>
 #include <vector>
 
-#include "apmap/core/measurement.h"
 #include "apmap/locate/dual_band.h"
 #include "apmap/locate/joint_model.h"
+#include "apmap/locate/reading.h"
+#include "apmap/locate/reading_buffer.h"
 
 namespace apmap::locate {
 
 struct Job {
   std::string bssid, ssid;
-  std::vector<Measurement> own;
+  ReadingBuffer own;
   int floor = 0;
   bool has_floor = false;
   bool multi_floor = false;
@@ -26,7 +27,10 @@ struct Job {
   std::vector<MissPoint> misses;  // scanned places where it was never heard (negative info)
 };
 
-Job MakeJob(std::string bssid, std::string ssid, std::vector<Measurement> usable, bool bad_rssi);
+// usable: the BSSID's usable readings (tables: what their floor_band indices stand for); they
+// become the job's own, the other floors' taken out in place.
+Job MakeJob(std::string bssid, std::string ssid, ReadingBuffer usable, bool bad_rssi,
+            const ReadingTables& tables);
 
 // What the dual-band rule needs to know of a job.
 BssidSummary SummaryOf(const Job& job);

@@ -22,7 +22,7 @@ void RingSettings::Validate() const {
   }
 }
 
-RingSet BuildRings(std::span<const Measurement> measurements, const RingSettings& settings,
+RingSet BuildRings(std::span<const Reading> measurements, const RingSettings& settings,
                    double ref_x_m, double ref_y_m) {
   RingSet rings;
   rings.ref_x_m = ref_x_m;
@@ -41,7 +41,7 @@ RingSet BuildRings(std::span<const Measurement> measurements, const RingSettings
   rings.w.assign(padded, 0.0f);
   const double inv_sqrt_2pi = 1.0 / std::sqrt(2.0 * kPi);
   for (std::size_t k = 0; k < rings.count; ++k) {
-    const Measurement& m = measurements[k];
+    const Reading& m = measurements[k];
     const double d = std::min(settings.model.DistanceFromRssi(m.rssi_dbm), settings.max_distance_m);
     const double sigma = settings.sigma_const_m + settings.sigma_per_distance * d +
                          settings.sigma_per_error * std::max(m.e_m, 0.0);
@@ -53,6 +53,11 @@ RingSet BuildRings(std::span<const Measurement> measurements, const RingSettings
                                                                     : -std::log(sigma));
   }
   return rings;
+}
+
+RingSet BuildRings(std::span<const Measurement> measurements, const RingSettings& settings,
+                   double ref_x_m, double ref_y_m) {
+  return BuildRings(ToReadings(measurements), settings, ref_x_m, ref_y_m);
 }
 
 }  // namespace apmap::locate

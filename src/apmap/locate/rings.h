@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "apmap/core/measurement.h"
+#include "apmap/locate/reading.h"
 #include "apmap/radio/path_loss.h"
 
 namespace apmap::locate {
@@ -53,7 +54,9 @@ struct RingSet {
 
 // Rings of the measurements (non-finite RSSI/position/error measurements must have been
 // removed by the caller; e is clamped to ≥ 0).
+RingSet BuildRings(std::span<const Reading> readings, const RingSettings& settings, double ref_x_m,
+                   double ref_y_m);
 RingSet BuildRings(std::span<const Measurement> measurements, const RingSettings& settings,
-                   double ref_x_m, double ref_y_m);
+                   double ref_x_m, double ref_y_m);  // converted (reading.h)
 
 }  // namespace apmap::locate

@@ -16,7 +16,7 @@ HeatmapSpec ApHeatmapSpec(const locate::ApResult& r, locate::GridDomain domain,
   spec.nx = g.spec.nx;
   spec.ny = g.spec.ny;
   spec.values = locate::NormaliseToPeak(g, domain);
-  for (const Measurement& m : r.used) {
+  for (const locate::Reading& m : r.used) {
     spec.meas_x_m.push_back(m.x_m);
     spec.meas_y_m.push_back(m.y_m);
   }
