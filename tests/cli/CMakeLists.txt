@@ -292,6 +292,12 @@ apmap_io_safety_test(duplicate_column_is_an_error EXIT 1
 apmap_io_safety_test(duplicate_anchor_id_is_an_error EXIT 1
   STDERR "anchors\\.csv:3: duplicate id '1' \\(listed on line 2 too\\)")
 apmap_io_safety_test(control_bytes_are_escaped EXIT 0 STDOUT "^escaped$")
+# Out of memory (issue 9): exit 1 and a message naming what was too big, not a crash. Not in
+# sanitizer builds: their shadow memory needs more address space than any ulimit -v allows.
+if(NOT APMAP_SANITIZE AND NOT APMAP_FUZZ)
+  apmap_io_safety_test(out_of_memory_names_the_input EXIT 0 STDOUT "^exit 1$"
+    STDERR "^apmap: out of memory reading big\\.csv at [0-9]+ rows; split the input")
+endif()
 
 # Issue 9, messages: an unknown command lists the commands there are (exit 2); a directory
 # where a file is expected is the same error (exit 1) for every command that reads files.

@@ -142,6 +142,29 @@ control_bytes_are_escaped)
   if grep -q "$(printf '\033')" err; then echo "raw ESC in: $(cat -v err)"; exit 1; fi
   echo escaped
   ;;
+out_of_memory_names_the_input)
+  # The smallest address-space limit (ulimit -v, KiB, in 16 MiB steps) under which apmap
+  # locates a small file, then 48 MiB more: 2 M rows (96 MB as 48-byte readings) cannot fit,
+  # and the message must say what was too big.
+  small
+  base=""
+  for ((kb = 49152; kb <= 1048576; kb += 16384)); do
+    if (ulimit -v $kb && "$APMAP" locate m.csv --method centroid >/dev/null 2>&1); then
+      base=$kb
+      break
+    fi
+  done
+  [ -n "$base" ] || { echo "no address-space limit lets apmap run"; exit 1; }
+  { echo "t_s,bssid,ssid,freq_mhz,rssi_dbm,x_m,y_m,e_m,floor,device"
+    yes "0,00:11:22:33:44:55,n,2412,-60,1.5,2.5,0,,p" | head -n 2000000; } >big.csv
+  set +e
+  (ulimit -v $((base + 49152)) && "$APMAP" locate big.csv -o aps.csv 2>err)
+  status=$?
+  set -e
+  rm -f big.csv
+  cat err >&2
+  echo "exit $status"
+  ;;
 *)
   echo "unknown case $case_name" >&2
   exit 2
