@@ -30,7 +30,7 @@ struct Reading {
   // The device that scanned, an index into ReadingTables' devices: readings of one scan share
   // (t_s, device) (hygiene.h counts scans by it).
   std::uint32_t device = 0;
-  // Floor and frequency, an index into ReadingTables' floor bands (0 from ToReadings alone).
+  // Floor and frequency, an index into ReadingTables' floor bands (meaningless from ToReadings).
   std::uint32_t floor_band = 0;
 };
 
