@@ -70,8 +70,11 @@ std::optional<std::string> UnknownCommandMessage(const CLI::App& app, int argc,
     if (subs.empty() || current->get_require_subcommand_min() == 0) return std::nullopt;
     std::string names;
     for (const CLI::App* sub : subs) names += (names.empty() ? "" : ", ") + sub->get_name();
-    return "unknown command '" + word.substr(0, 40) + "'; the commands of " + path +
-           " are: " + names;
+    std::string message = "unknown command '" + word.substr(0, 40) + "'; the commands of ";
+    message += path;
+    message += " are: ";
+    message += names;
+    return message;
   }
   return std::nullopt;
 }
@@ -116,12 +119,17 @@ std::optional<MemoryUse>& MemoryUseNote() {
 std::string OutOfMemoryMessage(const std::optional<MemoryUse>& use) {
   constexpr const char* kAdvice =
       "split the input (e.g. by floor or by site) or use a machine with more memory";
-  if (!use)
-    return std::string("out of memory: the input needs more memory than this machine has; ") +
-           kAdvice;
-  std::string where = use->doing + " " + use->what;
-  if (use->rows > 0) where += " at " + std::to_string(use->rows) + " rows";
-  return "out of memory " + where + "; " + kAdvice;
+  std::string message = "out of memory";
+  if (use) {
+    message += ' ' + use->doing + ' ';
+    message += use->what;
+    if (use->rows > 0) message += " at " + std::to_string(use->rows) + " rows";
+  } else {
+    message += ": the input needs more memory than this machine has";
+  }
+  message += "; ";
+  message += kAdvice;
+  return message;
 }
 
 MemoryNote::MemoryNote(std::string doing, std::string what)
