@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <iostream>
+#include <string>
 #include <utility>
 
 #include "apmap/formats/text/file_io.h"
@@ -68,8 +70,11 @@ std::optional<std::string> UnknownCommandMessage(const CLI::App& app, int argc,
     if (subs.empty() || current->get_require_subcommand_min() == 0) return std::nullopt;
     std::string names;
     for (const CLI::App* sub : subs) names += (names.empty() ? "" : ", ") + sub->get_name();
-    return "unknown command '" + word.substr(0, 40) + "'; the commands of " + path +
-           " are: " + names;
+    std::string message = "unknown command '" + word.substr(0, 40) + "'; the commands of ";
+    message += path;
+    message += " are: ";
+    message += names;
+    return message;
   }
   return std::nullopt;
 }
@@ -101,5 +106,48 @@ void ProgressBar::Finish() {
   finished_ = true;
   if (last_draw_s_ >= 0.0) std::fprintf(stderr, "\r\033[K");
 }
+
+namespace {
+
+std::optional<MemoryUse>& MemoryUseNote() {
+  static std::optional<MemoryUse> note;
+  return note;
+}
+
+}  // namespace
+
+std::string OutOfMemoryMessage(const std::optional<MemoryUse>& use) {
+  constexpr const char* kAdvice =
+      "split the input (e.g. by floor or by site) or use a machine with more memory";
+  std::string message = "out of memory";
+  if (use) {
+    message += ' ' + use->doing + ' ';
+    message += use->what;
+    if (use->rows > 0) message += " at " + std::to_string(use->rows) + " rows";
+  } else {
+    message += ": the input needs more memory than this machine has";
+  }
+  message += "; ";
+  message += kAdvice;
+  return message;
+}
+
+MemoryNote::MemoryNote(std::string doing, std::string what)
+    : uncaught_(std::uncaught_exceptions()) {
+  MemoryUseNote() = MemoryUse{std::move(doing), std::move(what), 0};
+}
+
+MemoryNote::~MemoryNote() {
+  if (std::uncaught_exceptions() == uncaught_) MemoryUseNote().reset();  // not unwinding
+}
+
+void MemoryNote::Set(std::string doing, std::size_t rows) {
+  MemoryUseNote()->doing = std::move(doing);
+  MemoryUseNote()->rows = rows;
+}
+
+void MemoryNote::SetRows(std::size_t rows) { MemoryUseNote()->rows = rows; }
+
+const std::optional<MemoryUse>& CurrentMemoryUse() { return MemoryUseNote(); }
 
 }  // namespace apmap::cli
