@@ -3,6 +3,7 @@ apmap_add_test(apmap_position_tests
     ap_map_test.cc
     scan_locator_test.cc
     scan_likelihood_test.cc
+    scan_likelihood_batch_test.cc
     scan_grouping_test.cc
     scan_evaluation_test.cc
     fingerprint_knn_test.cc

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
+
+#include "apmap/position/scan_likelihood_batch.h"
 
 namespace apmap::position {
 namespace {
@@ -85,12 +88,20 @@ struct ScanLocator::Workspace {
   std::vector<Cell> level, next, leaves, best_leaves;
   std::vector<double> mass, dist;
   std::vector<std::size_t> order;
-  std::vector<double> scratch;  // ScanLogLikelihood's: 3 per heard term
+  std::vector<double> cell_x, cell_y, cell_ll;  // one level's cell centres for the batch
   ScanLikelihoodModel model;
+  ScanLikelihoodBatch batch;
 
-  explicit Workspace(const LikelihoodSettings& s) : model(s) {}
-  double CellLogLikelihood(double x, double y) {
-    return ScanLogLikelihood(problem.heard, problem.unheard, x, y, model, scratch.data());
+  explicit Workspace(const LikelihoodSettings& s) : model(s), batch(model) {}
+  // cells[k].ll for every cell, from the batch (its terms set to problem's).
+  void CellLogLikelihoods(std::vector<Cell>& cells) {
+    cell_x.resize(cells.size());
+    cell_y.resize(cells.size());
+    cell_ll.resize(cells.size());
+    for (std::size_t k = 0; k < cells.size(); ++k)
+      cell_x[k] = cells[k].x_m, cell_y[k] = cells[k].y_m;
+    batch.Evaluate(cell_x, cell_y, cell_ll);
+    for (std::size_t k = 0; k < cells.size(); ++k) cells[k].ll = cell_ll[k];
   }
 
   const Box& ExtentOf(const Floor& f) const {
@@ -136,6 +147,7 @@ void ScanLocator::Workspace::UnheardTerms(const ApMap& map, const ScanSettings& 
 // (they tile the box) into leaves.
 void ScanLocator::Workspace::Search(const ScanSettings& s) {
   const FloorProblem& p = problem;
+  batch.SetTerms(p.heard, p.unheard);
   double size_m = s.coarse_m;
   const double w = p.box.x1 - p.box.x0, h = p.box.y1 - p.box.y0;
   while ((std::ceil(w / size_m)) * (std::ceil(h / size_m)) >
@@ -148,9 +160,10 @@ void ScanLocator::Workspace::Search(const ScanSettings& s) {
   for (int j = 0; j < ny; ++j) {
     for (int i = 0; i < nx; ++i) {
       const double x = p.box.x0 + (i + 0.5) * size_m, y = p.box.y0 + (j + 0.5) * size_m;
-      level.push_back({x, y, size_m, CellLogLikelihood(x, y)});
+      level.push_back({x, y, size_m, 0.0});
     }
   }
+  CellLogLikelihoods(level);
   leaves.clear();
   const auto by_ll = [](const Cell& a, const Cell& b) { return a.ll > b.ll; };
   while (size_m > s.res_m * (1.0 + 1e-9)) {
@@ -165,10 +178,11 @@ void ScanLocator::Workspace::Search(const ScanSettings& s) {
       for (int j = 0; j < 4; ++j) {
         for (int i = 0; i < 4; ++i) {
           const double x = c.x_m + (i - 1.5) * child_m, y = c.y_m + (j - 1.5) * child_m;
-          next.push_back({x, y, child_m, CellLogLikelihood(x, y)});
+          next.push_back({x, y, child_m, 0.0});
         }
       }
     }
+    CellLogLikelihoods(next);
     level.swap(next);
     size_m = child_m;
   }
@@ -255,13 +269,26 @@ ScanLocator::ScanLocator(const ApMap& map, const ScanSettings& settings)
   w.heard_per_site.assign(map.site_count(), 0);
   w.floors.reserve(map.floors().size() + 1);
   w.problem.heard.reserve(map.size());
-  w.scratch.resize(3 * map.size());
+  // The heard terms: at most the BSSIDs of the max_heard_sites largest sites.
+  std::vector<std::size_t> site_sizes(map.site_count());
+  for (std::size_t site = 0; site < map.site_count(); ++site) {
+    site_sizes[site] = map.site_members(site).size();
+  }
+  const std::size_t largest = std::min(site_sizes.size(), settings_.max_heard_sites);
+  std::partial_sort(site_sizes.begin(), site_sizes.begin() + static_cast<std::ptrdiff_t>(largest),
+                    site_sizes.end(), std::greater<>());
+  w.batch.Reserve(
+      std::accumulate(site_sizes.begin(), site_sizes.begin() + static_cast<std::ptrdiff_t>(largest),
+                      std::size_t{0}),
+      settings_.max_unheard_sites);
   w.problem.unheard.reserve(settings_.max_unheard_sites);
   w.candidates.reserve(map.site_count());
   const std::size_t split = 16 * settings_.keep_cells;
   const std::size_t cells = settings_.max_coarse_cells + 8 * split;
-  w.level.reserve(std::max(settings_.max_coarse_cells, split));
-  w.next.reserve(std::max(settings_.max_coarse_cells, split));
+  for (auto* v : {&w.level, &w.next}) v->reserve(std::max(settings_.max_coarse_cells, split));
+  for (auto* v : {&w.cell_x, &w.cell_y, &w.cell_ll}) {
+    v->reserve(std::max(settings_.max_coarse_cells, split));
+  }
   for (auto* v : {&w.leaves, &w.best_leaves}) v->reserve(cells);
   w.mass.reserve(cells);
   w.dist.reserve(cells);
