@@ -92,11 +92,10 @@ constexpr double kMinNormal = 2.2250738585072014e-308;
   return e * kLn2Hi + (e * kLn2Lo + log_m);
 }
 
-// log(1 + y), y ≥ 0.
-[[gnu::always_inline]] inline double Log1p(double y) {
-  const double u = 1.0 + y;
-  return Log(u) - ((u - 1.0) - y) / u;
-}
+// log(1 + y) for y in [0, 1], to an absolute (not relative) error of ~2e-16: the rounding of
+// 1 + y is left uncorrected, which is all the sums it goes into need (they add it to a
+// log-likelihood of magnitude ≥ log(ε / W) ≈ −7, whose own rounding is 9e-16).
+[[gnu::always_inline]] inline double Log1pAbsolute(double y) { return Log(1.0 + y); }
 
 // log(q + (1 − q) ½ erfc u) from the Chebyshev table; log_q for u > 6, 0 below −6.
 [[gnu::always_inline]] inline double MissLogOf(double u, const double* table, double log_q) {
@@ -137,7 +136,7 @@ struct TermArrays {
 APMAP_SCAN_CLONES
 void HeardMoments(const TermArrays& t, std::size_t n, const double* __restrict px,
                   const double* __restrict py, double log_inlier, double* __restrict mu,
-                  double* __restrict var, double* __restrict a0, double* __restrict sw,
+                  double* __restrict inv_var, double* __restrict a0, double* __restrict sw,
                   double* __restrict swr) {
   for (std::size_t k = 0; k < kB; ++k) sw[k] = swr[k] = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -146,17 +145,18 @@ void HeardMoments(const TermArrays& t, std::size_t n, const double* __restrict p
     const double var_pos = t.var_pos[i], vertical2 = t.vertical2[i];
     const double rssi = t.rssi[i], weight = t.weight[i];
     double* __restrict mu_i = mu + i * kB;
-    double* __restrict var_i = var + i * kB;
+    double* __restrict inv_var_i = inv_var + i * kB;
     double* __restrict a0_i = a0 + i * kB;
     for (std::size_t k = 0; k < kB; ++k) {
       const double dx = px[k] - tx, dy = py[k] - ty;
       const double d2 = dx * dx + dy * dy + vertical2;
       const double m = c - scale * Log(d2 + var_pos);
       const double v = var_fixed + s2_vp / (d2 + k_vp);
+      const double inv_v = 1.0 / v;
       mu_i[k] = m;
-      var_i[k] = v;
+      inv_var_i[k] = inv_v;
       a0_i[k] = log_inlier - 0.5 * (Log(v) + kLog2Pi);
-      const double w = weight / v;
+      const double w = weight * inv_v;
       sw[k] += w;
       swr[k] += w * (rssi - m);
     }
@@ -166,22 +166,22 @@ void HeardMoments(const TermArrays& t, std::size_t n, const double* __restrict p
 // Pass 2: the inlier probabilities at the plain offset b0, and the reweighted sums.
 APMAP_SCAN_CLONES
 void HeardReweight(const TermArrays& t, std::size_t n, const double* __restrict mu,
-                   const double* __restrict var, const double* __restrict a0,
+                   const double* __restrict inv_var, const double* __restrict a0,
                    const double* __restrict b0, double log_outlier, double* __restrict sw,
                    double* __restrict swr) {
   for (std::size_t k = 0; k < kB; ++k) sw[k] = swr[k] = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double rssi = t.rssi[i], weight = t.weight[i];
     const double* __restrict mu_i = mu + i * kB;
-    const double* __restrict var_i = var + i * kB;
+    const double* __restrict inv_var_i = inv_var + i * kB;
     const double* __restrict a0_i = a0 + i * kB;
     for (std::size_t k = 0; k < kB; ++k) {
       const double r = rssi - mu_i[k], z = r - b0[k];
-      const double excess = log_outlier - (a0_i[k] - 0.5 * z * z / var_i[k]);
+      const double excess = log_outlier - (a0_i[k] - 0.5 * z * z * inv_var_i[k]);
       const double e = Exp(std::min(std::max(excess, -kNegligible), kNegligible));
       const double gamma =
           excess < -kNegligible ? 1.0 : (excess > kNegligible ? 0.0 : 1.0 / (1.0 + e));
-      const double w = gamma * weight / var_i[k];
+      const double w = gamma * weight * inv_var_i[k];
       sw[k] += w;
       swr[k] += w * r;
     }
@@ -191,19 +191,19 @@ void HeardReweight(const TermArrays& t, std::size_t n, const double* __restrict 
 // Pass 3: Σ ω log((1 − ε) N(R − μ − b) + ε / W) at the offset b.
 APMAP_SCAN_CLONES
 void HeardLog(const TermArrays& t, std::size_t n, const double* __restrict mu,
-              const double* __restrict var, const double* __restrict a0,
+              const double* __restrict inv_var, const double* __restrict a0,
               const double* __restrict offset, double log_outlier, double* __restrict ll) {
   for (std::size_t i = 0; i < n; ++i) {
     const double rssi = t.rssi[i], weight = t.weight[i];
     const double* __restrict mu_i = mu + i * kB;
-    const double* __restrict var_i = var + i * kB;
+    const double* __restrict inv_var_i = inv_var + i * kB;
     const double* __restrict a0_i = a0 + i * kB;
     for (std::size_t k = 0; k < kB; ++k) {
       const double z = rssi - mu_i[k] - offset[k];
-      const double a = a0_i[k] - 0.5 * z * z / var_i[k];
+      const double a = a0_i[k] - 0.5 * z * z * inv_var_i[k];
       const double hi = std::max(a, log_outlier), lo = std::min(a, log_outlier);
       const double gap = lo - hi;  // ≤ 0
-      const double sum = hi + Log1p(Exp(std::max(gap, -40.0)));
+      const double sum = hi + Log1pAbsolute(Exp(std::max(gap, -40.0)));
       ll[k] += weight * (gap < -kNegligible ? hi : sum);
     }
   }
@@ -261,23 +261,31 @@ void ScanLikelihoodBatch::Terms::Add(const RingTerm& t) {
 
 ScanLikelihoodBatch::ScanLikelihoodBatch(const ScanLikelihoodModel& model)
     : model_(model), log_miss_q_(std::log(model.miss_q)) {
-  // Chebyshev interpolation at the kDegree + 1 Chebyshev nodes of each interval.
+  // Chebyshev interpolation at the kDegree + 1 Chebyshev nodes of each interval: node k at
+  // t_k = cos(π (k + ½) / N), coefficient m = (2 − δ_m0) / N Σ_k f(t_k) cos(π m (k + ½) / N).
   const double q = model.miss_q;
   constexpr int kNodes = kDegree + 1;
+  std::array<double, kNodes * kNodes> basis{};  // cos(π m (k + ½) / N) at m · N + k
+  for (int m = 0; m < kNodes; ++m) {
+    for (int k = 0; k < kNodes; ++k) {
+      basis[static_cast<std::size_t>(m * kNodes + k)] = std::cos(M_PI * m * (k + 0.5) / kNodes);
+    }
+  }
   for (int j = 0; j < kIntervals; ++j) {
     const double u0 = kMissLo + j * kMissWidth;
     std::array<double, kNodes> f{};
     for (int k = 0; k < kNodes; ++k) {
-      const double t = std::cos(M_PI * (k + 0.5) / kNodes);
+      const double t = basis[static_cast<std::size_t>(kNodes + k)];  // m = 1: the nodes
       const double u = u0 + 0.5 * (t + 1.0) * kMissWidth;
       f[static_cast<std::size_t>(k)] = std::log(q + (1.0 - q) * 0.5 * std::erfc(u));
     }
     for (int m = 0; m < kNodes; ++m) {
-      double s = 0.0;
+      double sum = 0.0;
       for (int k = 0; k < kNodes; ++k) {
-        s += f[static_cast<std::size_t>(k)] * std::cos(M_PI * m * (k + 0.5) / kNodes);
+        sum += f[static_cast<std::size_t>(k)] * basis[static_cast<std::size_t>(m * kNodes + k)];
       }
-      miss_table_[static_cast<std::size_t>(m * kIntervals + j)] = s * (m == 0 ? 1.0 : 2.0) / kNodes;
+      miss_table_[static_cast<std::size_t>(m * kIntervals + j)] =
+          sum * (m == 0 ? 1.0 : 2.0) / kNodes;
     }
   }
 }
@@ -289,7 +297,7 @@ double ScanLikelihoodBatch::MissLog(double u) const {
 void ScanLikelihoodBatch::Reserve(std::size_t heard, std::size_t unheard) {
   heard_.Reserve(heard);
   unheard_.Reserve(unheard);
-  for (auto* v : {&mu_, &var_, &a0_}) v->reserve(heard * kBlock);
+  for (auto* v : {&mu_, &inv_var_, &a0_}) v->reserve(heard * kBlock);
 }
 
 void ScanLikelihoodBatch::SetTerms(std::span<const RingTerm> heard,
@@ -298,7 +306,7 @@ void ScanLikelihoodBatch::SetTerms(std::span<const RingTerm> heard,
   unheard_.Clear();
   for (const RingTerm& t : heard) heard_.Add(t);
   for (const RingTerm& t : unheard) unheard_.Add(t);
-  for (auto* v : {&mu_, &var_, &a0_}) v->resize(heard.size() * kBlock);
+  for (auto* v : {&mu_, &inv_var_, &a0_}) v->resize(heard.size() * kBlock);
 }
 
 void ScanLikelihoodBatch::Evaluate(std::span<const double> x_m, std::span<const double> y_m,
@@ -318,11 +326,13 @@ void ScanLikelihoodBatch::Evaluate(std::span<const double> x_m, std::span<const 
       py[k] = y_m[from];
       ll[k] = 0.0;
     }
-    HeardMoments(heard, n, px, py, model_.log_inlier, mu_.data(), var_.data(), a0_.data(), sw, swr);
+    HeardMoments(heard, n, px, py, model_.log_inlier, mu_.data(), inv_var_.data(), a0_.data(), sw,
+                 swr);
     double precision[kB];
     if (shared_offset) {
       for (std::size_t k = 0; k < kB; ++k) b0[k] = swr[k] / (sw[k] + prior_precision);
-      HeardReweight(heard, n, mu_.data(), var_.data(), a0_.data(), b0, model_.log_outlier, sw, swr);
+      HeardReweight(heard, n, mu_.data(), inv_var_.data(), a0_.data(), b0, model_.log_outlier, sw,
+                    swr);
       for (std::size_t k = 0; k < kB; ++k) {
         precision[k] = sw[k] + prior_precision;
         offset[k] = swr[k] / precision[k];
@@ -330,7 +340,7 @@ void ScanLikelihoodBatch::Evaluate(std::span<const double> x_m, std::span<const 
     } else {
       for (std::size_t k = 0; k < kB; ++k) offset[k] = 0.0;
     }
-    HeardLog(heard, n, mu_.data(), var_.data(), a0_.data(), offset, model_.log_outlier, ll);
+    HeardLog(heard, n, mu_.data(), inv_var_.data(), a0_.data(), offset, model_.log_outlier, ll);
     if (shared_offset) {
       for (std::size_t k = 0; k < kB; ++k) {
         ll[k] += -0.5 * offset[k] * offset[k] * prior_precision -

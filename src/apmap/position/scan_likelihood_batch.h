@@ -70,7 +70,7 @@ class ScanLikelihoodBatch {
   std::array<double, (kMissDegree + 1) * kMissIntervals> miss_table_{};
   double log_miss_q_ = 0.0;
   Terms heard_, unheard_;
-  std::vector<double> mu_, var_, a0_;  // per heard term × kBlock positions
+  std::vector<double> mu_, inv_var_, a0_;  // per heard term × kBlock positions: μ, 1/σ², a0
 };
 
 }  // namespace apmap::position

@@ -78,6 +78,9 @@ double LogEvidence(const std::vector<Cell>& leaves, double prior_area_m2) {
 // The locator's buffers: cleared, never shrunk, between calls.
 struct ScanLocator::Workspace {
   std::vector<Reading> readings;
+  // Per map AP: its reading's index in readings while a scan is read, else kNoReading.
+  static constexpr std::size_t kNoReading = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> reading_of_ap;
   std::vector<char> site_heard;
   std::vector<int> heard_per_site;
   std::vector<Floor> floors;
@@ -265,10 +268,10 @@ ScanLocator::ScanLocator(const ApMap& map, const ScanSettings& settings)
   // Sized for the map and the settings' bounds: a coarse level, the split levels of the keep
   // cells (16 per kept cell; ≤ 8 levels from a 2 m cell to a 0.5 m one and a box grown 4⁶ ×).
   w.readings.reserve(map.size());
+  w.reading_of_ap.assign(map.size(), Workspace::kNoReading);
   w.site_heard.assign(map.site_count(), 0);
   w.heard_per_site.assign(map.site_count(), 0);
   w.floors.reserve(map.floors().size() + 1);
-  w.problem.heard.reserve(map.size());
   // The heard terms: at most the BSSIDs of the max_heard_sites largest sites.
   std::vector<std::size_t> site_sizes(map.site_count());
   for (std::size_t site = 0; site < map.site_count(); ++site) {
@@ -277,10 +280,11 @@ ScanLocator::ScanLocator(const ApMap& map, const ScanSettings& settings)
   const std::size_t largest = std::min(site_sizes.size(), settings_.max_heard_sites);
   std::partial_sort(site_sizes.begin(), site_sizes.begin() + static_cast<std::ptrdiff_t>(largest),
                     site_sizes.end(), std::greater<>());
-  w.batch.Reserve(
+  const std::size_t max_heard_terms =
       std::accumulate(site_sizes.begin(), site_sizes.begin() + static_cast<std::ptrdiff_t>(largest),
-                      std::size_t{0}),
-      settings_.max_unheard_sites);
+                      std::size_t{0});
+  w.problem.heard.reserve(max_heard_terms);
+  w.batch.Reserve(max_heard_terms, settings_.max_unheard_sites);
   w.problem.unheard.reserve(settings_.max_unheard_sites);
   w.candidates.reserve(map.site_count());
   const std::size_t split = 16 * settings_.keep_cells;
@@ -322,14 +326,15 @@ Fix ScanLocator::Locate(const Scan& scan) {
     if (!std::isfinite(o.rssi_dbm) || o.rssi_dbm >= 0.0) continue;
     const auto index = map.Find(o.bssid);
     if (!index) continue;
-    auto same = std::find_if(readings.begin(), readings.end(),
-                             [&](const Reading& r) { return r.ap == *index; });
-    if (same == readings.end()) {
+    std::size_t& slot = w.reading_of_ap[*index];
+    if (slot == Workspace::kNoReading) {
+      slot = readings.size();
       readings.push_back({*index, o.rssi_dbm, std::isfinite(o.age_s) ? o.age_s : 0.0});
-    } else if (o.rssi_dbm > same->rssi_dbm) {
-      *same = {*index, o.rssi_dbm, std::isfinite(o.age_s) ? o.age_s : 0.0};
+    } else if (o.rssi_dbm > readings[slot].rssi_dbm) {
+      readings[slot] = {*index, o.rssi_dbm, std::isfinite(o.age_s) ? o.age_s : 0.0};
     }
   }
+  for (const Reading& r : readings) w.reading_of_ap[r.ap] = Workspace::kNoReading;
   if (readings.empty()) {
     fix.flags |= kFixNoMapAps;
     return fix;
