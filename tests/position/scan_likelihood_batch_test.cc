@@ -92,8 +92,9 @@ TEST(ScanLikelihoodBatch, MatchesForOtherModelConstants) {
 }
 
 TEST(ScanLikelihoodBatch, MissTableAgreesWithErfc) {
-  // Bounds from the header: 4e-15 (q = 0.2), 2e-14 (q = 0.01), 1e-12 (q = 1e-6).
-  const std::pair<double, double> cases[] = {{0.2, 4e-15}, {0.01, 2e-14}, {1e-6, 1e-12}};
+  // The header's errors (1.4e-15, 8e-15, 2.6e-13) with a little room for the rounding of
+  // std::erfc and std::log in the exact values.
+  const std::pair<double, double> cases[] = {{0.2, 3e-15}, {0.01, 1.5e-14}, {1e-6, 4e-13}};
   for (const auto& [q, bound] : cases) {
     LikelihoodSettings s;
     s.miss_probability = q;

@@ -9,12 +9,14 @@
 //   e^x:   x = n ln 2 + r, |r| ≤ ln 2 / 2, e^r by its Taylor series to r¹³ (< 1e-17 relative),
 //          2^n built in the exponent bits; x clamped to [−700, 700] (the callers' x lie in
 //          [−40, 36]).
-//   log1p y = log(1 + y) − ((1 + y) − 1 − y) / (1 + y) (the rounding of 1 + y corrected).
+//   log(1 + y) for y = e^(lo − hi) in (0, 1]: log of the rounded 1 + y, an absolute error
+//          ≤ 2e-16, which is what a sum of log-likelihoods needs.
 //   log P(miss) = log(q + (1 − q) ½ erfc u) on u in [−6, 6]: Chebyshev interpolation of degree
-//          9 on 96 intervals of 0.125, tabulated from std::erfc for the model's q (absolute
-//          error ≤ 4e-15 for q = 0.2, ≤ 2e-14 for q ≥ 0.01, ≤ 1e-12 for q ≥ 1e-6; smaller q
-//          steepens the step and costs accuracy); u > 6 gives log q, as ScanLogLikelihood;
-//          u < −6 gives 0 (the exact value is > −1e-17).
+//          6 on 384 intervals of 1/32, tabulated from std::erfc for the model's q (absolute
+//          error seen ≤ 1.4e-15 for q = 0.2, 8e-15 for q = 0.01, 2.6e-13 for q = 1e-6; a smaller
+//          q steepens the step and costs accuracy; 7 coefficients looked up per value, fewer
+//          than degree 9 on 96 intervals, which was 4 % slower); u > 6 gives log q, as
+//          ScanLogLikelihood; u < −6 gives 0 (the exact value is > −1e-17).
 // log and e^x are within a few units in the last place of libm's, so each position's
 // log-likelihood agrees with ScanLogLikelihood to ~1e-13 of the sum of its terms' magnitudes
 // (tests/position/scan_likelihood_batch_test.cc: ≤ 6e-13 absolute on sums of ~180 terms of
@@ -22,8 +24,12 @@
 // Each position's value does not depend on the other positions of the call, nor on where it
 // falls in its block.
 //
-// x²: argument of log clamped to the smallest normal double (only reachable with h = 0 and an
+// The argument of log is clamped to the smallest normal double (reachable only with h = 0 and an
 // AP without position uncertainty exactly at a cell centre, where ScanLogLikelihood gives ±inf).
+//
+// Speed (bench/position_benchmark.cc, docs/performance.md): a mall-map fix, 840–1 020 cells ×
+// ~180 terms (~116 heard, 64 unheard), in ~1.15 ms, ~7 ns per term and position (the three
+// heard passes, or the unheard one), against ~40 ns with ScanLogLikelihood's libm calls.
 #pragma once
 
 #include <array>
@@ -38,8 +44,8 @@ namespace apmap::position {
 class ScanLikelihoodBatch {
  public:
   static constexpr std::size_t kBlock = 16;  // positions evaluated together
-  static constexpr int kMissIntervals = 96;  // of the log P(miss) table over u in [−6, 6]
-  static constexpr int kMissDegree = 9;
+  static constexpr int kMissIntervals = 384;  // of the log P(miss) table over u in [−6, 6]
+  static constexpr int kMissDegree = 6;
 
   explicit ScanLikelihoodBatch(const ScanLikelihoodModel& model);
 

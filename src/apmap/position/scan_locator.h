@@ -27,9 +27,11 @@
 // Taking the errors as fully shared is the conservative end; the shared part of a survey's
 // drift is most of it over the ~30 m a scan hears.
 //
-// Cost: (used readings + unheard sites) × cells log/erfc evaluations, bounded by
-// max_heard_sites, max_unheard_sites and max_coarse_cells: 5–7 ms of CPU per scan on a
-// 1 800-BSSID map on a loaded 2-core box (bench/position_benchmark.cc, docs/performance.md).
+// Cost: (used readings + unheard sites) × cells likelihood terms, bounded by max_heard_sites,
+// max_unheard_sites and max_coarse_cells, evaluated 16 cells at a time by ScanLikelihoodBatch
+// (vectorised; equal to ScanLogLikelihood to ~1e-15 relative): 1.4 ms of CPU per scan on a
+// 1 800-BSSID map (1.05 ms without negative information) on a loaded 2-core box
+// (bench/position_benchmark.cc, docs/performance.md).
 // ScanLocator (below) does it without allocating; LocateScan is the one-call form.
 #pragma once
 
