@@ -43,7 +43,7 @@ namespace apmap::position {
 
 class ScanLikelihoodBatch {
  public:
-  static constexpr std::size_t kBlock = 16;  // positions evaluated together
+  static constexpr std::size_t kBlock = 16;   // positions evaluated together
   static constexpr int kMissIntervals = 384;  // of the log P(miss) table over u in [−6, 6]
   static constexpr int kMissDegree = 6;
 
