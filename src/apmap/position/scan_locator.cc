@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
+
+#include "apmap/position/scan_likelihood_batch.h"
 
 namespace apmap::position {
 namespace {
@@ -75,6 +78,9 @@ double LogEvidence(const std::vector<Cell>& leaves, double prior_area_m2) {
 // The locator's buffers: cleared, never shrunk, between calls.
 struct ScanLocator::Workspace {
   std::vector<Reading> readings;
+  // Per map AP: its reading's index in readings while a scan is read, else kNoReading.
+  static constexpr std::size_t kNoReading = std::numeric_limits<std::size_t>::max();
+  std::vector<std::size_t> reading_of_ap;
   std::vector<char> site_heard;
   std::vector<int> heard_per_site;
   std::vector<Floor> floors;
@@ -85,12 +91,20 @@ struct ScanLocator::Workspace {
   std::vector<Cell> level, next, leaves, best_leaves;
   std::vector<double> mass, dist;
   std::vector<std::size_t> order;
-  std::vector<double> scratch;  // ScanLogLikelihood's: 3 per heard term
+  std::vector<double> cell_x, cell_y, cell_ll;  // one level's cell centres for the batch
   ScanLikelihoodModel model;
+  ScanLikelihoodBatch batch;
 
-  explicit Workspace(const LikelihoodSettings& s) : model(s) {}
-  double CellLogLikelihood(double x, double y) {
-    return ScanLogLikelihood(problem.heard, problem.unheard, x, y, model, scratch.data());
+  explicit Workspace(const LikelihoodSettings& s) : model(s), batch(model) {}
+  // cells[k].ll for every cell, from the batch (its terms set to problem's).
+  void CellLogLikelihoods(std::vector<Cell>& cells) {
+    cell_x.resize(cells.size());
+    cell_y.resize(cells.size());
+    cell_ll.resize(cells.size());
+    for (std::size_t k = 0; k < cells.size(); ++k)
+      cell_x[k] = cells[k].x_m, cell_y[k] = cells[k].y_m;
+    batch.Evaluate(cell_x, cell_y, cell_ll);
+    for (std::size_t k = 0; k < cells.size(); ++k) cells[k].ll = cell_ll[k];
   }
 
   const Box& ExtentOf(const Floor& f) const {
@@ -136,6 +150,7 @@ void ScanLocator::Workspace::UnheardTerms(const ApMap& map, const ScanSettings& 
 // (they tile the box) into leaves.
 void ScanLocator::Workspace::Search(const ScanSettings& s) {
   const FloorProblem& p = problem;
+  batch.SetTerms(p.heard, p.unheard);
   double size_m = s.coarse_m;
   const double w = p.box.x1 - p.box.x0, h = p.box.y1 - p.box.y0;
   while ((std::ceil(w / size_m)) * (std::ceil(h / size_m)) >
@@ -148,9 +163,10 @@ void ScanLocator::Workspace::Search(const ScanSettings& s) {
   for (int j = 0; j < ny; ++j) {
     for (int i = 0; i < nx; ++i) {
       const double x = p.box.x0 + (i + 0.5) * size_m, y = p.box.y0 + (j + 0.5) * size_m;
-      level.push_back({x, y, size_m, CellLogLikelihood(x, y)});
+      level.push_back({x, y, size_m, 0.0});
     }
   }
+  CellLogLikelihoods(level);
   leaves.clear();
   const auto by_ll = [](const Cell& a, const Cell& b) { return a.ll > b.ll; };
   while (size_m > s.res_m * (1.0 + 1e-9)) {
@@ -165,10 +181,11 @@ void ScanLocator::Workspace::Search(const ScanSettings& s) {
       for (int j = 0; j < 4; ++j) {
         for (int i = 0; i < 4; ++i) {
           const double x = c.x_m + (i - 1.5) * child_m, y = c.y_m + (j - 1.5) * child_m;
-          next.push_back({x, y, child_m, CellLogLikelihood(x, y)});
+          next.push_back({x, y, child_m, 0.0});
         }
       }
     }
+    CellLogLikelihoods(next);
     level.swap(next);
     size_m = child_m;
   }
@@ -251,17 +268,31 @@ ScanLocator::ScanLocator(const ApMap& map, const ScanSettings& settings)
   // Sized for the map and the settings' bounds: a coarse level, the split levels of the keep
   // cells (16 per kept cell; ≤ 8 levels from a 2 m cell to a 0.5 m one and a box grown 4⁶ ×).
   w.readings.reserve(map.size());
+  w.reading_of_ap.assign(map.size(), Workspace::kNoReading);
   w.site_heard.assign(map.site_count(), 0);
   w.heard_per_site.assign(map.site_count(), 0);
   w.floors.reserve(map.floors().size() + 1);
-  w.problem.heard.reserve(map.size());
-  w.scratch.resize(3 * map.size());
+  // The heard terms: at most the BSSIDs of the max_heard_sites largest sites.
+  std::vector<std::size_t> site_sizes(map.site_count());
+  for (std::size_t site = 0; site < map.site_count(); ++site) {
+    site_sizes[site] = map.site_members(site).size();
+  }
+  const std::size_t largest = std::min(site_sizes.size(), settings_.max_heard_sites);
+  std::partial_sort(site_sizes.begin(), site_sizes.begin() + static_cast<std::ptrdiff_t>(largest),
+                    site_sizes.end(), std::greater<>());
+  const std::size_t max_heard_terms =
+      std::accumulate(site_sizes.begin(), site_sizes.begin() + static_cast<std::ptrdiff_t>(largest),
+                      std::size_t{0});
+  w.problem.heard.reserve(max_heard_terms);
+  w.batch.Reserve(max_heard_terms, settings_.max_unheard_sites);
   w.problem.unheard.reserve(settings_.max_unheard_sites);
   w.candidates.reserve(map.site_count());
   const std::size_t split = 16 * settings_.keep_cells;
   const std::size_t cells = settings_.max_coarse_cells + 8 * split;
-  w.level.reserve(std::max(settings_.max_coarse_cells, split));
-  w.next.reserve(std::max(settings_.max_coarse_cells, split));
+  for (auto* v : {&w.level, &w.next}) v->reserve(std::max(settings_.max_coarse_cells, split));
+  for (auto* v : {&w.cell_x, &w.cell_y, &w.cell_ll}) {
+    v->reserve(std::max(settings_.max_coarse_cells, split));
+  }
   for (auto* v : {&w.leaves, &w.best_leaves}) v->reserve(cells);
   w.mass.reserve(cells);
   w.dist.reserve(cells);
@@ -295,14 +326,15 @@ Fix ScanLocator::Locate(const Scan& scan) {
     if (!std::isfinite(o.rssi_dbm) || o.rssi_dbm >= 0.0) continue;
     const auto index = map.Find(o.bssid);
     if (!index) continue;
-    auto same = std::find_if(readings.begin(), readings.end(),
-                             [&](const Reading& r) { return r.ap == *index; });
-    if (same == readings.end()) {
+    std::size_t& slot = w.reading_of_ap[*index];
+    if (slot == Workspace::kNoReading) {
+      slot = readings.size();
       readings.push_back({*index, o.rssi_dbm, std::isfinite(o.age_s) ? o.age_s : 0.0});
-    } else if (o.rssi_dbm > same->rssi_dbm) {
-      *same = {*index, o.rssi_dbm, std::isfinite(o.age_s) ? o.age_s : 0.0};
+    } else if (o.rssi_dbm > readings[slot].rssi_dbm) {
+      readings[slot] = {*index, o.rssi_dbm, std::isfinite(o.age_s) ? o.age_s : 0.0};
     }
   }
+  for (const Reading& r : readings) w.reading_of_ap[r.ap] = Workspace::kNoReading;
   if (readings.empty()) {
     fix.flags |= kFixNoMapAps;
     return fix;
