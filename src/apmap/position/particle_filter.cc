@@ -58,6 +58,7 @@ ParticleFilter::ParticleFilter(const ApMap& map, const ParticleFilterSettings& s
       walls_(walls),
       rng_(settings.seed),
       model_(settings.scan.likelihood),
+      batch_(model_),
       locator_(map, settings.scan) {
   settings_.Validate();
   map_floors_ = map.floors();
@@ -73,6 +74,12 @@ ParticleFilter::ParticleFilter(const ApMap& map, const ParticleFilterSettings& s
   const auto m = static_cast<std::size_t>(
       std::ceil(settings_.relocalisation_fraction * static_cast<double>(n)));
   for (auto* v : {&cand_x_, &cand_y_, &cand_log_v_}) v->assign(m, 0.0);
+  const std::size_t both = std::max(n, m);
+  for (auto* v : {&eval_x_, &eval_y_, &eval_ll_, &gather_x_, &gather_y_, &gather_ll_}) {
+    v->assign(both, 0.0);
+  }
+  eval_floor_.assign(both, 0);
+  gather_index_.assign(both, 0);
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
   for (std::size_t k = 0; k < map.size(); ++k) {
     x0 = std::min(x0, map.ap(k).x_m), x1 = std::max(x1, map.ap(k).x_m);
@@ -96,7 +103,7 @@ ParticleFilter::ParticleFilter(const ApMap& map, const ParticleFilterSettings& s
     unheard_terms_[f].reserve(settings_.scan.max_unheard_sites);
   }
   candidates_.reserve(map.site_count());
-  scratch_.resize(3 * map.size());
+  batch_.Reserve(map.size(), settings_.scan.max_unheard_sites);
   StartUnknown();
 }
 
@@ -284,9 +291,28 @@ void ParticleFilter::BuildTerms(double box_x0, double box_y0, double box_x1, dou
   }
 }
 
-double ParticleFilter::LogLikelihood(std::size_t floor_index, double x_m, double y_m) {
-  return ScanLogLikelihood(heard_terms_[floor_index], unheard_terms_[floor_index], x_m, y_m, model_,
-                           scratch_.data());
+void ParticleFilter::LogLikelihoods(std::span<const std::uint16_t> floors, std::size_t count,
+                                    std::span<double> out) {
+  const std::span<const double> xs(eval_x_.data(), count), ys(eval_y_.data(), count);
+  if (heard_terms_.size() == 1) {  // one floor: every position at once
+    batch_.SetTerms(heard_terms_[0], unheard_terms_[0]);
+    batch_.Evaluate(xs, ys, out.first(count));
+    return;
+  }
+  for (std::size_t f = 0; f < heard_terms_.size(); ++f) {  // gather each floor's positions
+    std::size_t n = 0;
+    for (std::size_t j = 0; j < count; ++j) {
+      if (floors[j] != f) continue;
+      gather_x_[n] = xs[j], gather_y_[n] = ys[j], gather_index_[n] = j;
+      ++n;
+    }
+    if (n == 0) continue;
+    batch_.SetTerms(heard_terms_[f], unheard_terms_[f]);
+    batch_.Evaluate(std::span<const double>(gather_x_.data(), n),
+                    std::span<const double>(gather_y_.data(), n),
+                    std::span<double>(gather_ll_.data(), n));
+    for (std::size_t k = 0; k < n; ++k) out[gather_index_[k]] = gather_ll_[k];
+  }
 }
 
 bool ParticleFilter::Update(const Scan& scan) {
@@ -319,8 +345,11 @@ bool ParticleFilter::Update(const Scan& scan) {
   for (std::size_t j = 0; j < x_.size(); ++j) {
     const double dx = blur_m > 0.0 ? blur_m * normal_(rng_) : 0.0;
     const double dy = blur_m > 0.0 ? blur_m * normal_(rng_) : 0.0;
-    scan_log_l_[j] = beta * LogLikelihood(floor_[j], x_[j] + dx, y_[j] + dy);
+    eval_x_[j] = x_[j] + dx;
+    eval_y_[j] = y_[j] + dy;
   }
+  LogLikelihoods(floor_, x_.size(), scan_log_l_);
+  for (double& l : scan_log_l_) l *= beta;
   ++estimate_.scans;
   estimate_.lost_probability = 0.0;
   if (!(relocalise && fix.ok && Relocalise(fix, blur_m))) {
@@ -342,16 +371,20 @@ bool ParticleFilter::Relocalise(const Fix& fix, double blur_m) {
   const std::size_t floor_index = FloorIndexOf(fix);
   // log p_u: importance sampling of (1/A) ∫ L^β; 1/q = 2π σ_g² exp(|u|²/2).
   const double log_q_norm = std::log(2.0 * kPi * sigma_g * sigma_g);
-  for (std::size_t i = 0; i < cand_x_.size(); ++i) {
+  const std::size_t m = cand_x_.size();
+  for (std::size_t i = 0; i < m; ++i) {
     const double ux = normal_(rng_), uy = normal_(rng_);
     cand_x_[i] = fix.x_m + sigma_g * ux;
     cand_y_[i] = fix.y_m + sigma_g * uy;
     const double dx = blur_m > 0.0 ? blur_m * normal_(rng_) : 0.0;
     const double dy = blur_m > 0.0 ? blur_m * normal_(rng_) : 0.0;
-    cand_log_v_[i] =
-        s.scan_exponent * LogLikelihood(floor_index, cand_x_[i] + dx, cand_y_[i] + dy) +
-        0.5 * (ux * ux + uy * uy) + log_q_norm;
+    eval_x_[i] = cand_x_[i] + dx;
+    eval_y_[i] = cand_y_[i] + dy;
+    eval_floor_[i] = static_cast<std::uint16_t>(floor_index);
+    cand_log_v_[i] = 0.5 * (ux * ux + uy * uy) + log_q_norm;
   }
+  LogLikelihoods(eval_floor_, m, eval_ll_);
+  for (std::size_t i = 0; i < m; ++i) cand_log_v_[i] += s.scan_exponent * eval_ll_[i];
   const double log_pu = LogMeanExp(cand_log_v_) - std::log(prior_area_m2_);
   // log p_c = log Σ_j w_j L_j^β with w_j the normalised weights.
   double max_c = -std::numeric_limits<double>::infinity(), max_w = max_c;
@@ -444,10 +477,13 @@ bool ParticleFilter::InitialiseFromScan(const Scan& scan) {
                                         : kPi * (1.0 - 2.0 * uniform_(rng_));
     scale_[j] = std::clamp(1.0 + s.start_scale_sigma * normal_(rng_), s.scale_min, s.scale_max);
     floor_[j] = floor_index;
-    // L^β / q: −log q = (ux² + uy²) / 2 + const.
-    log_w_[j] =
-        s.scan_exponent * LogLikelihood(floor_index, x_[j], y_[j]) + 0.5 * (ux * ux + uy * uy);
+    eval_x_[j] = x_[j];
+    eval_y_[j] = y_[j];
+    log_w_[j] = 0.5 * (ux * ux + uy * uy);  // 1 / q: −log q = (ux² + uy²) / 2 + const
   }
+  LogLikelihoods(floor_, x_.size(), eval_ll_);
+  for (std::size_t j = 0; j < x_.size(); ++j)
+    log_w_[j] += s.scan_exponent * eval_ll_[j];  // L^β / q
   initialised_ = true;
   ++estimate_.scans;
   NormaliseAndMaybeResample();

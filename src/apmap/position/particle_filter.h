@@ -91,9 +91,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "apmap/position/ap_map.h"
+#include "apmap/position/scan_likelihood_batch.h"
 #include "apmap/position/scan_locator.h"
 #include "apmap/position/wall_map.h"
 
@@ -203,7 +205,10 @@ class ParticleFilter {
   };
   bool SelectReadings(const Scan& scan);
   void BuildTerms(double box_x0, double box_y0, double box_x1, double box_y1);
-  double LogLikelihood(std::size_t floor_index, double x_m, double y_m);
+  // out[k] = log L(scan | eval_x_[k], eval_y_[k]) on floor index floors[k], k < count (the
+  // terms of BuildTerms; ScanLikelihoodBatch, gathered per floor).
+  void LogLikelihoods(std::span<const std::uint16_t> floors, std::size_t count,
+                      std::span<double> out);
   bool InitialiseFromScan(const Scan& scan);
   // The relocalisation step; returns false when P < 1/N (the caller then weights the cloud).
   bool Relocalise(const Fix& fix, double blur_m);
@@ -250,8 +255,13 @@ class ParticleFilter {
   std::vector<std::vector<RingTerm>> heard_terms_, unheard_terms_;  // per floor index
   std::vector<std::pair<double, RingTerm>> candidates_;
   ScanLikelihoodModel model_;
+  ScanLikelihoodBatch batch_;
   ScanLocator locator_;
-  std::vector<double> scratch_;  // ScanLogLikelihood's: 3 per heard term
+  // Positions to evaluate (jittered particles or candidates), their floors and values, and the
+  // per-floor gather buffers of LogLikelihoods.
+  std::vector<double> eval_x_, eval_y_, eval_ll_, gather_x_, gather_y_, gather_ll_;
+  std::vector<std::uint16_t> eval_floor_;
+  std::vector<std::size_t> gather_index_;
   FilterEstimate estimate_;
 };
 
