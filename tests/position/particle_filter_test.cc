@@ -312,6 +312,45 @@ TEST(ParticleFilter, WithoutScansFollowsDeadReckoning) {
   EXPECT_EQ(f.estimate().steps, 20);
 }
 
+// Particles on two floors at once (floor changes allowed): each floor's particles are
+// weighted with that floor's terms. A known start on the wrong floor (0) of a walker on floor
+// 1, with a floor change possible at every step: the cloud moves to floor 1 and stays there.
+TEST(ParticleFilter, ParticlesOnTwoFloorsAreWeightedByTheirOwnFloor) {
+  std::vector<TrueAp> aps = CorridorAps();
+  const std::size_t per_floor = aps.size();
+  for (std::size_t k = 0; k < per_floor; ++k) {
+    TrueAp a = aps[k];
+    a.floor = 1;
+    aps.push_back(a);
+  }
+  for (std::size_t k = 0; k < per_floor; ++k) aps[k].floor = 0;
+  const ApMap map(MapOf(aps, 2.448, true));
+  std::mt19937 rng(12);
+  std::vector<PdrStep> steps;
+  std::vector<Scan> scans;
+  for (int k = 1; k <= 60; ++k) {
+    steps.push_back({static_cast<double>(k), 0.7, 0.0});
+    if (k % 3 == 0) {
+      Scan scan = Simulate(aps, 10.0, 2.0 + 0.7 * k, 1, 6.0, rng);
+      scan.t_s = k + 0.1;
+      scans.push_back(scan);
+    }
+  }
+  ParticleFilterSettings s;
+  s.particles = 1000;
+  s.floor_change_probability = 0.05;
+  ParticleFilter f(map, s);
+  f.StartKnown({10.0, 2.0, 0, 0.0});
+  const auto traj = FuseWalk(f, steps, scans, 0.0);
+  ASSERT_FALSE(traj.empty());
+  EXPECT_TRUE(traj.back().has_floor);
+  EXPECT_EQ(traj.back().floor, 1);
+  int on_floor_1 = 0;
+  for (std::size_t k = traj.size() / 2; k < traj.size(); ++k) on_floor_1 += traj[k].floor == 1;
+  EXPECT_EQ(on_floor_1, static_cast<int>(traj.size() - traj.size() / 2));
+  EXPECT_LT(std::hypot(traj.back().x_m - 10.0, traj.back().y_m - 44.0), 4.0);
+}
+
 TEST(ParticleFilter, InvalidSettingsThrow) {
   const ApMap map(MapOf(CorridorAps(), 2.448, false));
   ParticleFilterSettings s;
