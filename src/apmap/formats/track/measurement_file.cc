@@ -114,26 +114,33 @@ void ForEachMeasurement(std::istream& in, const std::string& name, ParseReport* 
   r.lines += reader.line_number();
 }
 
-std::vector<Measurement> ReadMeasurements(std::istream& in, const std::string& name,
-                                          ParseReport* report) {
-  std::vector<Measurement> measurements;
-  ForEachMeasurement(in, name, report,
-                     [&](Measurement&& m) { measurements.push_back(std::move(m)); });
-  return measurements;
+namespace {
+
+// Bytes from the read position to the end of a seekable stream (a file, a string); 0 for a pipe.
+std::uint64_t RemainingBytes(std::istream& in) {
+  const std::streampos here = in.tellg();
+  if (here < 0) return 0;
+  in.seekg(0, std::ios::end);
+  const std::streampos end = in.tellg();
+  in.clear();
+  in.seekg(here);
+  return end > here ? static_cast<std::uint64_t>(end - here) : 0;
 }
 
-std::vector<Measurement> ReadMeasurements(const std::filesystem::path& path, ParseReport* report) {
-  std::ifstream in = OpenForReading(path);
+}  // namespace
+
+std::vector<Measurement> ReadMeasurements(std::istream& in, const std::string& name,
+                                          ParseReport* report) {
   // Reserve once the first rows tell the mean row length: growing a vector of millions of
-  // rows by doubling holds up to 2.5 copies at the last reallocation.
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(path, ec);
+  // rows by doubling holds up to 2.5 copies at the last reallocation (and moves every row).
+  const std::streampos start = in.tellg();
+  const std::uint64_t size = RemainingBytes(in);
   std::vector<Measurement> measurements;
   constexpr std::size_t kSampleRows = 1000;
-  ForEachMeasurement(in, path.string(), report, [&](Measurement&& m) {
+  ForEachMeasurement(in, name, report, [&](Measurement&& m) {
     measurements.push_back(std::move(m));
-    if (measurements.size() == kSampleRows && !ec) {
-      const std::streamoff read = in.tellg();
+    if (measurements.size() == kSampleRows && size > 0) {
+      const std::streamoff read = in.tellg() - start;
       if (read > 0) {
         const double rows = static_cast<double>(size) / static_cast<double>(read) *
                             static_cast<double>(kSampleRows);
@@ -142,6 +149,11 @@ std::vector<Measurement> ReadMeasurements(const std::filesystem::path& path, Par
     }
   });
   return measurements;
+}
+
+std::vector<Measurement> ReadMeasurements(const std::filesystem::path& path, ParseReport* report) {
+  std::ifstream in = OpenForReading(path);
+  return ReadMeasurements(in, path.string(), report);
 }
 
 void WriteMeasurements(std::ostream& out, const std::vector<Measurement>& measurements) {
