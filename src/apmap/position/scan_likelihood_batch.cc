@@ -264,28 +264,28 @@ ScanLikelihoodBatch::ScanLikelihoodBatch(const ScanLikelihoodModel& model)
   // Chebyshev interpolation at the kDegree + 1 Chebyshev nodes of each interval: node k at
   // t_k = cos(π (k + ½) / N), coefficient m = (2 − δ_m0) / N Σ_k f(t_k) cos(π m (k + ½) / N).
   const double q = model.miss_q;
-  constexpr int kNodes = kDegree + 1;
+  constexpr std::size_t kNodes = std::size_t{kDegree} + 1;
+  constexpr auto kCount = static_cast<std::size_t>(kIntervals);
+  const auto n = static_cast<double>(kNodes);
   std::array<double, kNodes * kNodes> basis{};  // cos(π m (k + ½) / N) at m · N + k
-  for (int m = 0; m < kNodes; ++m) {
-    for (int k = 0; k < kNodes; ++k) {
-      basis[static_cast<std::size_t>(m * kNodes + k)] = std::cos(M_PI * m * (k + 0.5) / kNodes);
+  for (std::size_t m = 0; m < kNodes; ++m) {
+    for (std::size_t k = 0; k < kNodes; ++k) {
+      basis[m * kNodes + k] =
+          std::cos(M_PI * static_cast<double>(m) * (static_cast<double>(k) + 0.5) / n);
     }
   }
-  for (int j = 0; j < kIntervals; ++j) {
-    const double u0 = kMissLo + j * kMissWidth;
+  for (std::size_t j = 0; j < kCount; ++j) {
+    const double u0 = kMissLo + static_cast<double>(j) * kMissWidth;
     std::array<double, kNodes> f{};
-    for (int k = 0; k < kNodes; ++k) {
-      const double t = basis[static_cast<std::size_t>(kNodes + k)];  // m = 1: the nodes
+    for (std::size_t k = 0; k < kNodes; ++k) {
+      const double t = basis[kNodes + k];  // m = 1: the nodes
       const double u = u0 + 0.5 * (t + 1.0) * kMissWidth;
-      f[static_cast<std::size_t>(k)] = std::log(q + (1.0 - q) * 0.5 * std::erfc(u));
+      f[k] = std::log(q + (1.0 - q) * 0.5 * std::erfc(u));
     }
-    for (int m = 0; m < kNodes; ++m) {
+    for (std::size_t m = 0; m < kNodes; ++m) {
       double sum = 0.0;
-      for (int k = 0; k < kNodes; ++k) {
-        sum += f[static_cast<std::size_t>(k)] * basis[static_cast<std::size_t>(m * kNodes + k)];
-      }
-      miss_table_[static_cast<std::size_t>(m * kIntervals + j)] =
-          sum * (m == 0 ? 1.0 : 2.0) / kNodes;
+      for (std::size_t k = 0; k < kNodes; ++k) sum += f[k] * basis[m * kNodes + k];
+      miss_table_[m * kCount + j] = sum * (m == 0 ? 1.0 : 2.0) / n;
     }
   }
 }

@@ -73,7 +73,7 @@ class ScanLikelihoodBatch {
  private:
   ScanLikelihoodModel model_;
   // Chebyshev coefficients of log P(miss), coefficient m of interval j at m · kMissIntervals + j.
-  std::array<double, (kMissDegree + 1) * kMissIntervals> miss_table_{};
+  std::array<double, std::size_t{kMissDegree + 1} * kMissIntervals> miss_table_{};
   double log_miss_q_ = 0.0;
   Terms heard_, unheard_;
   std::vector<double> mu_, inv_var_, a0_;  // per heard term × kBlock positions: μ, 1/σ², a0
