@@ -20,7 +20,8 @@ struct RssiResidual {
     const T dx = p[0] - x_, dy = p[1] - y_;
     const T r2 = dx * dx + dy * dy + h2_;
     // log10(sqrt(r2)) = 0.5·log10(r2); r2 ≥ h² > 0 or ≥ 1e-6 (the caller's floor on h).
-    residual[0] = (T(rssi_) - (c[0] - T(5.0) * n[0] * log10(r2))) * inv_scale_;
+    residual[0] =
+        (static_cast<T>(rssi_) - (c[0] - static_cast<T>(5.0) * n[0] * log10(r2))) * inv_scale_;
     return true;
   }
   double x_, y_, rssi_, h2_, inv_scale_;
@@ -31,7 +32,7 @@ struct PriorResidual {
   double mean, sqrt_w;
   template <typename T>
   bool operator()(const T* v, T* residual) const {
-    residual[0] = (v[0] - T(mean)) * sqrt_w;
+    residual[0] = (v[0] - static_cast<T>(mean)) * sqrt_w;
     return true;
   }
 };
@@ -43,10 +44,11 @@ struct MissResidual {
   template <typename T>
   bool operator()(const T* p, const T* c, const T* n, T* residual) const {
     const T dx = p[0] - x, dy = p[1] - y;
-    const T predicted = c[0] - T(5.0) * n[0] * log10(dx * dx + dy * dy + h2);
-    const T z = (T(floor_dbm) - predicted) / sigma_db;
-    const T prob = T(q) + T(1.0 - q) * T(0.5) * erfc(-z / T(1.4142135623730951));
-    residual[0] = sqrt(T(-2.0) * log(prob) + T(1e-12)) * weight;
+    const T predicted = c[0] - static_cast<T>(5.0) * n[0] * log10(dx * dx + dy * dy + h2);
+    const T z = (static_cast<T>(floor_dbm) - predicted) / sigma_db;
+    const T prob = static_cast<T>(q) + static_cast<T>(1.0 - q) * static_cast<T>(0.5) *
+                                           erfc(-z / static_cast<T>(1.4142135623730951));
+    residual[0] = sqrt(static_cast<T>(-2.0) * log(prob) + static_cast<T>(1e-12)) * weight;
     return true;
   }
 };

@@ -444,13 +444,7 @@ void ParticleFilter::ResampleWithCandidates(const Fix& fix) {
     }
     u += step;
   }
-  x_.swap(tmp_x_);
-  y_.swap(tmp_y_);
-  offset_.swap(tmp_offset_);
-  scale_.swap(tmp_scale_);
-  floor_.swap(tmp_floor_);
-  std::fill(log_w_.begin(), log_w_.end(), 0.0);
-  ++estimate_.resamples;
+  AdoptResampled();
 }
 
 std::size_t ParticleFilter::FloorIndexOf(const Fix& fix) const {
@@ -527,6 +521,10 @@ void ParticleFilter::Resample() {
     tmp_floor_[k] = floor_[j];
     u += step;
   }
+  AdoptResampled();
+}
+
+void ParticleFilter::AdoptResampled() {
   x_.swap(tmp_x_);
   y_.swap(tmp_y_);
   offset_.swap(tmp_offset_);

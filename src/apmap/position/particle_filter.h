@@ -217,6 +217,7 @@ class ParticleFilter {
   std::size_t FloorIndexOf(const Fix& fix) const;
   void NormaliseAndMaybeResample();
   void Resample();
+  void AdoptResampled();  // the tmp_ arrays become the particles, weights equal
   void ComputeEstimate();
   int FloorNumber(std::size_t floor_index) const;
 
