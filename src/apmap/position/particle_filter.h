@@ -41,7 +41,8 @@
 // evaluates L at its position plus one draw of N(0, σ_m² I): an unbiased estimate of the
 // convolved likelihood (the random-weight / pseudo-marginal particle filter: Beaumont 2003,
 // Andrieu & Roberts 2009), one likelihood per particle as before (plus one single-scan fix per
-// scan, for σ̄_p). Resampling: systematic
+// scan, for σ̄_p), all particles of a floor at once with LocateScan's vectorised kernel
+// (scan_likelihood_batch.h). Resampling: systematic
 // (Kitagawa 1996; Arulampalam et al. 2002), when the effective sample size 1 / Σ w_j² falls below
 // resample_fraction · N.
 //
