@@ -70,17 +70,15 @@ WalkScore FuseAndScore(const EvalPositionOptions& o, const std::string& path,
 }
 
 nlohmann::json SummaryJson(const position::ErrorSummary& s) {
-  return {{"points", s.points},
-          {"median_m", s.median_m},
-          {"p90_m", s.p90_m},
-          {"mean_m", s.mean_m},
-          {"coverage_95", s.coverage}};
+  return {{"points", s.points}, {"median_m", s.median_m},    {"p90_m", s.p90_m},
+          {"mean_m", s.mean_m}, {"coverage_95", s.coverage}, {"median_r95_m", s.median_r95_m}};
 }
 
-// "83.5 % inside r95"; a method without a 95 % radius (kNN) says so.
-std::string CoverageText(double coverage, int decimals) {
-  if (std::isnan(coverage)) return "no r95";
-  return fmt::format("{:.{}f} % inside r95", 100.0 * coverage, decimals);
+// "91.0 % inside r95 (median r95 31.3 m)"; a method without a 95 % radius (kNN) says so.
+std::string CoverageText(const position::ErrorSummary& s, int decimals) {
+  if (std::isnan(s.coverage)) return "no r95";
+  return fmt::format("{:.{}f} % inside r95 (median r95 {:.1f} m)", 100.0 * s.coverage, decimals,
+                     s.median_r95_m);
 }
 
 void PlotCdf(const std::vector<position::ScoredFix>& fixes, const std::string& dir,
@@ -226,7 +224,7 @@ void RunEvalPosition(const EvalPositionOptions& o) {
   for (const WalkScore& w : walks) {
     std::cout << fmt::format("{}: {} {} scored, median {:.2f} m, p90 {:.2f} m, {}", w.file,
                              w.summary.points, unit, w.summary.median_m, w.summary.p90_m,
-                             CoverageText(w.summary.coverage, 0));
+                             CoverageText(w.summary, 0));
     std::cout << (o.wifi_only
                       ? fmt::format(" ({} without {}, {} outside the truth's time span)\n",
                                     w.no_fix, o.knn > 0 ? "a BSSID of the database" : "a map AP",
@@ -236,7 +234,7 @@ void RunEvalPosition(const EvalPositionOptions& o) {
   std::cout << fmt::format("{}: {} {}, median {:.2f} m, p90 {:.2f} m, mean {:.2f} m, {}\n",
                            o.wifi_only ? std::string("all") : "all (" + mode + ")", pooled.points,
                            unit, pooled.median_m, pooled.p90_m, pooled.mean_m,
-                           CoverageText(pooled.coverage, 1));
+                           CoverageText(pooled, 1));
 }
 
 }  // namespace

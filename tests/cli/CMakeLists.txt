@@ -326,7 +326,7 @@ apmap_add_cli_test(directory_input_eval-position EXIT 1 STDERR "is a directory, 
 # The map of the fixture walk from its own measurements (track → locate), then every scan of
 # the walk positioned alone against it.
 apmap_locate_cli_chain(eval_position_wifi_only EXIT 0
-  STDOUT "^all: [1-9][0-9]* scans, median [0-9.]+ m, p90 [0-9.]+ m, mean [0-9.]+ m, [0-9.]+ % inside r95$"
+  STDOUT "^all: [1-9][0-9]* scans, median [0-9.]+ m, p90 [0-9.]+ m, mean [0-9.]+ m, [0-9.]+ % inside r95 \\(median r95 [0-9.]+ m\\)$"
   SCRIPT "$APMAP track ${WALK} -o pos_track >/dev/null && $APMAP locate pos_track/measurements.csv -o pos_aps.csv >/dev/null && $APMAP eval-position ${WALK} --aps pos_aps.csv --wifi-only")
 apmap_locate_cli_chain(eval_position_json EXIT 0
   STDOUT "\"all\": \\{.*\"median_m\".*\"walks\": .*\"errors_m\": . *[0-9]"
@@ -346,7 +346,7 @@ apmap_add_cli_test(eval_position_needs_a_map EXIT 2 STDERR "--aps is required"
   COMMAND eval-position ${WALK} --wifi-only)
 # The PDR + WiFi particle filter (apmap position, eval-position without --wifi-only).
 apmap_locate_cli_chain(eval_position_known_start EXIT 0
-  STDOUT "^all \\(filter-known-start\\): [1-9][0-9]* truth points, median [0-9.]+ m, p90 [0-9.]+ m, mean [0-9.]+ m, [0-9.]+ % inside r95$"
+  STDOUT "^all \\(filter-known-start\\): [1-9][0-9]* truth points, median [0-9.]+ m, p90 [0-9.]+ m, mean [0-9.]+ m, [0-9.]+ % inside r95 \\(median r95 [0-9.]+ m\\)$"
   SCRIPT "$APMAP track ${WALK} -o pf_track >/dev/null && $APMAP locate pf_track/measurements.csv -o pf_aps.csv >/dev/null && $APMAP eval-position ${WALK} --aps pf_aps.csv --known-start --particles 500 | tail -1")
 apmap_locate_cli_chain(position_trajectory_columns EXIT 0
   STDOUT "^t_s,x_m,y_m,floor,r95_m [0-9.]+,-?[0-9.]+,-?[0-9.]+,,[0-9.]+ $"

@@ -80,9 +80,11 @@ TEST(LocateScan, AccurateAndCalibratedOnAGridOfAps) {
 TEST(LocateScan, AScanOffsetIsMarginalised) {
   const std::vector<TrueAp> world = GridAps(8, 5, 15.0);
   const ApMap map(MapOf(world, 2.448, false));
-  ScanSettings independent;
+  ScanSettings marginalised, independent;
+  marginalised.scale_by_misfit = false;  // the likelihood's own radii (the scale would widen
+  independent.scale_by_misfit = false;   // the independent model's: TheRadiusGrowsWith…)
   independent.likelihood.shadowing_correlation = 0.0;
-  const Score with = Simulated(map, world, 5.0, 115.0, 5.0, 70.0, 200, 13);
+  const Score with = Simulated(map, world, 5.0, 115.0, 5.0, 70.0, 200, 13, marginalised);
   const Score without = Simulated(map, world, 5.0, 115.0, 5.0, 70.0, 200, 13, independent);
   std::printf("rho 0.5: marginalised %.2f / %.2f m, %.0f %%; independent %.2f / %.2f m, %.0f %%\n",
               with.median_m, with.p90_m, 100.0 * with.coverage, without.median_m, without.p90_m,
@@ -119,6 +121,38 @@ TEST(LocateScan, TheRadiusCarriesTheMapsCommonError) {
       with.median_m, 100.0 * with.coverage, 100.0 * without.coverage);
   EXPECT_GT(with.coverage, 0.90);
   EXPECT_LT(without.coverage, with.coverage - 0.1);
+}
+
+// A map that claims more than it knows: the floor's east half was never walked, so its APs
+// were placed at the survey's edge (x = 60 m plus a third of their true distance beyond it:
+// heard from one side, pulled towards the walked part), each r95 saying 2.45 m. Phones in the
+// east half: the fix is pulled towards the edge, and only the readings' misfit there (χ²/ν > 1)
+// can say so: the PDG scale factor widens those radii. On the map's own world χ²/ν stays near 1
+// (the scale is not a blanket inflation).
+TEST(LocateScan, TheRadiusGrowsWithTheScansMisfit) {
+  const std::vector<TrueAp> world = GridAps(8, 5, 15.0);
+  std::vector<MapAp> rows = MapOf(world, 2.448, false);
+  for (MapAp& a : rows) a.x_m = std::min(a.x_m, 60.0);
+  const ApMap wrong(rows);
+  ScanSettings unscaled;
+  unscaled.scale_by_misfit = false;
+  const Score with = Simulated(wrong, world, 85.0, 110.0, 10.0, 65.0, 200, 31);
+  const Score without = Simulated(wrong, world, 85.0, 110.0, 10.0, 65.0, 200, 31, unscaled);
+  std::printf("east half unsurveyed: median %.2f m, %.0f %% inside r95 (%.0f %% unscaled)\n",
+              with.median_m, 100.0 * with.coverage, 100.0 * without.coverage);
+  EXPECT_LT(without.coverage, 0.6);
+  EXPECT_GT(with.coverage, without.coverage + 0.2);
+
+  const ApMap right(MapOf(world, 2.448, false));
+  std::mt19937 scans(37);
+  std::vector<double> chi2;
+  for (int k = 0; k < 100; ++k) {
+    const Fix fix = LocateScan(right, testing::SimulateCorrelated(world, 10.0 + k, 40.0, 0, scans));
+    chi2.push_back(fix.reduced_chi2);
+  }
+  std::printf("map right: median chi2/nu %.2f\n", Median(chi2));
+  EXPECT_GT(Median(chi2), 0.5);
+  EXPECT_LT(Median(chi2), 1.3);
 }
 
 // One AP's map position is 40 m from where it is (replaced, moved to another room), APs every

@@ -23,6 +23,16 @@ double WrapAngle(double a) {
   return a;
 }
 
+// The locator's fixes place the initial cloud and the relocalisation candidates (proposals
+// the weights correct); their spread is the posterior's. The misfit scale (scan_locator.h) is
+// for a single fix's reported radius: with it the proposals grew wider where the scan fits
+// the map worst, and the unknown-start error on the MS ILC walks rose from 14.94 / 15.28 /
+// 14.98 m to 15.29 / 15.92 / 15.83 m (seeds 1–3, walls, docs/position.md).
+ScanSettings ProposalSettings(ScanSettings scan) {
+  scan.scale_by_misfit = false;
+  return scan;
+}
+
 }  // namespace
 
 void ParticleFilterSettings::Validate() const {
@@ -59,7 +69,7 @@ ParticleFilter::ParticleFilter(const ApMap& map, const ParticleFilterSettings& s
       rng_(settings.seed),
       model_(settings.scan.likelihood),
       batch_(model_),
-      locator_(map, settings.scan) {
+      locator_(map, ProposalSettings(settings.scan)) {
   settings_.Validate();
   map_floors_ = map.floors();
   const std::size_t n = settings_.particles;

@@ -61,12 +61,13 @@ ErrorSummary Summarise(const std::vector<ScoredFix>& fixes) {
   ErrorSummary s;
   s.points = fixes.size();
   if (fixes.empty()) return s;
-  std::vector<double> errors;
+  std::vector<double> errors, radii;
   std::size_t inside = 0;
   double sum = 0.0;
   bool every_radius = true;
   for (const ScoredFix& f : fixes) {
     errors.push_back(f.error_m);
+    radii.push_back(f.fix.r95_m);
     sum += f.error_m;
     inside += f.inside ? 1 : 0;
     every_radius = every_radius && std::isfinite(f.fix.r95_m);
@@ -76,6 +77,7 @@ ErrorSummary Summarise(const std::vector<ScoredFix>& fixes) {
   s.mean_m = sum / static_cast<double>(fixes.size());
   s.coverage = every_radius ? static_cast<double>(inside) / static_cast<double>(fixes.size())
                             : std::numeric_limits<double>::quiet_NaN();
+  s.median_r95_m = every_radius ? Quantile(radii, 0.5) : std::numeric_limits<double>::quiet_NaN();
   return s;
 }
 

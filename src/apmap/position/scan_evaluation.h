@@ -45,7 +45,8 @@ WalkScanEvaluation EvaluateScans(const std::function<Fix(const Scan&)>& locate,
 struct ErrorSummary {
   std::size_t points = 0;
   double median_m = 0.0, p90_m = 0.0, mean_m = 0.0;
-  double coverage = 0.0;  // fraction with error ≤ r95; NaN when a fix has no r95 (kNN)
+  double coverage = 0.0;      // fraction with error ≤ r95; NaN when a fix has no r95 (kNN)
+  double median_r95_m = 0.0;  // median r95 (how useful the radii are); NaN as coverage
 };
 
 // Pooled over the fixes given (0 points: all zero).

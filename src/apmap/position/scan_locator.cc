@@ -57,6 +57,60 @@ RingTerm MakeTerm(const ResolvedAp& a, const Floor& floor, const LikelihoodSetti
   return MakeRingTerm(a, floor.Separation(a), s, age_s);
 }
 
+// σ̄_p, the map's common error: the mean position σ of the used APs weighted by the position
+// information each reading carries at the fix, (∂μ/∂d)² / σ_i² = ω s² d² / ((d² + σ_p²)² σ_i²).
+double CommonMapSigma(const ApMap& map, const std::vector<Reading>& readings,
+                      const std::vector<int>& heard_per_site, const Floor& floor,
+                      const ScanSettings& settings, const Fix& fix) {
+  double info = 0.0, info_sigma = 0.0;
+  for (const Reading& r : readings) {
+    const ResolvedAp& a = map.ap(r.ap);
+    const RingTerm t = MakeTerm(a, floor, settings.likelihood, 0.0);
+    const double dx = fix.x_m - t.x_m, dy = fix.y_m - t.y_m;
+    const double d2 = dx * dx + dy * dy + t.vertical2;
+    double mu = 0.0, var = 0.0;
+    RingMeanAndVariance(t, fix.x_m, fix.y_m, mu, var);
+    const double q = d2 + t.var_pos;
+    const double i = t.slope2 * d2 / (q * q * var) / heard_per_site[a.site];
+    info += i;
+    info_sigma += i * a.sigma_pos_m;
+  }
+  return info > 0.0 ? info_sigma / info : 0.0;
+}
+
+// χ²/ν of the readings at the fix (scan_locator.h): z_i = (R_i − b̂ − μ_i) / σ_i, site-weighted,
+// z_i² ≤ kMaxZ2, ν = max(1, Σ ω_i − 3): x, y and b̂ were fitted (− 2 without
+// the offset, ρ = 0).
+double ReducedChiSquare(const ApMap& map, const std::vector<Reading>& readings,
+                        const std::vector<int>& heard_per_site, const Floor& floor,
+                        const ScanSettings& settings, const Fix& fix) {
+  constexpr double kMaxZ2 = 25.0;
+  const double offset_var = settings.likelihood.shadowing_correlation *
+                            settings.likelihood.sigma_rssi_db * settings.likelihood.sigma_rssi_db;
+  const auto residual = [&](const Reading& r, double& weight, double& var) {
+    const ResolvedAp& a = map.ap(r.ap);
+    double mu = 0.0;
+    RingMeanAndVariance(MakeTerm(a, floor, settings.likelihood, r.age_s), fix.x_m, fix.y_m, mu,
+                        var);
+    weight = 1.0 / heard_per_site[a.site];
+    return r.rssi_dbm - mu;
+  };
+  double sites = 0.0, sum_wr = 0.0, sum_w = offset_var > 0.0 ? 1.0 / offset_var : 0.0;
+  for (const Reading& r : readings) {
+    double w = 0.0, var = 0.0;
+    const double e = residual(r, w, var);
+    sites += w, sum_wr += w * e / var, sum_w += w / var;
+  }
+  const double offset_db = offset_var > 0.0 ? sum_wr / sum_w : 0.0;
+  double chi2 = 0.0;
+  for (const Reading& r : readings) {
+    double w = 0.0, var = 0.0;
+    const double z = residual(r, w, var) - offset_db;
+    chi2 += w * std::min(z * z / var, kMaxZ2);
+  }
+  return chi2 / std::max(1.0, sites - (offset_var > 0.0 ? 3.0 : 2.0));
+}
+
 // Everything one floor's search needs (its term vectors are the locator's buffers).
 struct FloorProblem {
   Floor floor;
@@ -419,27 +473,13 @@ Fix ScanLocator::Locate(const Scan& scan) {
   fix.unheard = best_unheard;
   w.Summarise(fix);
   fix.posterior_r95_m = fix.r95_m;
-  // The map's common error: σ̄_p, the mean position σ of the used APs weighted by the position
-  // information each reading carries at the fix, (∂μ/∂d)² / σ_i² = ω s² d² / ((d² + σ_p²)² σ_i²).
-  double info = 0.0, info_sigma = 0.0;
-  for (const Reading& r : readings) {
-    const ResolvedAp& a = map.ap(r.ap);
-    const RingTerm t = MakeTerm(a, floors[best], settings.likelihood, 0.0);
-    const double dx = fix.x_m - t.x_m, dy = fix.y_m - t.y_m;
-    const double d2 = dx * dx + dy * dy + t.vertical2;
-    double mu = 0.0, var = 0.0;
-    RingMeanAndVariance(t, fix.x_m, fix.y_m, mu, var);
-    const double q = d2 + t.var_pos;
-    const double i = t.slope2 * d2 / (q * q * var) / heard_per_site[a.site];
-    info += i;
-    info_sigma += i * a.sigma_pos_m;
-  }
-  const double common_sigma_m = info > 0.0 ? info_sigma / info : 0.0;
-  fix.map_sigma_m = common_sigma_m;
+  fix.map_sigma_m = CommonMapSigma(map, readings, heard_per_site, floors[best], settings, fix);
+  fix.reduced_chi2 = ReducedChiSquare(map, readings, heard_per_site, floors[best], settings, fix);
   const double r_discrepancy_m =
       kR95PerSigma *
-      std::hypot(settings.discrepancy_sigma_m, settings.map_error_common ? common_sigma_m : 0.0);
+      std::hypot(settings.discrepancy_sigma_m, settings.map_error_common ? fix.map_sigma_m : 0.0);
   fix.r95_m = std::hypot(fix.r95_m, r_discrepancy_m);
+  if (settings.scale_by_misfit) fix.r95_m *= std::sqrt(std::max(1.0, fix.reduced_chi2));
   fix.ok = true;
   return fix;
 }

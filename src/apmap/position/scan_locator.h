@@ -26,6 +26,18 @@
 // information each reading carries at the fix, (∂μ/∂d)² / σ_i² (the APs that place the fix).
 // Taking the errors as fully shared is the conservative end; the shared part of a survey's
 // drift is most of it over the ~30 m a scan hears.
+// Last, the scale factor of the Particle Data Group (Review of Particle Physics, "Introduction:
+// procedure for averaging", after Birge 1932): when the readings disagree with the model at the
+// fix by more than their variances allow, the variances were too small, so the radius grows by
+//   S = √max(1, χ²/ν),   χ² = Σ_i ω_i min(z_i², 25),   z_i = (R_i − b̂ − μ_i(fix)) / σ_i,
+// ν = Σ ω_i − 3 (x, y and the scan offset b̂ fitted; ω_i the site weights). Where the map is
+// wrong locally (APs placed from the edge of the survey, an AP that moved, a part of the
+// building no survey walk reached) the fix lands where no place fits the scan, and only its
+// misfit can say so: on the MS ILC walks (leave one walk out) the scans with χ²/ν > 2.5 have a
+// median error of 1.2–1.7 times their r95 without S; with S, 91 % of all fixes hold the truth
+// within r95 instead of 83.5 % (docs/position.md). The cap: a reading 5σ off its ring is an
+// outlier to the likelihood (its mixture), and one such reading should not decide the scale
+// alone (capping at 2.8σ, where the mixture's outlier part takes over, gives 89.9 %, no cap 91 %).
 //
 // Cost: (used readings + unheard sites) × cells likelihood terms, bounded by max_heard_sites,
 // max_unheard_sites and max_coarse_cells, evaluated 16 cells at a time by ScanLikelihoodBatch
@@ -69,6 +81,7 @@ struct ScanSettings {
   std::size_t keep_cells = 16;         // cells split per level, ≥ 1
   double discrepancy_sigma_m = 3.0;    // σ_d, m, ≥ 0 (see above)
   bool map_error_common = true;        // add σ̄_p to r95 (see above; false: σ_d alone)
+  bool scale_by_misfit = true;         // multiply r95 by S (see above)
   double ambiguous_floor_probability = 0.9;  // below: flag kFloorAmbiguous
 };
 
@@ -92,6 +105,7 @@ struct Fix {
   std::size_t unheard = 0;         // unheard sites used as negative information
   double map_sigma_m = 0.0;        // σ̄_p: the used APs' position σ, information-weighted, m
   double posterior_r95_m = 0.0;    // r_post: the posterior's own 95 % radius, m (≤ r95_m)
+  double reduced_chi2 = 0.0;       // χ²/ν of the readings at the fix (≈ 1 where the map fits)
   std::uint32_t flags = 0;         // FixFlags
 };
 
