@@ -4,6 +4,7 @@ add_executable(apmap
   nav_options.cc
   filter_options.cc
   cmd_track.cc
+  track_survey.cc
   cmd_eval_track.cc
   cli_limits.cc
   cmd_allan.cc
@@ -12,6 +13,7 @@ add_executable(apmap
   ap_common.cc
   cmd_locate.cc
   cmd_aps.cc
+  cmd_fit_pathloss.cc
   cmd_eval.cc
   cmd_position.cc
   cmd_serve.cc

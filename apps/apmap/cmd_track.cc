@@ -11,18 +11,16 @@
 #include <vector>
 
 #include "apmap/core/units.h"
-#include "apmap/formats/site/floor_plan_file.h"
 #include "apmap/formats/track/geojson.h"
 #include "apmap/formats/track/measurement_file.h"
 #include "apmap/formats/track/step_events_csv.h"
 #include "apmap/formats/track/trajectory_csv.h"
-#include "apmap/fusion/floor_plan_matching.h"
 #include "apmap/nav/replay.h"
-#include "apmap/nav/waypoint_pinning.h"
 #include "cli_common.h"
 #include "cli_limits.h"
 #include "commands.h"
 #include "nav_options.h"
+#include "track_survey.h"
 
 namespace apmap::cli {
 namespace {
@@ -90,33 +88,16 @@ struct TrackOptions {
 
 void RunTrack(const TrackOptions& o) {
   const nav::NavigatorSettings settings = o.nav.Settings();
+  const SurveyMode survey = PrepareSurveyMode(o.pin_waypoints, o.floor_map);  // fails fast
   RequireInputFile(o.log);
   const formats::SensorLog log = LoadLog(o.log);
   RequireHeadingInput(log, settings);
+  CheckSurveyLog(survey, o.log, log);
   const StartChoice start = ChooseStart(log, o.start, o.heading_deg);
   nav::ReplayResult run = Replay(log, settings, start);
-  Eigen::Vector2d start_xy = start.position_m;
-  if (o.pin_waypoints && !o.floor_map.empty()) {
-    throw CommandError("--pin-waypoints and --floor-map are two survey modes: choose one", 2);
-  }
-  if (!o.floor_map.empty()) {  // survey mode: the path kept inside the floor plan's walls
-    RequireInputFile(o.floor_map);
-    const position::WallMap walls(formats::ReadFloorPlanWalls(o.floor_map));
-    const fusion::FusionStart from{start_xy.x(), start_xy.y(), start.heading_rad,
-                                   o.floor.value_or(0)};
-    fusion::MoveToTrajectory(fusion::MatchToFloorPlan(Streams(log), walls, from, settings),
-                             run.steps, run.measurements);
-  }
-  if (o.pin_waypoints) {  // survey mode: the path through the ground-truth points
-    if (log.truth.size() < 2) {
-      throw CommandError(o.log + ": --pin-waypoints needs at least two ground-truth points");
-    }
-    nav::WaypointPinningSettings pin;
-    pin.error_model = settings.tracker.error_model;
-    const nav::WaypointPinning pinning(run.trajectory, log.truth, pin);
-    start_xy = pinning.Apply(run.trajectory.front().t_s, start_xy);
-    nav::PinToWaypoints(pinning, run.steps, run.measurements);
-  }
+  const Eigen::Vector2d start_xy = ApplySurveyMode(
+      survey, log, settings.tracker.error_model,
+      {start.position_m.x(), start.position_m.y(), start.heading_rad, o.floor.value_or(0)}, run);
 
   // Measurement file conventions: Unix time when the log has it, device and floor filled in.
   std::string device = o.device;

@@ -20,6 +20,13 @@ apmap_add_cli_test(track_floor_map_or_pin EXIT 2 STDERR "two survey modes"
   COMMAND track ${WALK} --floor-map ${FIX}/position/box_floor.geojson --pin-waypoints -o track_fm2)
 apmap_add_cli_test(track_bad_floor_map EXIT 1 STDERR "bad_floor\\.geojson: not valid JSON"
   COMMAND track ${WALK} --floor-map ${FIX}/position/bad_floor.geojson -o track_fm3)
+# Both checked before the log is read (and so before its replay): a bad log is never reached.
+apmap_add_cli_test(track_floor_map_or_pin_first EXIT 2 STDERR "two survey modes"
+  COMMAND track ${FIX}/ipin/ipin_bad_number.txt --floor-map ${FIX}/position/box_floor.geojson
+          --pin-waypoints -o track_fm4)
+apmap_add_cli_test(track_bad_floor_map_first EXIT 1 STDERR "bad_floor\\.geojson: not valid JSON"
+  COMMAND track ${FIX}/ipin/ipin_bad_number.txt --floor-map ${FIX}/position/bad_floor.geojson
+          -o track_fm5)
 apmap_add_cli_test(track_ipin EXIT 0 STDOUT "\\(ipin\\)" COMMAND track ${FIX}/ipin/ipin_walk.txt -o track_ipin)
 apmap_add_cli_test(track_bad_number EXIT 1
   STDERR "^apmap: .*ipin_bad_number\\.txt:[0-9]+: "

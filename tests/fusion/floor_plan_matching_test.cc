@@ -36,13 +36,24 @@ TEST(MatchToFloorPlan, KeepsADriftingWalkInsideItsCorridor) {
   const position::WallMap walls(LCorridor());
   position::ParticleFilterSettings settings;
   settings.particles = 1000;
-  const nav::RecordedStreams streams{walk.accel, walk.gyro, {}, {}, {}};
-  const auto matched = MatchToFloorPlan(streams, walls, start, nav, settings);
-
   nav.tracker.start_position_m = {60.0, 20.0};
   nav.tracker.start_heading_rad = 0.25;
   nav::ReplayResult dead = nav::ReplayNavigator(nav, walk.accel, walk.gyro, {});
   ASSERT_GE(dead.steps.size(), 65u);
+  const auto matched =
+      MatchToFloorPlan(dead.steps, dead.trajectory.front().t_s, walls, start, settings);
+  // The replay's steps through the filter are the walk through the fusion with no AP.
+  const nav::RecordedStreams streams{walk.accel, walk.gyro, {}, {}, {}};
+  const position::ApMap no_aps({});
+  const auto fused = FuseRecordedWalk(streams, no_aps, &walls, start, nav, settings);
+  ASSERT_EQ(matched.size(), dead.steps.size() + 1);
+  ASSERT_EQ(fused.size(), matched.size());
+  for (std::size_t i = 0; i < matched.size(); ++i) {
+    EXPECT_EQ(matched[i].t_s, fused[i].t_s) << i;
+    EXPECT_EQ(matched[i].x_m, fused[i].x_m) << i;
+    EXPECT_EQ(matched[i].y_m, fused[i].y_m) << i;
+    EXPECT_EQ(matched[i].r95_m, fused[i].r95_m) << i;
+  }
   const Eigen::Vector2d pdr_end = dead.steps.back().position_m;
   std::vector<Measurement> none;
   MoveToTrajectory(matched, dead.steps, none);

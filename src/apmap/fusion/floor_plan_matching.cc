@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "apmap/position/fused_walk.h"
+
 namespace apmap::fusion {
 namespace {
 
@@ -29,10 +31,16 @@ position::FusedPoint At(const std::vector<position::FusedPoint>& trajectory, dou
 }  // namespace
 
 std::vector<position::FusedPoint> MatchToFloorPlan(
-    const nav::RecordedStreams& streams, const position::WallMap& walls, const FusionStart& start,
-    const nav::NavigatorSettings& nav_settings, const position::ParticleFilterSettings& settings) {
-  const position::ApMap no_aps({});  // every scan is skipped: steps and walls only
-  return FuseRecordedWalk(streams, no_aps, &walls, start, nav_settings, settings);
+    std::span<const nav::TrajectoryPoint> steps, double t_start_s, const position::WallMap& walls,
+    const FusionStart& start, const position::ParticleFilterSettings& settings) {
+  const position::ApMap no_aps({});  // steps and walls only
+  position::ParticleFilter filter(no_aps, settings, &walls);
+  filter.StartKnown({start.x_m, start.y_m, start.floor, 0.0});
+  std::vector<position::PdrStep> pdr;
+  pdr.reserve(steps.size());
+  for (const nav::TrajectoryPoint& p : steps)
+    pdr.push_back({p.t_s, p.step_length_m, p.heading_rad});
+  return position::FuseWalk(filter, pdr, {}, t_start_s);
 }
 
 void MoveToTrajectory(const std::vector<position::FusedPoint>& trajectory,

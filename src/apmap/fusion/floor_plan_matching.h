@@ -16,6 +16,7 @@
 // e = r95 · 1.25 / 2.448.
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "apmap/core/measurement.h"
@@ -24,12 +25,15 @@
 
 namespace apmap::fusion {
 
-// The filter's trajectory of the walk (one point after every step and at the start), PDR +
-// walls from the known start. Throws std::invalid_argument for invalid settings.
+// The filter's trajectory of a walk (one point at t_start_s, one after every step), PDR +
+// walls from the known start: steps are the navigator's, replayed from start's position and
+// heading (nav::ReplayResult::steps, t_start_s its trajectory's first time), so the replay
+// that dead-reckoned the walk is the one the filter follows. The same points as the walk
+// through FuseRecordedWalk with a map of no AP (every scan skipped). Throws
+// std::invalid_argument for invalid settings.
 std::vector<position::FusedPoint> MatchToFloorPlan(
-    const nav::RecordedStreams& streams, const position::WallMap& walls, const FusionStart& start,
-    const nav::NavigatorSettings& nav_settings,
-    const position::ParticleFilterSettings& settings = {});
+    std::span<const nav::TrajectoryPoint> steps, double t_start_s, const position::WallMap& walls,
+    const FusionStart& start, const position::ParticleFilterSettings& settings = {});
 
 // Moves every step point and measurement to the trajectory's position at its time (linear
 // between the points around it; the first / last point outside the trajectory's span), with
