@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -115,21 +116,27 @@ ScansAndTruth ReadScansAndTruth(const std::string& path) {
   return {std::move(log.wifi), std::move(log.truth)};
 }
 
-// Leave-one-walk-out kNN: log k's scans against the scans of every other log, each at its
-// truth interpolated in time (the survey a fingerprinting system needs; scans outside a log's
-// truth span are not in the database).
-position::WalkScanEvaluation EvaluateKnn(const std::vector<ScansAndTruth>& logs, std::size_t k,
-                                         std::size_t neighbours) {
+// Leave-one-walk-out kNN: one database of every log's scans, each at its truth interpolated in
+// time (the survey a fingerprinting system needs; scans outside a log's truth span are not in
+// it) and tagged with its log's index; log k's scans are located against the others' (tag k
+// left out).
+position::FingerprintKnn KnnDatabase(const std::vector<ScansAndTruth>& logs,
+                                     std::size_t neighbours) {
   position::FingerprintKnn knn({.k = neighbours});
   for (std::size_t j = 0; j < logs.size(); ++j) {
-    if (j == k) continue;
     for (const position::Scan& scan : logs[j].scans) {
       const auto at = position::InterpolateTruth(logs[j].truth, scan.t_s);
-      if (at) knn.Add(scan, at->x_m, at->y_m);
+      if (at) knn.Add(scan, at->x_m, at->y_m, j);
     }
   }
-  return position::EvaluateScans([&knn](const position::Scan& scan) { return knn.Locate(scan); },
-                                 logs[k].scans, logs[k].truth);
+  return knn;
+}
+
+position::WalkScanEvaluation EvaluateKnn(const position::FingerprintKnn& knn,
+                                         const std::vector<ScansAndTruth>& logs, std::size_t k) {
+  return position::EvaluateScans(
+      [&knn, k](const position::Scan& scan) { return knn.Locate(scan, k); }, logs[k].scans,
+      logs[k].truth);
 }
 
 void CheckEvalPositionOptions(const EvalPositionOptions& o) {
@@ -169,8 +176,10 @@ void RunEvalPosition(const EvalPositionOptions& o) {
   std::optional<position::WallMap> walls;
   if (!o.floor_map.empty()) walls.emplace(formats::ReadFloorPlanWalls(o.floor_map));
   std::vector<ScansAndTruth> knn_logs;
+  std::optional<position::FingerprintKnn> knn;
   if (o.knn > 0) {
     for (const std::string& path : o.logs) knn_logs.push_back(ReadScansAndTruth(path));
+    knn.emplace(KnnDatabase(knn_logs, o.knn));
   }
   std::vector<WalkScore> walks;
   std::vector<position::ScoredFix> all;
@@ -179,7 +188,7 @@ void RunEvalPosition(const EvalPositionOptions& o) {
     progress.Update(static_cast<double>(k));
     WalkScore w;
     if (o.knn > 0) {
-      const position::WalkScanEvaluation e = EvaluateKnn(knn_logs, k, o.knn);
+      const position::WalkScanEvaluation e = EvaluateKnn(*knn, knn_logs, k);
       w = {o.logs[k], e.fixes, e.no_fix, e.outside_truth, position::Summarise(e.fixes)};
     } else if (o.wifi_only) {
       const ScansAndTruth log = ReadScansAndTruth(o.logs[k]);

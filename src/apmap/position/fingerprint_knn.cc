@@ -47,11 +47,16 @@ void KnnSettings::Validate() const {
 
 FingerprintKnn::FingerprintKnn(KnnSettings settings) : settings_(settings) { settings_.Validate(); }
 
-void FingerprintKnn::Add(const Scan& scan, double x_m, double y_m) {
-  Place p{x_m, y_m, 0.0, {}};
+void FingerprintKnn::Add(const Scan& scan, double x_m, double y_m, std::size_t tag) {
+  Place p{x_m, y_m, 0.0, {}, tag};
   for (const auto& [bssid, v] : Levels(scan, settings_.missing_dbm)) {
     const auto next = static_cast<std::uint32_t>(index_.size());
-    const auto it = index_.try_emplace(std::string(bssid), next).first;
+    const auto [it, added] = index_.try_emplace(std::string(bssid), next);
+    if (added) {
+      heard_by_.push_back({tag, false});
+    } else if (heard_by_[it->second].first_tag != tag) {
+      heard_by_[it->second].other_tags = true;
+    }
     p.level.emplace_back(it->second, v);
     p.norm += v * v;
   }
@@ -60,7 +65,7 @@ void FingerprintKnn::Add(const Scan& scan, double x_m, double y_m) {
   places_.push_back(std::move(p));
 }
 
-Fix FingerprintKnn::Locate(const Scan& scan) const {
+Fix FingerprintKnn::Locate(const Scan& scan, std::optional<std::size_t> skip_tag) const {
   Fix fix;
   fix.r95_m = std::numeric_limits<double>::quiet_NaN();
   fix.area95_m2 = fix.r95_m;
@@ -69,13 +74,17 @@ Fix FingerprintKnn::Locate(const Scan& scan) const {
   for (const auto& [bssid, v] : Levels(scan, settings_.missing_dbm)) {
     norm_u += v * v;  // a BSSID no place heard lowers every similarity alike
     const auto it = index_.find(std::string(bssid));
-    if (it != index_.end()) u.emplace_back(it->second, v);
+    if (it == index_.end()) continue;
+    const HeardBy& heard = heard_by_[it->second];
+    if (skip_tag && heard.first_tag == *skip_tag && !heard.other_tags) continue;  // only skipped
+    u.emplace_back(it->second, v);
   }
   std::sort(u.begin(), u.end());
   norm_u = std::sqrt(norm_u);
   fix.used = u.size();
   std::vector<std::pair<double, std::size_t>> similar;  // (−cosine, place): ascending = best
   for (std::size_t j = 0; j < places_.size(); ++j) {
+    if (skip_tag && places_[j].tag == *skip_tag) continue;
     const double dot = Dot(u, places_[j].level);
     if (dot > 0.0) similar.emplace_back(-dot / (norm_u * places_[j].norm), j);
   }

@@ -18,6 +18,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -37,23 +38,35 @@ class FingerprintKnn {
  public:
   explicit FingerprintKnn(KnnSettings settings = {});
 
-  // A scan taken at (x, y) (local frame, m). Readings of one BSSID repeated in a scan: the
-  // strongest counts. Readings at or below missing_dbm count as not heard.
-  void Add(const Scan& scan, double x_m, double y_m);
+  // A scan taken at (x, y) (local frame, m), with a tag Locate can leave out (e.g. the walk it
+  // comes from: one database for a leave-one-walk-out evaluation). Readings of one BSSID
+  // repeated in a scan: the strongest counts. Readings at or below missing_dbm count as not
+  // heard.
+  void Add(const Scan& scan, double x_m, double y_m, std::size_t tag = 0);
   std::size_t size() const { return places_.size(); }
 
   // The mean of the k most similar places (fewer when the database is smaller; a database
   // scan sharing no BSSID with the scan is never a neighbour). Not ok when none shares one.
-  Fix Locate(const Scan& scan) const;
+  // skip_tag: the places added with that tag are left out, neighbours and Fix::used (the scan's
+  // BSSIDs some other place heard) as if they had never been added.
+  Fix Locate(const Scan& scan, std::optional<std::size_t> skip_tag = std::nullopt) const;
 
  private:
   struct Place {
     double x_m = 0.0, y_m = 0.0;
     double norm = 0.0;                                    // |v|
     std::vector<std::pair<std::uint32_t, double>> level;  // (BSSID index, v_b > 0), sorted
+    std::size_t tag = 0;
+  };
+  // The tags of the places that heard a BSSID, as far as Locate's skip_tag needs them: the
+  // first one, and whether another one did too.
+  struct HeardBy {
+    std::size_t first_tag = 0;
+    bool other_tags = false;
   };
   KnnSettings settings_;
   std::unordered_map<std::string, std::uint32_t> index_;
+  std::vector<HeardBy> heard_by_;  // per BSSID index
   std::vector<Place> places_;
 };
 
