@@ -404,7 +404,6 @@ bool ParticleFilter::Relocalise(const Fix& fix, double blur_m) {
   estimate_.lost_probability = lost;
   const auto n = static_cast<double>(x_.size());
   if (!(lost * n >= 1.0)) return false;
-  ++estimate_.relocalisations;
   // Weights of the N + M: the cloud's w_j L_j^β / p_c · (1 − P), the candidates' v_i / Σv · P.
   const double max_v = *std::max_element(cand_log_v_.begin(), cand_log_v_.end());
   double sum_v = 0.0;
@@ -413,11 +412,11 @@ bool ParticleFilter::Relocalise(const Fix& fix, double blur_m) {
     weight_[j] = (1.0 - lost) * std::exp(log_w_[j] + scan_log_l_[j] - max_c) / sum_c;
   }
   for (double& lv : cand_log_v_) lv = lost * std::exp(lv - max_v) / sum_v;  // now weights
-  ResampleWithCandidates(fix);
+  if (ResampleWithCandidates(fix)) ++estimate_.relocalisations;
   return true;
 }
 
-void ParticleFilter::ResampleWithCandidates(const Fix& fix) {
+bool ParticleFilter::ResampleWithCandidates(const Fix& fix) {
   const ParticleFilterSettings& s = settings_;
   const std::size_t n = x_.size(), m = cand_x_.size();
   const auto floor_index = static_cast<std::uint16_t>(FloorIndexOf(fix));
@@ -425,12 +424,14 @@ void ParticleFilter::ResampleWithCandidates(const Fix& fix) {
   double u = step * uniform_(rng_), cumulative = weight_[0];
   std::size_t j = 0;
   const auto weight_of = [&](std::size_t k) { return k < n ? weight_[k] : cand_log_v_[k - n]; };
+  bool redrawn = false;
   for (std::size_t k = 0; k < n; ++k) {
     while (u > cumulative && j + 1 < n + m) cumulative += weight_of(++j);
     if (j < n) {
       tmp_x_[k] = x_[j], tmp_y_[k] = y_[j], tmp_offset_[k] = offset_[j];
       tmp_scale_[k] = scale_[j], tmp_floor_[k] = floor_[j];
     } else {  // a candidate: heading and scale as at an unknown start
+      redrawn = true;
       tmp_x_[k] = cand_x_[j - n], tmp_y_[k] = cand_y_[j - n];
       // The frame: the cloud's offset after a known start, 0 with an absolute heading, else
       // unknown.
@@ -445,6 +446,7 @@ void ParticleFilter::ResampleWithCandidates(const Fix& fix) {
     u += step;
   }
   AdoptResampled();
+  return redrawn;
 }
 
 std::size_t ParticleFilter::FloorIndexOf(const Fix& fix) const {

@@ -168,8 +168,12 @@ struct FilterEstimate {
   double effective_fraction = 0.0;  // ESS / N
   double map_blur_m = 0.0;          // σ_m of the latest scan, m (0 without map_blur)
   std::int64_t steps = 0, scans = 0, resamples = 0;
-  double lost_probability = 0.0;     // P of the latest scan (relocalisation), 0 when off
-  std::int64_t relocalisations = 0;  // scans with P ≥ 1/N
+  double lost_probability = 0.0;  // P of the latest scan (relocalisation), 0 when off
+  // Scans whose relocalisation re-drew at least one particle from the candidates (the cloud
+  // resampled from the N + M at P ≥ 1/N, and a candidate drawn; systematic resampling draws
+  // ⌊N P⌋ or ⌈N P⌉ of them, so almost every scan with P ≥ 1/N). Only after an unknown start.
+  // Read by tests only; no command prints it.
+  std::int64_t relocalisations = 0;
 };
 
 class ParticleFilter {
@@ -213,7 +217,8 @@ class ParticleFilter {
   bool InitialiseFromScan(const Scan& scan);
   // The relocalisation step; returns false when P < 1/N (the caller then weights the cloud).
   bool Relocalise(const Fix& fix, double blur_m);
-  void ResampleWithCandidates(const Fix& fix);
+  // Returns true when a candidate was drawn.
+  bool ResampleWithCandidates(const Fix& fix);
   double GlobalSigma(const Fix& fix) const;  // σ_g of the unknown start's proposal
   std::size_t FloorIndexOf(const Fix& fix) const;
   void NormaliseAndMaybeResample();
