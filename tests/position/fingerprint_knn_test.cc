@@ -135,30 +135,28 @@ TEST(FingerprintKnn, ASkippedTagIsLeftOutAsIfNeverAdded) {
   const auto world = testing::GridAps(6, 3, 15.0);
   const WifiObservation extra{"ff:00:00:00:00:01", "", -50.0, 0.0, 0.0};  // only tag 1 hears it
   for (const std::size_t k : {std::size_t{1}, std::size_t{3}}) {
-    FingerprintKnn with(Database(world, {.k = k}));
+    FingerprintKnn with(Database(world, {.k = k}));  // the grid, tag 0
     const FingerprintKnn without = Database(world, {.k = k});
     std::mt19937 rng(6);
     for (const auto& [x, y] : {std::pair{41.0, 23.0}, {41.2, 23.0}, {41.0, 23.2}}) {
-      Scan walk = testing::Simulate(world, x, y, 0, 0.0, rng);
-      walk.observations.push_back(extra);
-      with.Add(walk, x, y, 1);
+      with.Add(testing::Simulate(world, x, y, 0, 0.0, rng), x, y, 1);
     }
+    with.Add(Scan{0.0, {extra}}, 80.0, 40.0, 1);
     Scan scan = testing::Simulate(world, 41.0, 23.0, 0, 0.0, rng);
     scan.observations.push_back(extra);
-    const Fix all = with.Locate(scan), skipped = with.Locate(scan, 1),
-              reference = without.Locate(scan);
+    const Fix all = with.Locate(scan), skipped = with.Locate(scan, 1);
+    const Fix reference = without.Locate(scan);
     ASSERT_TRUE(all.ok && skipped.ok && reference.ok);
-    // Tag 1's places are the most similar: the one at the scan's place, or all three.
+    // Tag 1's places near the scan are the most similar: the one at its place, or all three.
     EXPECT_NEAR(all.x_m, k == 1 ? 41.0 : (41.0 + 41.2 + 41.0) / 3.0, 1e-9);
     EXPECT_NEAR(all.y_m, k == 1 ? 23.0 : (23.0 + 23.0 + 23.2) / 3.0, 1e-9);
     EXPECT_EQ(all.used, 19u);
     EXPECT_EQ(skipped.x_m, reference.x_m);
     EXPECT_EQ(skipped.y_m, reference.y_m);
+    EXPECT_GT(std::hypot(skipped.x_m - 41.0, skipped.y_m - 23.0), 0.5);  // a grid place's
     EXPECT_EQ(skipped.used, 18u);
     EXPECT_EQ(reference.used, 18u);
-    EXPECT_NE(skipped.x_m, all.x_m);
-    EXPECT_TRUE(with.Locate(scan, 0).ok);  // skipping the grid: tag 1's places remain
-    EXPECT_EQ(with.Locate(scan, 0).used, 19u);
+    EXPECT_EQ(with.Locate(scan, 0).used, 19u);  // the grid skipped: tag 1 heard all 19
   }
 }
 
