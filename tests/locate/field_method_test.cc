@@ -222,6 +222,115 @@ TEST(FieldMethod, CalibratedOnScenesWithModelDiscrepancy) {
   EXPECT_LT(radii[kScenes / 2], 4.0 * errors[kScenes / 2] + 1.0);  // not useless
 }
 
+TEST(FieldMethod, LineDegeneracyKnownAnswers) {
+  // Places on the x axis, every 0.5 m over 40 m: σ_⊥ = 0, c = 1, and from 3 m off the line
+  // with h = 0 the AP may be anywhere within ±3 m across it: 3 + 3 m from the estimate;
+  // with h = 4 m, D = 5 m and 3 + 5 m.
+  std::vector<Point2> line;
+  for (int k = -40; k <= 40; ++k) line.push_back({0.5 * k, 0.0});
+  LineDegeneracy d = LineDegeneracyRadius(line, 0.0, 3.0, 0.0);
+  EXPECT_NEAR(d.perpendicular_spread_m, 0.0, 1e-6);
+  EXPECT_NEAR(std::abs(d.offset_m), 3.0, 1e-9);
+  EXPECT_NEAR(d.collinearity, 1.0, 1e-9);
+  EXPECT_NEAR(d.r95_m, 6.0, 1e-6);
+  d = LineDegeneracyRadius(line, 0.0, 3.0, 4.0);
+  EXPECT_NEAR(d.distance_m, 5.0, 1e-9);
+  EXPECT_NEAR(d.r95_m, 8.0, 1e-6);
+  // Two places ±1 m across the line at its nearest point (weights 1/r⁴ make them count):
+  // σ_⊥ > 0 and c < 1.
+  line.push_back({0.0, 1.0});
+  line.push_back({0.0, -1.0});
+  const LineDegeneracy crossed = LineDegeneracyRadius(line, 0.0, 0.0, 1.0);
+  EXPECT_GT(crossed.perpendicular_spread_m, 0.3);
+  EXPECT_LT(crossed.collinearity, 0.7);
+  // A 1 m grid around the AP: the across-track offset is observed, r_line is below h.
+  std::vector<Point2> grid;
+  for (int i = -10; i <= 10; ++i) {
+    for (int j = -10; j <= 10; ++j) grid.push_back({1.0 * i, 1.0 * j});
+  }
+  const LineDegeneracy g = LineDegeneracyRadius(grid, 0.3, 0.4, 1.5);
+  EXPECT_GT(g.perpendicular_spread_m, 0.5 * g.distance_m);
+  EXPECT_LT(g.r95_m, 1.5);
+  EXPECT_EQ(LineDegeneracyRadius(std::vector<Point2>{{1.0, 1.0}}, 0.0, 0.0, 1.0).r95_m, 0.0);
+}
+
+// RSSI of an AP at (ap_x, ap_y), h_true above the phones, at the given places: log-distance
+// law, a smooth discrepancy (sum of bumps) and fading, 2 scans per place, 1 dB steps.
+std::vector<Measurement> SurveyAt(const std::vector<Point2>& places, const DiscrepancyScene& s,
+                                  unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> ux(-5.0, 35.0), uy(-10.0, 10.0);
+  struct Bump {
+    double x, y, a;
+  };
+  std::vector<Bump> bumps;
+  for (int k = 0; k < 40; ++k) bumps.push_back({ux(rng), uy(rng), s.bump_db * normal(rng)});
+  std::vector<Measurement> out;
+  for (const Point2& p : places) {
+    double field = 0.0;
+    for (const Bump& b : bumps) {
+      field += b.a * std::exp(-((p.x_m - b.x) * (p.x_m - b.x) + (p.y_m - b.y) * (p.y_m - b.y)) /
+                              (2.0 * s.bump_m * s.bump_m));
+    }
+    const double r2 = (p.x_m - s.ap_x) * (p.x_m - s.ap_x) + (p.y_m - s.ap_y) * (p.y_m - s.ap_y) +
+                      s.h_true * s.h_true;
+    for (int scan = 0; scan < 2; ++scan) {
+      Measurement m;
+      m.bssid = "02:00:00:00:00:01";
+      m.x_m = p.x_m;
+      m.y_m = p.y_m;
+      m.rssi_dbm = std::round(s.c - 5.0 * s.n * std::log10(r2) + field + s.fading_db * normal(rng));
+      if (m.rssi_dbm > -95.0) out.push_back(m);
+    }
+  }
+  return out;
+}
+
+TEST(FieldMethod, RadiusHoldsAnApBesideAStraightCorridor) {
+  // A corridor survey (two lines 0.6 m apart, 0.6 m steps over 33 m, as the Feng corridor) and
+  // APs 3.5–4.5 m off it in the rooms beside it, 0.5 m above the phones: across the corridor
+  // only d² + h² is observed, so r_line must be large (≥ 1.5 m) and the radius must hold the
+  // truth, while a 2-D grid survey of the same APs keeps r_line below 1 m and the radius within
+  // 10 % of what it is without it. (These simulated scenes are held even without r_line — the
+  // votes disagree by 2–5 m here — so the overconfidence of the real fengms-corridor set, votes
+  // agreeing on the line, is not reproduced; the test guards the term's size on both
+  // geometries.)
+  std::vector<Point2> corridor, grid;
+  for (int k = 0; k <= 55; ++k) {
+    corridor.push_back({0.6 * k, 0.0});
+    corridor.push_back({0.6 * k, 0.6});
+  }
+  for (int i = 0; i <= 30; ++i) {
+    for (int j = -8; j <= 8; ++j) grid.push_back({1.0 * i, 1.0 * j});
+  }
+  int inside = 0;
+  constexpr int kScenes = 6;
+  for (int k = 0; k < kScenes; ++k) {
+    DiscrepancyScene s;
+    s.ap_x = 6.0 + 4.0 * k;
+    s.ap_y = 3.5 + 0.2 * k;
+    s.h_true = 0.5;
+    s.bump_db = 2.0;
+    const unsigned seed = 300u + static_cast<unsigned>(k);
+    const FieldMethodResult line =
+        LocateFieldMethod(SurveyAt(corridor, s, seed), FieldSettings{}, JointSettings{});
+    ASSERT_TRUE(line.ok && !line.fallback);
+    const double err = std::hypot(line.x_m - s.ap_x, line.y_m - s.ap_y);
+    inside += err <= line.r95_m ? 1 : 0;
+    EXPECT_GT(line.r95_line_m, 1.5) << k;  // the corridor is degenerate across
+    const FieldMethodResult area =
+        LocateFieldMethod(SurveyAt(grid, s, seed), FieldSettings{}, JointSettings{});
+    ASSERT_TRUE(area.ok && !area.fallback);
+    EXPECT_LE(std::hypot(area.x_m - s.ap_x, area.y_m - s.ap_y), area.r95_m) << k;
+    EXPECT_LT(area.r95_line_m, 1.0) << k;  // not inflated: at most h + a little
+    EXPECT_LT(area.r95_m,
+              1.1 * std::sqrt(area.r95_m * area.r95_m - area.r95_line_m * area.r95_line_m))
+        << k;
+  }
+  EXPECT_EQ(inside, kScenes);
+}
+
 TEST(FieldMethod, TooFewPlacesFallsBackToTheTopTenCentroidAndSaysSo) {
   std::vector<Measurement> m;
   for (int k = 0; k < 6; ++k) {

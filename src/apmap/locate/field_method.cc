@@ -56,6 +56,58 @@ FieldMethodResult CentroidFallback(std::span<const Reading> measurements, double
 
 }  // namespace
 
+LineDegeneracy LineDegeneracyRadius(std::span<const Point2> places, double x_m, double y_m,
+                                    double height_m) {
+  LineDegeneracy out;
+  const double h2 = height_m * height_m;
+  double w_sum = 0.0, mx = 0.0, my = 0.0;
+  std::vector<double> w(places.size());
+  for (std::size_t i = 0; i < places.size(); ++i) {
+    const double r2 = (places[i].x_m - x_m) * (places[i].x_m - x_m) +
+                      (places[i].y_m - y_m) * (places[i].y_m - y_m) + std::max(h2, 1e-6);
+    w[i] = 1.0 / (r2 * r2);
+    w_sum += w[i];
+    mx += w[i] * places[i].x_m;
+    my += w[i] * places[i].y_m;
+  }
+  if (places.size() < 2 || !(w_sum > 0.0)) return out;
+  mx /= w_sum;
+  my /= w_sum;
+  double sxx = 0.0, sxy = 0.0, syy = 0.0;
+  for (std::size_t i = 0; i < places.size(); ++i) {
+    const double dx = places[i].x_m - mx, dy = places[i].y_m - my;
+    sxx += w[i] * dx * dx;
+    sxy += w[i] * dx * dy;
+    syy += w[i] * dy * dy;
+  }
+  sxx /= w_sum;
+  sxy /= w_sum;
+  syy /= w_sum;
+  // The smaller eigenvalue of [[sxx, sxy], [sxy, syy]] and its eigenvector (the minor axis).
+  const double half_trace = 0.5 * (sxx + syy);
+  const double root = std::hypot(0.5 * (sxx - syy), sxy);
+  const double lambda_min = std::max(0.0, half_trace - root);
+  double ux = sxy, uy = lambda_min - sxx;  // (A − λI)u = 0, first row
+  if (std::hypot(ux, uy) < 1e-12) {
+    ux = lambda_min - syy;
+    uy = sxy;
+  }
+  if (std::hypot(ux, uy) < 1e-12) {  // isotropic: any axis
+    ux = 0.0;
+    uy = 1.0;
+  }
+  const double norm = std::hypot(ux, uy);
+  ux /= norm;
+  uy /= norm;
+  out.perpendicular_spread_m = std::sqrt(lambda_min);
+  out.offset_m = (x_m - mx) * ux + (y_m - my) * uy;
+  out.distance_m = std::sqrt(out.offset_m * out.offset_m + h2);
+  const double mismatch = 2.0 * out.perpendicular_spread_m / std::max(out.distance_m, 1e-9);
+  out.collinearity = 1.0 / (1.0 + mismatch * mismatch);
+  out.r95_m = std::sqrt(out.collinearity) * (std::abs(out.offset_m) + out.distance_m);
+  return out;
+}
+
 FieldMethodResult LocateFieldMethod(std::span<const Measurement> measurements,
                                     const FieldSettings& field, const JointSettings& joint,
                                     std::span<const MissPoint> misses) {
@@ -99,8 +151,14 @@ FieldMethodResult LocateFieldMethod(std::span<const Reading> measurements,
   const double spread = MaxDistance(votes, g);
   const double r_fit = PosteriorRadius(f, g.x_m, g.y_m);
   const double r_e = kReadingError95 * ReadingError(measurements);
+  std::vector<Point2> places;
+  for (const joint::Bin& b : joint::BinMeasurements(measurements, field.bin_m)) {
+    places.push_back({b.x, b.y});
+  }
+  const LineDegeneracy line = LineDegeneracyRadius(places, g.x_m, g.y_m, f.height_m);
   r.r95_m = std::sqrt(r_fit * r_fit + kVoteSpreadTo95 * kVoteSpreadTo95 * spread * spread +
-                      kHeightBlur95M * kHeightBlur95M + r_e * r_e);
+                      kHeightBlur95M * kHeightBlur95M + r_e * r_e + line.r95_m * line.r95_m);
+  r.r95_line_m = line.r95_m;
   r.area95_m2 = M_PI * r.r95_m * r.r95_m;
   r.c_dbm = f.c_dbm;
   r.n = f.n;
