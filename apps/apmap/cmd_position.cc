@@ -219,6 +219,9 @@ void RunEvalPosition(const EvalPositionOptions& o) {
       j["errors_m"] = errors;
       j["r95_m"] = radii;
       if (o.wifi_only) {
+        nlohmann::json flags = nlohmann::json::array();
+        for (const auto& f : w.fixes) flags.push_back(position::FixFlagNames(f.fix.flags));
+        j["flags"] = flags;
         j["no_fix"] = w.no_fix;
         j["outside_truth"] = w.outside_truth;
       } else {

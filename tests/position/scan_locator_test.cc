@@ -143,16 +143,26 @@ TEST(LocateScan, TheRadiusGrowsWithTheScansMisfit) {
   EXPECT_LT(without.coverage, 0.6);
   EXPECT_GT(with.coverage, without.coverage + 0.2);
 
+  // The flag: χ² beyond its 99 % quantile. Often in the unsurveyed half, rarely where the map
+  // is right.
   const ApMap right(MapOf(world, 2.448, false));
   std::mt19937 scans(37);
   std::vector<double> chi2;
+  int flagged_right = 0, flagged_wrong = 0;
   for (int k = 0; k < 100; ++k) {
     const Fix fix = LocateScan(right, testing::SimulateCorrelated(world, 10.0 + k, 40.0, 0, scans));
     chi2.push_back(fix.reduced_chi2);
+    flagged_right += (fix.flags & kFixMapMisfit) != 0 ? 1 : 0;
+    const Fix east = LocateScan(
+        wrong, testing::SimulateCorrelated(world, 85.0 + 0.25 * k, 10.0 + 0.55 * k, 0, scans));
+    flagged_wrong += (east.flags & kFixMapMisfit) != 0 ? 1 : 0;
   }
-  std::printf("map right: median chi2/nu %.2f\n", Median(chi2));
+  std::printf("map right: median chi2/nu %.2f, %d of 100 flagged; east half: %d of 100\n",
+              Median(chi2), flagged_right, flagged_wrong);
   EXPECT_GT(Median(chi2), 0.5);
   EXPECT_LT(Median(chi2), 1.3);
+  EXPECT_LE(flagged_right, 5);
+  EXPECT_GE(flagged_wrong, 15);  // 24 of 100 (seeded)
 }
 
 // One AP's map position is 40 m from where it is (replaced, moved to another room), APs every
@@ -262,6 +272,7 @@ TEST(LocateScan, NoMapApsGivesNoFix) {
   EXPECT_EQ(fix.flags, kFixNoMapAps);
   EXPECT_EQ(FixFlagNames(fix.flags), "no_map_aps");
   EXPECT_EQ(FixFlagNames(kFixSingleAp | kFixUnknownFloor), "single_ap|unknown_floor");
+  EXPECT_EQ(FixFlagNames(kFixMapMisfit), "map_misfit");
 }
 
 // Readings of several BSSIDs of one physical AP count once: three radios at one place give the

@@ -78,12 +78,16 @@ double CommonMapSigma(const ApMap& map, const std::vector<Reading>& readings,
   return info > 0.0 ? info_sigma / info : 0.0;
 }
 
-// χ²/ν of the readings at the fix (scan_locator.h): z_i = (R_i − b̂ − μ_i) / σ_i, site-weighted,
-// z_i² ≤ kMaxZ2, ν = max(1, Σ ω_i − 3): x, y and b̂ were fitted (− 2 without
+// χ² and ν of the readings at the fix (scan_locator.h): z_i = (R_i − b̂ − μ_i) / σ_i,
+// site-weighted, z_i² ≤ kMaxZ2, ν = max(1, Σ ω_i − 3): x, y and b̂ were fitted (− 2 without
 // the offset, ρ = 0).
-double ReducedChiSquare(const ApMap& map, const std::vector<Reading>& readings,
-                        const std::vector<int>& heard_per_site, const Floor& floor,
-                        const ScanSettings& settings, const Fix& fix) {
+struct Misfit {
+  double chi2 = 0.0, dof = 1.0;
+};
+
+Misfit ScanMisfit(const ApMap& map, const std::vector<Reading>& readings,
+                  const std::vector<int>& heard_per_site, const Floor& floor,
+                  const ScanSettings& settings, const Fix& fix) {
   constexpr double kMaxZ2 = 25.0;
   const double offset_var = settings.likelihood.shadowing_correlation *
                             settings.likelihood.sigma_rssi_db * settings.likelihood.sigma_rssi_db;
@@ -108,7 +112,17 @@ double ReducedChiSquare(const ApMap& map, const std::vector<Reading>& readings,
     const double z = residual(r, w, var) - offset_db;
     chi2 += w * std::min(z * z / var, kMaxZ2);
   }
-  return chi2 / std::max(1.0, sites - (offset_var > 0.0 ? 3.0 : 2.0));
+  return {chi2, std::max(1.0, sites - (offset_var > 0.0 ? 3.0 : 2.0))};
+}
+
+// The 99 % quantile of χ² with ν degrees of freedom (Wilson & Hilferty 1931: (χ²/ν)^(1/3) is
+// nearly normal with mean 1 − 2/(9ν) and variance 2/(9ν); within 1 % of the exact quantile for
+// ν ≥ 1).
+double ChiSquareQuantile99(double dof) {
+  constexpr double kZ99 = 2.3263478740408408;
+  const double v = 2.0 / (9.0 * dof);
+  const double c = 1.0 - v + kZ99 * std::sqrt(v);
+  return dof * c * c * c;
 }
 
 // Everything one floor's search needs (its term vectors are the locator's buffers).
@@ -474,7 +488,9 @@ Fix ScanLocator::Locate(const Scan& scan) {
   w.Summarise(fix);
   fix.posterior_r95_m = fix.r95_m;
   fix.map_sigma_m = CommonMapSigma(map, readings, heard_per_site, floors[best], settings, fix);
-  fix.reduced_chi2 = ReducedChiSquare(map, readings, heard_per_site, floors[best], settings, fix);
+  const Misfit misfit = ScanMisfit(map, readings, heard_per_site, floors[best], settings, fix);
+  fix.reduced_chi2 = misfit.chi2 / misfit.dof;
+  if (misfit.chi2 > ChiSquareQuantile99(misfit.dof)) fix.flags |= kFixMapMisfit;
   const double r_discrepancy_m =
       kR95PerSigma *
       std::hypot(settings.discrepancy_sigma_m, settings.map_error_common ? fix.map_sigma_m : 0.0);
@@ -493,7 +509,8 @@ std::string FixFlagNames(std::uint32_t flags) {
       {kFixNoMapAps, "no_map_aps"},
       {kFixSingleAp, "single_ap"},
       {kFixFloorAmbiguous, "floor_ambiguous"},
-      {kFixUnknownFloor, "unknown_floor"}};
+      {kFixUnknownFloor, "unknown_floor"},
+      {kFixMapMisfit, "map_misfit"}};
   std::string out;
   for (const auto& [bit, name] : kNames) {
     if ((flags & bit) == 0) continue;

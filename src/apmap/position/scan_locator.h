@@ -90,6 +90,10 @@ enum FixFlags : std::uint32_t {
   kFixSingleAp = 1u << 1,        // one site heard: the posterior is a ring, the fix its mean
   kFixFloorAmbiguous = 1u << 2,  // the chosen floor's probability < ambiguous_floor_probability
   kFixUnknownFloor = 1u << 3,    // the map has no floor numbers
+  // The readings disagree with the map at the fix beyond chance: χ² above its 99 % quantile
+  // for ν (above). Where it is set often, the map is wrong there (an AP moved, a part of the
+  // building no survey reached): the places to survey again.
+  kFixMapMisfit = 1u << 4,
 };
 
 struct Fix {
