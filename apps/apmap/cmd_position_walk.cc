@@ -40,9 +40,14 @@ struct PositionOptions {
 };
 
 void PlotOverFloor(const std::vector<position::WallSegment>& walls,
+                   const std::optional<formats::FloorImage>& floor_image,
                    const std::vector<position::FusedPoint>& points,
                    const std::vector<TruthPoint>& truth, const std::filesystem::path& image) {
   formats::PlotSpec spec;
+  if (floor_image) {
+    spec.background = formats::PlotBackground{floor_image->png, 0.0, 0.0, floor_image->size.width_m,
+                                              floor_image->size.height_m};
+  }
   spec.title = "apmap position: PDR + WiFi particle filter";
   spec.x_label = "x (m)";
   spec.y_label = "y (m)";
@@ -62,7 +67,11 @@ void PlotOverFloor(const std::vector<position::WallSegment>& walls,
     spec.series.push_back(std::move(t));
   }
   const formats::PlotResult result = formats::WritePlot(spec, image);
-  if (!result.written) std::cerr << "apmap: warning: no plot: " << result.message << '\n';
+  if (!result.written) {
+    std::cerr << "apmap: warning: no plot: " << result.message << '\n';
+  } else if (!result.message.empty()) {
+    std::cerr << "apmap: warning: " << result.message << '\n';
+  }
 }
 
 void RunPosition(const PositionOptions& o) {
@@ -96,7 +105,9 @@ void RunPosition(const PositionOptions& o) {
       Streams(log), map, walls ? &*walls : nullptr, start, nav_settings, o.filter.Filter());
   std::filesystem::create_directories(dir);
   formats::WriteFusedTrajectory(csv, points);
-  if (walls) PlotOverFloor(wall_segments, points, log.truth, image);
+  if (walls) {
+    PlotOverFloor(wall_segments, formats::FindFloorImage(o.floor_map), points, log.truth, image);
+  }
   const double final_r95_m = points.empty() ? std::nan("") : points.back().r95_m;
   if (o.json) {
     nlohmann::json j = {{"log", o.log},

@@ -7,6 +7,7 @@ apmap_add_test(apmap_formats_text_tests
 apmap_add_test(apmap_formats_plot_tests
   SOURCES
     plot_test.cc
+    floor_image_test.cc
   DEPS apmap::formats)
 
 # --- phone logs, native sensor CSV, measurement file, trajectory outputs (issue 2) ----------

@@ -5,6 +5,9 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -40,6 +43,27 @@ std::string ShellQuote(const std::string& text) {
 
 }  // namespace
 
+std::optional<std::pair<int, int>> PngSize(const std::filesystem::path& png) {
+  // The 8-byte signature, then the IHDR chunk: length (4), "IHDR", width (4), height (4),
+  // big-endian (PNG specification, ISO/IEC 15948 §5.2, §11.2.2).
+  unsigned char head[24] = {};
+  std::ifstream in(png, std::ios::binary);
+  if (!in.read(reinterpret_cast<char*>(head), sizeof head)) return std::nullopt;
+  static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (!std::equal(kSignature, kSignature + 8, head) || !std::equal(head + 12, head + 16, "IHDR")) {
+    return std::nullopt;
+  }
+  const auto be32 = [&](int at) {
+    return (static_cast<std::uint32_t>(head[at]) << 24) |
+           (static_cast<std::uint32_t>(head[at + 1]) << 16) |
+           (static_cast<std::uint32_t>(head[at + 2]) << 8) |
+           static_cast<std::uint32_t>(head[at + 3]);
+  };
+  const std::uint32_t w = be32(16), h = be32(20);
+  if (w == 0 || h == 0 || w > (1u << 20) || h > (1u << 20)) return std::nullopt;
+  return std::pair<int, int>{static_cast<int>(w), static_cast<int>(h)};
+}
+
 PlotResult WritePlot(const PlotSpec& spec, const std::filesystem::path& out) {
   const std::filesystem::path data_path = out.string() + ".dat";
   const std::filesystem::path script_path = out.string() + ".gp";
@@ -53,6 +77,21 @@ PlotResult WritePlot(const PlotSpec& spec, const std::filesystem::path& out) {
       data << "\n\n";
     }
   });
+  std::string background, background_note;
+  if (spec.background) {
+    const PlotBackground& b = *spec.background;
+    const auto pixels = PngSize(b.png);
+    if (pixels && b.x1_m > b.x0_m && b.y1_m > b.y0_m && std::isfinite(b.x1_m + b.y1_m)) {
+      // gnuplot's png reader puts the first pixel at origin and rows upwards as the image shows.
+      background = fmt::format(
+          "{} binary filetype=png dx={:.9g} dy={:.9g} origin=({:.9g},{:.9g}) with rgbalpha "
+          "notitle",
+          Quote(b.png.string()), (b.x1_m - b.x0_m) / pixels->first,
+          (b.y1_m - b.y0_m) / pixels->second, b.x0_m, b.y0_m);
+    } else {
+      background_note = "background " + b.png.string() + " left out (not a PNG or no extent)";
+    }
+  }
   WriteFileAtomically(script_path, [&](std::ostream& script) {
     const bool svg = out.extension() == ".svg";
     script << fmt::format("set terminal {} size {},{}\n", svg ? "svg" : "pngcairo", spec.width_px,
@@ -66,6 +105,7 @@ PlotResult WritePlot(const PlotSpec& spec, const std::filesystem::path& out) {
     if (spec.log_y) script << "set logscale y\nset format y '10^{%T}'\n";
     if (spec.equal_axes) script << "set size ratio -1\n";
     script << "plot ";
+    if (!background.empty()) script << background << (spec.series.empty() ? "" : ", \\\n     ");
     for (std::size_t i = 0; i < spec.series.size(); ++i) {
       if (i > 0) script << ", \\\n     ";
       script << Quote(data_path.string()) << " index " << i << " using 1:2 with "
@@ -73,7 +113,11 @@ PlotResult WritePlot(const PlotSpec& spec, const std::filesystem::path& out) {
     }
     script << '\n';
   });
-  return RunGnuplot(script_path, out);
+  PlotResult result = RunGnuplot(script_path, out);
+  if (!background_note.empty()) {
+    result.message += (result.message.empty() ? "" : "; ") + background_note;
+  }
+  return result;
 }
 
 PlotResult RunGnuplot(const std::filesystem::path& script, const std::filesystem::path& image) {

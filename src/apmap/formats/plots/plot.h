@@ -6,7 +6,9 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace apmap::formats {
@@ -16,6 +18,14 @@ struct PlotSeries {
   std::vector<double> x;
   std::vector<double> y;
   std::string style = "lines";  // gnuplot style: "lines", "points", "linespoints", ...
+};
+
+// A PNG drawn under the series, its pixels spanning [x0_m, x1_m] × [y0_m, y1_m] in the plot's
+// units (a floor image under a trajectory). Not a PNG, or unreadable: left out, with the
+// reason in PlotResult::message (the plot is still drawn).
+struct PlotBackground {
+  std::filesystem::path png;
+  double x0_m = 0.0, y0_m = 0.0, x1_m = 0.0, y1_m = 0.0;
 };
 
 struct PlotSpec {
@@ -28,6 +38,7 @@ struct PlotSpec {
   int width_px = 900;
   int height_px = 700;
   std::vector<PlotSeries> series;
+  std::optional<PlotBackground> background;
 };
 
 struct PlotResult {
@@ -39,6 +50,10 @@ struct PlotResult {
 // with scripts of their own: heatmaps, Allan deviation). written = false, with the reason,
 // when gnuplot is missing or fails; never throws.
 PlotResult RunGnuplot(const std::filesystem::path& script, const std::filesystem::path& image);
+
+// The width and height in pixels of a PNG file (its IHDR chunk); nullopt when the file is not
+// a readable PNG.
+std::optional<std::pair<int, int>> PngSize(const std::filesystem::path& png);
 
 // Writes <out>.dat and <out>.gp, then runs gnuplot to produce out (.png or .svg by extension).
 // Throws std::runtime_error only when the data or script file cannot be written.

@@ -131,4 +131,20 @@ std::vector<position::WallSegment> ParseFloorPlanWalls(std::string_view json_tex
   return walls;
 }
 
+std::optional<FloorImage> FindFloorImage(const std::filesystem::path& plan) {
+  const auto png = plan.parent_path() / "floor_image.png";
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(png, error)) return std::nullopt;
+  try {
+    const std::optional<FloorSize> size = ReadFloorSize(plan);
+    if (!size || !(size->width_m > 0.0) || !(size->height_m > 0.0) ||
+        !std::isfinite(size->width_m + size->height_m)) {
+      return std::nullopt;
+    }
+    return FloorImage{png, *size};
+  } catch (const ParseError&) {
+    return std::nullopt;
+  }
+}
+
 }  // namespace apmap::formats

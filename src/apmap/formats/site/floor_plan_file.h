@@ -27,6 +27,15 @@ struct FloorSize {
   double width_m = 0.0, height_m = 0.0;
 };
 
+// The floor's image beside the plan, for plots: floor_image.png and floor_info.json (MS ILC),
+// the image spanning [0, width] × [0, height] m — the frame the plan's walls are mapped onto.
+// nullopt when either file is absent or unusable (a plot's background is never an error).
+struct FloorImage {
+  std::filesystem::path png;
+  FloorSize size;
+};
+std::optional<FloorImage> FindFloorImage(const std::filesystem::path& plan);
+
 // Throws ParseError ("file: reason") for unreadable JSON, no walls, or degrees without a
 // usable floor_info.json.
 std::vector<position::WallSegment> ReadFloorPlanWalls(const std::filesystem::path& path);
