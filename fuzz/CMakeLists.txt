@@ -52,3 +52,5 @@ apmap_add_fuzzer(fuzz_server_bodies SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_serve
 # --- positioning inputs (issue 10) -----------------------------------------------------------
 apmap_add_fuzzer(fuzz_floor_plan SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_floor_plan.cc
   DEPS apmap::formats CORPUS fuzz_floor_plan)
+apmap_add_fuzzer(fuzz_png_size SOURCE ${PROJECT_SOURCE_DIR}/fuzz/fuzz_png_size.cc
+  DEPS apmap::formats CORPUS fuzz_png_size)

@@ -43,17 +43,16 @@ std::string ShellQuote(const std::string& text) {
 
 }  // namespace
 
-std::optional<std::pair<int, int>> PngSize(const std::filesystem::path& png) {
+std::optional<std::pair<int, int>> PngSizeOfHeader(std::span<const unsigned char> head) {
   // The 8-byte signature, then the IHDR chunk: length (4), "IHDR", width (4), height (4),
   // big-endian (PNG specification, ISO/IEC 15948 §5.2, §11.2.2).
-  unsigned char head[24] = {};
-  std::ifstream in(png, std::ios::binary);
-  if (!in.read(reinterpret_cast<char*>(head), sizeof head)) return std::nullopt;
   static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (!std::equal(kSignature, kSignature + 8, head) || !std::equal(head + 12, head + 16, "IHDR")) {
+  static constexpr unsigned char kIhdr[4] = {'I', 'H', 'D', 'R'};
+  if (head.size() < 24 || !std::equal(kSignature, kSignature + 8, head.begin()) ||
+      !std::equal(kIhdr, kIhdr + 4, head.begin() + 12)) {
     return std::nullopt;
   }
-  const auto be32 = [&](int at) {
+  const auto be32 = [&](std::size_t at) {
     return (static_cast<std::uint32_t>(head[at]) << 24) |
            (static_cast<std::uint32_t>(head[at + 1]) << 16) |
            (static_cast<std::uint32_t>(head[at + 2]) << 8) |
@@ -62,6 +61,13 @@ std::optional<std::pair<int, int>> PngSize(const std::filesystem::path& png) {
   const std::uint32_t w = be32(16), h = be32(20);
   if (w == 0 || h == 0 || w > (1u << 20) || h > (1u << 20)) return std::nullopt;
   return std::pair<int, int>{static_cast<int>(w), static_cast<int>(h)};
+}
+
+std::optional<std::pair<int, int>> PngSize(const std::filesystem::path& png) {
+  unsigned char head[24] = {};
+  std::ifstream in(png, std::ios::binary);
+  if (!in.read(reinterpret_cast<char*>(head), sizeof head)) return std::nullopt;
+  return PngSizeOfHeader(head);
 }
 
 PlotResult WritePlot(const PlotSpec& spec, const std::filesystem::path& out) {

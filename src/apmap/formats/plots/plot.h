@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -51,9 +52,11 @@ struct PlotResult {
 // when gnuplot is missing or fails; never throws.
 PlotResult RunGnuplot(const std::filesystem::path& script, const std::filesystem::path& image);
 
-// The width and height in pixels of a PNG file (its IHDR chunk); nullopt when the file is not
-// a readable PNG.
+// The width and height in pixels of a PNG file (its IHDR chunk), each in [1, 2^20]; nullopt
+// when the file is not a readable PNG. PngSizeOfHeader: the same from the file's first bytes
+// (any number; fewer than 24 is nullopt).
 std::optional<std::pair<int, int>> PngSize(const std::filesystem::path& png);
+std::optional<std::pair<int, int>> PngSizeOfHeader(std::span<const unsigned char> head);
 
 // Writes <out>.dat and <out>.gp, then runs gnuplot to produce out (.png or .svg by extension).
 // Throws std::runtime_error only when the data or script file cannot be written.
