@@ -77,7 +77,6 @@ struct FieldMethodResult {
 
 inline constexpr double kVoteSpreadTo95 = 1.42;  // k above
 inline constexpr double kHeightBlur95M = 2.0;    // r_h above
-
 inline constexpr double kReadingError95 = 1.95;  // r_e above, per metre of e
 // A fallback's range: RSSI at 1 m of a WiFi AP of ~17 dBm EIRP after 40 dB free-space loss at
 // 2.4 GHz and ~10 dB of body and antenna loss; n the prior mean of field_estimator.
@@ -91,7 +90,7 @@ struct LineDegeneracy {
   double offset_m = 0.0;                // d: signed offset from their principal axis
   double distance_m = 0.0;              // D = √(d² + h²)
   double collinearity = 0.0;            // c = 1 / (1 + (2σ_⊥/D)²)
-  double r95_m = 0.0;                   // r_line = c·(|d| + D)
+  double r95_m = 0.0;                   // r_line = √c·(|d| + D)
 };
 LineDegeneracy LineDegeneracyRadius(std::span<const Point2> places, double x_m, double y_m,
                                     double height_m);

@@ -105,7 +105,9 @@ namespace apmap::position {
 struct ParticleFilterSettings {
   std::size_t particles = 2000;  // N, in [1, 10^6]
   std::uint64_t seed = 1;
-  ScanSettings scan;  // likelihood, reading selection and the unknown start's LocateScan
+  // Likelihood, reading selection and the unknown start's LocateScan. scan.scale_by_misfit has
+  // no effect here: the filter's fixes are proposals and always unscaled (particle_filter.cc).
+  ScanSettings scan;
 
   // Prediction (see above). Relative or rad per step; all ≥ 0.
   double step_length_sigma = 0.15;
