@@ -15,6 +15,10 @@ void FilterOptions::Add(CLI::App& cmd) {
                  "particle filter, unknown start: prior probability per scan that the cloud is "
                  "wrong, [0, 0.5] (0: never relocalise)")
       ->check(InRange(0.0, 0.5));
+  cmd.add_option("--map-error-length", map_error_length_m,
+                 "particle filter: distance walked over which the map's error at the walker "
+                 "decorrelates, m (0: drawn afresh at every scan)")
+      ->check(InRange(0.0, 1e4));
   cmd.add_flag("--no-negative-info", no_negative_info,
                "do not use the map's unheard APs (negative information)");
   cmd.add_option("--shadowing-correlation", shadowing_correlation,
@@ -36,6 +40,7 @@ position::ParticleFilterSettings FilterOptions::Filter() const {
   s.seed = seed;
   s.scan_exponent = scan_exponent;
   s.relocalisation_probability = relocalisation_probability;
+  s.map_error_length_m = map_error_length_m;
   s.scan = Scan();
   return s;
 }

@@ -15,6 +15,7 @@ struct FilterOptions {
   std::uint64_t seed = 1;
   double scan_exponent = position::ParticleFilterSettings{}.scan_exponent;
   double relocalisation_probability = position::ParticleFilterSettings{}.relocalisation_probability;
+  double map_error_length_m = position::ParticleFilterSettings{}.map_error_length_m;
   bool no_negative_info = false;
   double shadowing_correlation = position::LikelihoodSettings{}.shadowing_correlation;
 

@@ -237,6 +237,36 @@ TEST(ParticleFilter, AScanFromAVagueMapPullsLess) {
   EXPECT_LT(blurred, 0.85 * sharp);
 }
 
+// The same map 8 m off, but the question is how the blur's draw is kept: the map's error is the
+// same at every scan of this corridor, so a draw that persists over the walk (L = 15 m) can
+// follow it, while a fresh draw per scan averages the blur away and the scans' shared pull
+// drags the track east again.
+TEST(ParticleFilter, AMapErrorSharedByConsecutiveScansIsNotAveragedAway) {
+  const auto aps = CorridorAps();
+  std::vector<MapAp> rows = MapOf(aps, 2.448 * 8.0, false);
+  for (MapAp& a : rows) a.x_m += 8.0;
+  const ApMap map(rows);
+  const auto median_error = [&](double length_m) {
+    std::vector<double> e;
+    for (unsigned seed : {3u, 4u, 5u}) {
+      const Walk w = CorridorWalk(aps, 160, seed, true);
+      ParticleFilterSettings s;
+      s.particles = 1000;
+      s.seed = seed;
+      s.map_error_length_m = length_m;
+      ParticleFilter f(map, s);
+      f.StartKnown({10.0, 2.0, 0, 0.0});
+      const auto traj = FuseWalk(f, w.steps, w.scans, 0.0);
+      for (const TruthPoint& t : w.truth) e.push_back(ErrorAt(traj, t));
+    }
+    std::sort(e.begin(), e.end());
+    return e[e.size() / 2];
+  };
+  const double fresh = median_error(0.0), persistent = median_error(15.0);
+  std::printf("map 8 m off: median %.2f m persistent vs %.2f m fresh\n", persistent, fresh);
+  EXPECT_LT(persistent, 0.85 * fresh);
+}
+
 TEST(ParticleFilter, ParticlesDoNotCrossWalls) {
   const auto aps = CorridorAps();
   const ApMap map(MapOf(aps, 2.448, false));

@@ -49,7 +49,7 @@ void ParticleFilterSettings::Validate() const {
                   scan_exponent > 0.0 && scan_exponent <= 1.0 && resample_fraction > 0.0 &&
                   resample_fraction <= 1.0 && relocalisation_probability >= 0.0 &&
                   relocalisation_probability < 1.0 && relocalisation_fraction > 0.0 &&
-                  relocalisation_fraction <= 1.0;
+                  relocalisation_fraction <= 1.0 && nonneg(map_error_length_m);
   if (!ok) {
     throw std::invalid_argument(
         "ParticleFilterSettings: need 1 <= particles <= 10^6, finite noise sigmas >= 0, "
@@ -75,7 +75,7 @@ ParticleFilter::ParticleFilter(const ApMap& map, const ParticleFilterSettings& s
   const std::size_t n = settings_.particles;
   const std::size_t floors = std::max<std::size_t>(1, map_floors_.size());
   for (auto* v : {&x_, &y_, &offset_, &scale_, &log_w_, &tmp_x_, &tmp_y_, &tmp_offset_, &tmp_scale_,
-                  &weight_}) {
+                  &weight_, &map_ex_, &map_ey_, &tmp_map_ex_, &tmp_map_ey_}) {
     v->assign(n, 0.0);
   }
   floor_.assign(n, 0);
@@ -83,7 +83,7 @@ ParticleFilter::ParticleFilter(const ApMap& map, const ParticleFilterSettings& s
   scan_log_l_.assign(n, 0.0);
   const auto m = static_cast<std::size_t>(
       std::ceil(settings_.relocalisation_fraction * static_cast<double>(n)));
-  for (auto* v : {&cand_x_, &cand_y_, &cand_log_v_}) v->assign(m, 0.0);
+  for (auto* v : {&cand_x_, &cand_y_, &cand_log_v_, &cand_ex_, &cand_ey_}) v->assign(m, 0.0);
   const std::size_t both = std::max(n, m);
   for (auto* v : {&eval_x_, &eval_y_, &eval_ll_, &gather_x_, &gather_y_, &gather_ll_}) {
     v->assign(both, 0.0);
@@ -136,6 +136,7 @@ void ParticleFilter::StartKnown(const KnownStart& start) {
     scale_[j] = std::clamp(1.0 + s.start_scale_sigma * normal_(rng_), s.scale_min, s.scale_max);
     floor_[j] = floor_index;
     log_w_[j] = 0.0;
+    DrawMapError(j);
   }
   initialised_ = true;
   start_known_ = true;
@@ -154,6 +155,33 @@ void ParticleFilter::StartUnknown(bool heading_known) {
   estimate_ = FilterEstimate{};
 }
 
+void ParticleFilter::BlurredPositions(const std::vector<double>& x, const std::vector<double>& y,
+                                      const std::vector<double>& ex, const std::vector<double>& ey,
+                                      std::size_t count, const Fix& fix) {
+  const ParticleFilterSettings& s = settings_;
+  const bool blur = s.map_blur && fix.ok;
+  const double shared_m = blur ? fix.map_sigma_m : 0.0;
+  const double local_m = blur ? s.scan.discrepancy_sigma_m : 0.0;
+  if (!(s.map_error_length_m > 0.0)) {  // one fresh draw of both parts per scan
+    const double blur_m = std::hypot(local_m, shared_m);
+    for (std::size_t j = 0; j < count; ++j) {
+      eval_x_[j] = x[j] + (blur_m > 0.0 ? blur_m * normal_(rng_) : 0.0);
+      eval_y_[j] = y[j] + (blur_m > 0.0 ? blur_m * normal_(rng_) : 0.0);
+    }
+    return;
+  }
+  for (std::size_t j = 0; j < count; ++j) {
+    eval_x_[j] = x[j] + shared_m * ex[j] + (local_m > 0.0 ? local_m * normal_(rng_) : 0.0);
+    eval_y_[j] = y[j] + shared_m * ey[j] + (local_m > 0.0 ? local_m * normal_(rng_) : 0.0);
+  }
+}
+
+void ParticleFilter::DrawMapError(std::size_t j) {
+  if (!(settings_.map_error_length_m > 0.0)) return;  // a fresh draw per scan instead
+  map_ex_[j] = normal_(rng_);
+  map_ey_[j] = normal_(rng_);
+}
+
 void ParticleFilter::Predict(const PdrStep& step) {
   ++estimate_.steps;
   estimate_.t_s = step.t_s;
@@ -166,7 +194,15 @@ void ParticleFilter::Predict(const PdrStep& step) {
   const double log_wall = std::log(s.wall_crossing_weight);
   const auto last_floor = static_cast<std::uint16_t>(floor_votes_.size() - 1);
   bool hit = false;
+  // AR(1) in the distance walked: ρ = exp(−l / L), innovation √(1 − ρ²).
+  const bool persistent = s.map_error_length_m > 0.0;
+  const double rho = persistent ? std::exp(-length_m / s.map_error_length_m) : 0.0;
+  const double innovation = std::sqrt(1.0 - rho * rho);
   for (std::size_t j = 0; j < x_.size(); ++j) {
+    if (persistent && length_m > 0.0) {
+      map_ex_[j] = rho * map_ex_[j] + innovation * normal_(rng_);
+      map_ey_[j] = rho * map_ey_[j] + innovation * normal_(rng_);
+    }
     offset_[j] = WrapAngle(offset_[j] + s.heading_drift_sigma_rad * normal_(rng_));
     scale_[j] =
         std::clamp(scale_[j] + s.scale_drift_sigma * normal_(rng_), s.scale_min, s.scale_max);
@@ -347,22 +383,15 @@ bool ParticleFilter::Update(const Scan& scan) {
   }
   BuildTerms(x0, y0, x1, y1);
   const double beta = s.scan_exponent;
-  double blur_m = 0.0;
   if (s.map_blur && fix.ok) {
-    blur_m = std::hypot(s.scan.discrepancy_sigma_m, fix.map_sigma_m);
-    estimate_.map_blur_m = blur_m;
+    estimate_.map_blur_m = std::hypot(s.scan.discrepancy_sigma_m, fix.map_sigma_m);
   }
-  for (std::size_t j = 0; j < x_.size(); ++j) {
-    const double dx = blur_m > 0.0 ? blur_m * normal_(rng_) : 0.0;
-    const double dy = blur_m > 0.0 ? blur_m * normal_(rng_) : 0.0;
-    eval_x_[j] = x_[j] + dx;
-    eval_y_[j] = y_[j] + dy;
-  }
+  BlurredPositions(x_, y_, map_ex_, map_ey_, x_.size(), fix);
   LogLikelihoods(floor_, x_.size(), scan_log_l_);
   for (double& l : scan_log_l_) l *= beta;
   ++estimate_.scans;
   estimate_.lost_probability = 0.0;
-  if (!(relocalise && fix.ok && Relocalise(fix, blur_m))) {
+  if (!(relocalise && fix.ok && Relocalise(fix))) {
     for (std::size_t j = 0; j < x_.size(); ++j) log_w_[j] += scan_log_l_[j];
     NormaliseAndMaybeResample();
   }
@@ -375,7 +404,7 @@ double ParticleFilter::GlobalSigma(const Fix& fix) const {
                   settings_.global_r95_factor * fix.r95_m / kR95PerSigma);
 }
 
-bool ParticleFilter::Relocalise(const Fix& fix, double blur_m) {
+bool ParticleFilter::Relocalise(const Fix& fix) {
   const ParticleFilterSettings& s = settings_;
   const double sigma_g = GlobalSigma(fix);
   const std::size_t floor_index = FloorIndexOf(fix);
@@ -386,13 +415,12 @@ bool ParticleFilter::Relocalise(const Fix& fix, double blur_m) {
     const double ux = normal_(rng_), uy = normal_(rng_);
     cand_x_[i] = fix.x_m + sigma_g * ux;
     cand_y_[i] = fix.y_m + sigma_g * uy;
-    const double dx = blur_m > 0.0 ? blur_m * normal_(rng_) : 0.0;
-    const double dy = blur_m > 0.0 ? blur_m * normal_(rng_) : 0.0;
-    eval_x_[i] = cand_x_[i] + dx;
-    eval_y_[i] = cand_y_[i] + dy;
     eval_floor_[i] = static_cast<std::uint16_t>(floor_index);
     cand_log_v_[i] = 0.5 * (ux * ux + uy * uy) + log_q_norm;
+    cand_ex_[i] = normal_(rng_);  // the map's error there, from its prior
+    cand_ey_[i] = normal_(rng_);
   }
+  BlurredPositions(cand_x_, cand_y_, cand_ex_, cand_ey_, m, fix);
   LogLikelihoods(eval_floor_, m, eval_ll_);
   for (std::size_t i = 0; i < m; ++i) cand_log_v_[i] += s.scan_exponent * eval_ll_[i];
   const double log_pu = LogMeanExp(cand_log_v_) - std::log(prior_area_m2_);
@@ -440,9 +468,11 @@ bool ParticleFilter::ResampleWithCandidates(const Fix& fix) {
     if (j < n) {
       tmp_x_[k] = x_[j], tmp_y_[k] = y_[j], tmp_offset_[k] = offset_[j];
       tmp_scale_[k] = scale_[j], tmp_floor_[k] = floor_[j];
+      tmp_map_ex_[k] = map_ex_[j], tmp_map_ey_[k] = map_ey_[j];
     } else {  // a candidate: heading and scale as at an unknown start
       redrawn = true;
       tmp_x_[k] = cand_x_[j - n], tmp_y_[k] = cand_y_[j - n];
+      tmp_map_ex_[k] = cand_ex_[j - n], tmp_map_ey_[k] = cand_ey_[j - n];
       // The frame: the cloud's offset after a known start, 0 with an absolute heading, else
       // unknown.
       const double mean = start_known_ ? estimate_.heading_offset_rad : 0.0;
@@ -486,6 +516,7 @@ bool ParticleFilter::InitialiseFromScan(const Scan& scan) {
     eval_x_[j] = x_[j];
     eval_y_[j] = y_[j];
     log_w_[j] = 0.5 * (ux * ux + uy * uy);  // 1 / q: −log q = (ux² + uy²) / 2 + const
+    DrawMapError(j);
   }
   LogLikelihoods(floor_, x_.size(), eval_ll_);
   for (std::size_t j = 0; j < x_.size(); ++j)
@@ -531,6 +562,8 @@ void ParticleFilter::Resample() {
     tmp_offset_[k] = offset_[j];
     tmp_scale_[k] = scale_[j];
     tmp_floor_[k] = floor_[j];
+    tmp_map_ex_[k] = map_ex_[j];
+    tmp_map_ey_[k] = map_ey_[j];
     u += step;
   }
   AdoptResampled();
@@ -542,6 +575,8 @@ void ParticleFilter::AdoptResampled() {
   offset_.swap(tmp_offset_);
   scale_.swap(tmp_scale_);
   floor_.swap(tmp_floor_);
+  map_ex_.swap(tmp_map_ex_);
+  map_ey_.swap(tmp_map_ey_);
   std::fill(log_w_.begin(), log_w_.end(), 0.0);
   ++estimate_.resamples;
 }

@@ -42,7 +42,17 @@
 // convolved likelihood (the random-weight / pseudo-marginal particle filter: Beaumont 2003,
 // Andrieu & Roberts 2009), one likelihood per particle as before (plus one single-scan fix per
 // scan, for σ̄_p), all particles of a floor at once with LocateScan's vectorised kernel
-// (scan_likelihood_batch.h). Resampling: systematic
+// (scan_likelihood_batch.h). The draw is part of the particle's state, not fresh per scan: the
+// map's error where the walker is is the shared error of the APs it hears (a survey's drift
+// moves a whole stretch of them together), so consecutive scans see the same error and a fresh
+// draw per scan would average it away over a few scans — the persistent pull of a biased map
+// region that the blur is there to soften. ξ_j follows an AR(1) process in the distance
+// walked, ξ ← ρ ξ + √(1 − ρ²) η, ρ = exp(−l / L) per step of length l, η ~ N(0, I) (a
+// Gauss–Markov error, the form of Gudmundson's shadowing correlation, applied to the map's
+// position error); L = map_error_length_m = 15 m, the distance after which the strongest APs
+// a scan hears are others (enterprise APs stand 10–20 m apart, one per 100–400 m²); the
+// particle carries its ξ through resampling. L = 0 draws ξ afresh at every scan (the filter
+// before 2026-12-22; MS ILC numbers for both in docs/position.md). Resampling: systematic
 // (Kitagawa 1996; Arulampalam et al. 2002), when the effective sample size 1 / Σ w_j² falls below
 // resample_fraction · N.
 //
@@ -135,6 +145,9 @@ struct ParticleFilterSettings {
   double scan_exponent = 0.2;  // β in (0, 1]
   // Each scan's likelihood blurred by the map's common error there, σ_m (see above); false: not.
   bool map_blur = true;
+  // L, m, ≥ 0: the distance walked over which the map's error at the walker decorrelates (see
+  // above); 0: a fresh draw of it per scan.
+  double map_error_length_m = 15.0;
   double resample_fraction = 0.5;  // in (0, 1]
   // Relocalisation after an unknown start (see above): ε, the prior probability per scan that
   // the cloud is wrong, in [0, 1) (0: off); M = relocalisation_fraction · N candidates per
@@ -221,14 +234,20 @@ class ParticleFilter {
                       std::span<double> out);
   bool InitialiseFromScan(const Scan& scan);
   // The relocalisation step; returns false when P < 1/N (the caller then weights the cloud).
-  bool Relocalise(const Fix& fix, double blur_m);
+  bool Relocalise(const Fix& fix);
   // Returns true when a candidate was drawn.
   bool ResampleWithCandidates(const Fix& fix);
   double GlobalSigma(const Fix& fix) const;  // σ_g of the unknown start's proposal
   std::size_t FloorIndexOf(const Fix& fix) const;
   void NormaliseAndMaybeResample();
   void Resample();
-  void AdoptResampled();  // the tmp_ arrays become the particles, weights equal
+  void AdoptResampled();             // the tmp_ arrays become the particles, weights equal
+  void DrawMapError(std::size_t j);  // particle j's map error from its prior (persistent only)
+  // eval_x_/eval_y_[0, count): the positions plus the scan's blur (the map's shared error
+  // σ̄_p · (ex, ey) and a fresh σ_d draw; with L = 0 one fresh draw of both).
+  void BlurredPositions(const std::vector<double>& x, const std::vector<double>& y,
+                        const std::vector<double>& ex, const std::vector<double>& ey,
+                        std::size_t count, const Fix& fix);
   void ComputeEstimate();
   int FloorNumber(std::size_t floor_index) const;
 
@@ -245,13 +264,14 @@ class ParticleFilter {
 
   // Particles, structure of arrays.
   std::vector<double> x_, y_, offset_, scale_, log_w_;
+  std::vector<double> map_ex_, map_ey_;  // the map's error at each particle, in units of σ_m
   std::vector<std::uint16_t> floor_;
   // Resampling and estimate buffers.
-  std::vector<double> tmp_x_, tmp_y_, tmp_offset_, tmp_scale_, weight_;
+  std::vector<double> tmp_x_, tmp_y_, tmp_offset_, tmp_scale_, weight_, tmp_map_ex_, tmp_map_ey_;
   std::vector<std::uint16_t> tmp_floor_;
   std::vector<double> scan_log_l_;  // β log L of each particle for the current scan
   // Relocalisation candidates (M of them) and the floor's prior area A.
-  std::vector<double> cand_x_, cand_y_, cand_log_v_;
+  std::vector<double> cand_x_, cand_y_, cand_log_v_, cand_ex_, cand_ey_;
   double prior_area_m2_ = 1.0;
   std::vector<std::pair<double, double>> distance_weight_;
   std::vector<double> floor_votes_;
