@@ -14,9 +14,10 @@ void NavOptions::Add(CLI::App& cmd) {
   cmd.add_flag("--thesis", thesis,
                "Use the thesis design exactly (gyro-only quaternion heading, no tilt "
                "correction, step detector without interval/gate options)");
-  auto* constant = cmd.add_option("--step-length", step_length_m,
-                                  "Constant step length in metres (default 0.7; --thesis: 0.9, thesis §8.1)")
-                       ->check(CLI::Range(0.1, 3.0));
+  auto* constant =
+      cmd.add_option("--step-length", step_length_m,
+                     "Constant step length in metres (default 0.7; --thesis: 0.9, thesis §8.1)")
+          ->check(CLI::Range(0.1, 3.0));
   cmd.add_option("--weinberg", weinberg_k,
                  "Weinberg step length K·(a_max − a_min)^¼ with this K instead of a constant")
       ->check(CLI::Range(0.01, 5.0))

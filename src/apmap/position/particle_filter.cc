@@ -140,6 +140,7 @@ void ParticleFilter::StartKnown(const KnownStart& start) {
   }
   initialised_ = true;
   start_known_ = true;
+  walked_since_scan_m_ = 0.0;
   std::fill(last_sighting_s_.begin(), last_sighting_s_.end(),
             -std::numeric_limits<double>::infinity());
   estimate_ = FilterEstimate{};
@@ -176,6 +177,20 @@ void ParticleFilter::BlurredPositions(const std::vector<double>& x, const std::v
   }
 }
 
+void ParticleFilter::AdvanceMapError() {
+  const double length_m = settings_.map_error_length_m;
+  const double walked_m = walked_since_scan_m_;
+  walked_since_scan_m_ = 0.0;
+  if (!(length_m > 0.0) || !(walked_m > 0.0)) return;
+  // The AR(1) of every step since the last scan at once: ρ = Π exp(−l_k / L) = exp(−Σ l_k / L).
+  const double rho = std::exp(-walked_m / length_m);
+  const double innovation = std::sqrt(1.0 - rho * rho);
+  for (std::size_t j = 0; j < x_.size(); ++j) {
+    map_ex_[j] = rho * map_ex_[j] + innovation * normal_(rng_);
+    map_ey_[j] = rho * map_ey_[j] + innovation * normal_(rng_);
+  }
+}
+
 void ParticleFilter::DrawMapError(std::size_t j) {
   if (!(settings_.map_error_length_m > 0.0)) return;  // a fresh draw per scan instead
   map_ex_[j] = normal_(rng_);
@@ -194,15 +209,8 @@ void ParticleFilter::Predict(const PdrStep& step) {
   const double log_wall = std::log(s.wall_crossing_weight);
   const auto last_floor = static_cast<std::uint16_t>(floor_votes_.size() - 1);
   bool hit = false;
-  // AR(1) in the distance walked: ρ = exp(−l / L), innovation √(1 − ρ²).
-  const bool persistent = s.map_error_length_m > 0.0;
-  const double rho = persistent ? std::exp(-length_m / s.map_error_length_m) : 0.0;
-  const double innovation = std::sqrt(1.0 - rho * rho);
+  walked_since_scan_m_ += length_m;
   for (std::size_t j = 0; j < x_.size(); ++j) {
-    if (persistent && length_m > 0.0) {
-      map_ex_[j] = rho * map_ex_[j] + innovation * normal_(rng_);
-      map_ey_[j] = rho * map_ey_[j] + innovation * normal_(rng_);
-    }
     offset_[j] = WrapAngle(offset_[j] + s.heading_drift_sigma_rad * normal_(rng_));
     scale_[j] =
         std::clamp(scale_[j] + s.scale_drift_sigma * normal_(rng_), s.scale_min, s.scale_max);
@@ -386,6 +394,7 @@ bool ParticleFilter::Update(const Scan& scan) {
   if (s.map_blur && fix.ok) {
     estimate_.map_blur_m = std::hypot(s.scan.discrepancy_sigma_m, fix.map_sigma_m);
   }
+  AdvanceMapError();
   BlurredPositions(x_, y_, map_ex_, map_ey_, x_.size(), fix);
   LogLikelihoods(floor_, x_.size(), scan_log_l_);
   for (double& l : scan_log_l_) l *= beta;
@@ -499,6 +508,7 @@ std::size_t ParticleFilter::FloorIndexOf(const Fix& fix) const {
 bool ParticleFilter::InitialiseFromScan(const Scan& scan) {
   const Fix fix = locator_.Locate(scan);
   if (!fix.ok) return false;
+  walked_since_scan_m_ = 0.0;
   // The locator selected its readings the same way; SelectReadings' buffers still hold them.
   const ParticleFilterSettings& s = settings_;
   const double sigma_m = GlobalSigma(fix);

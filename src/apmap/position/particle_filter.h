@@ -42,16 +42,17 @@
 // convolved likelihood (the random-weight / pseudo-marginal particle filter: Beaumont 2003,
 // Andrieu & Roberts 2009), one likelihood per particle as before (plus one single-scan fix per
 // scan, for σ̄_p), all particles of a floor at once with LocateScan's vectorised kernel
-// (scan_likelihood_batch.h). The draw is part of the particle's state, not fresh per scan: the
-// map's error where the walker is is the shared error of the APs it hears (a survey's drift
-// moves a whole stretch of them together), so consecutive scans see the same error and a fresh
-// draw per scan would average it away over a few scans — the persistent pull of a biased map
-// region that the blur is there to soften. ξ_j follows an AR(1) process in the distance
-// walked, ξ ← ρ ξ + √(1 − ρ²) η, ρ = exp(−l / L) per step of length l, η ~ N(0, I) (a
-// Gauss–Markov error, the form of Gudmundson's shadowing correlation, applied to the map's
-// position error); L = map_error_length_m = 15 m, the distance after which the strongest APs
-// a scan hears are others (enterprise APs stand 10–20 m apart, one per 100–400 m²); the
-// particle carries its ξ through resampling. L = 0 draws ξ afresh at every scan (the filter
+// (scan_likelihood_batch.h). The two parts of the draw last differently. σ̄_p ξ_j, the map's
+// error where the walker is, is the shared error of the APs it hears (a survey's drift moves a
+// whole stretch of them together): consecutive scans see the same one, and a fresh draw per
+// scan would average it away over a few scans — the persistent pull of a biased map region the
+// blur is there to soften. So ξ_j is part of particle j's state, an AR(1) (Gauss–Markov)
+// process over the distance walked: at each scan ξ ← ρ ξ + √(1 − ρ²) η, η ~ N(0, I),
+// ρ = exp(−D / L) for the D metres walked since the last scan; L = map_error_length_m = 15 m,
+// the distance after which the strongest APs a scan hears are others (enterprise APs stand
+// 10–20 m apart, one per 100–400 m²); ξ goes with its particle through resampling. σ_d, the
+// shadowing field, decorrelates over 1–5 m (Gudmundson 1991), less than the 3–5 m between
+// scans: a fresh draw per scan. L = 0 draws both afresh at every scan (the filter
 // before 2026-12-22; MS ILC numbers for both in docs/position.md). Resampling: systematic
 // (Kitagawa 1996; Arulampalam et al. 2002), when the effective sample size 1 / Σ w_j² falls below
 // resample_fraction · N.
@@ -243,6 +244,7 @@ class ParticleFilter {
   void Resample();
   void AdoptResampled();             // the tmp_ arrays become the particles, weights equal
   void DrawMapError(std::size_t j);  // particle j's map error from its prior (persistent only)
+  void AdvanceMapError();            // the AR(1) over the distance walked since the last scan
   // eval_x_/eval_y_[0, count): the positions plus the scan's blur (the map's shared error
   // σ̄_p · (ex, ey) and a fresh σ_d draw; with L = 0 one fresh draw of both).
   void BlurredPositions(const std::vector<double>& x, const std::vector<double>& y,
@@ -264,7 +266,8 @@ class ParticleFilter {
 
   // Particles, structure of arrays.
   std::vector<double> x_, y_, offset_, scale_, log_w_;
-  std::vector<double> map_ex_, map_ey_;  // the map's error at each particle, in units of σ_m
+  std::vector<double> map_ex_, map_ey_;  // the map's error at each particle, in units of σ̄_p
+  double walked_since_scan_m_ = 0.0;     // Σ of the steps' lengths since the last scan
   std::vector<std::uint16_t> floor_;
   // Resampling and estimate buffers.
   std::vector<double> tmp_x_, tmp_y_, tmp_offset_, tmp_scale_, weight_, tmp_map_ex_, tmp_map_ey_;
