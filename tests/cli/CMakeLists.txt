@@ -377,6 +377,13 @@ apmap_add_cli_test(range_eval_position_shadowing_correlation EXIT 2
 apmap_add_cli_test(range_position_relocalisation EXIT 2
   STDERR "^--relocalisation: 0.6 is not in \\[0, 0.5\\]$"
   COMMAND position ${WALK} --aps ${FIX}/position/small_aps.csv --relocalisation 0.6)
+apmap_add_cli_test(range_position_map_error_length EXIT 2
+  STDERR "^--map-error-length: -1 is not in \\[0, 10000\\]$"
+  COMMAND position ${WALK} --aps ${FIX}/position/small_aps.csv --map-error-length -1)
+apmap_add_cli_test(eval_position_fresh_map_error EXIT 0
+  STDOUT "^.*all \\(filter-known-start\\): [1-9][0-9]* truth points, median [0-9.]+ m"
+  COMMAND eval-position ${WALK} --aps ${FIX}/position/small_aps.csv --known-start
+          --particles 200 --map-error-length 0)
 apmap_add_cli_test(position_no_aps EXIT 2 STDERR "--aps is required"
   COMMAND position ${WALK} -o pf_bad)
 apmap_locate_cli_chain(position_refuses_to_overwrite_its_map EXIT 2 STDERR "refusing to overwrite"
