@@ -144,8 +144,9 @@ struct ParticleFilterSettings {
   // an AP misplaced by a dead-reckoned survey is off (docs/position.md), i.e. 7–15 s of
   // walking at 1.4 m/s: 3–5 scans carry the evidence of one, so β ≈ 1/5. The persistent map
   // error (map_error_length_m) models the same sharing for the blur's σ̄_p part; β was kept at
-  // 1/5 beside it because 0.35 and 0.5 did worse on the MS ILC walks (docs/position.md), i.e. the
-  // scans share more than that one error (the rings' own misfit, the same unheard APs).
+  // 1/5 beside it because 0.35 and 0.5 did worse on the MS ILC walks (measured with the whole
+  // blur persistent, docs/position.md): consecutive scans seem to share more than that one
+  // error (the rings' own misfit, the same unheard APs).
   double scan_exponent = 0.2;  // β in (0, 1]
   // Each scan's likelihood blurred by the map's common error there, σ_m (see above); false: not.
   bool map_blur = true;
